@@ -1,0 +1,196 @@
+// The `cablefit` command line, a thin layer over the libraries:
+//   cablefit simulate CASE [--out RESULT.h5] [--csv RESULT.csv] [--quiet]
+//   cablefit --version
+// Each subcommand has an options struct, a function that adds it to the parser and a
+// function that runs it (and throws); RunReportingErrors turns exceptions into one
+// "cablefit: error: ..." line on stderr and the exit codes of src/error.h:
+//   kExitUsage (bad arguments, CLI11's messages), kExitInput (InputError),
+//   kExitNumerical (NumericalError), kExitIo (IoError and other system errors).
+// Later subcommands (fit, report, validate) follow the same pattern.
+#include <CLI/CLI.hpp>
+#include <exception>
+#include <filesystem>
+#include <iostream>
+#include <new>
+#include <string>
+#include <system_error>
+
+#include "src/atomic_file.h"
+#include "src/case_file.h"
+#include "src/error.h"
+#include "src/result_writer.h"
+#include "src/simulation.h"
+#include "src/summary.h"
+#include "src/version.h"
+
+namespace cablefit {
+namespace {
+
+// Arguments that parse but do not make sense together.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+std::string VersionString() {
+  return std::string("cablefit ") + kVersion + " (commit " + kGitCommit + ")";
+}
+
+// argv as one line that a POSIX shell would split back into the same words.
+std::string JoinCommandLine(int argc, char** argv) {
+  std::string line;
+  for (int i = 0; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (i > 0) line += ' ';
+    const bool plain = !arg.empty() && arg.find_first_not_of(
+                                           "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                           "0123456789-_./=:,+@%") == std::string::npos;
+    if (plain) {
+      line += arg;
+    } else {
+      line += '\'';
+      for (char c : arg) line += (c == '\'') ? std::string("'\\''") : std::string(1, c);
+      line += '\'';
+    }
+  }
+  return line;
+}
+
+// Runs f; maps its exceptions to an exit code and one message on stderr.
+template <typename F>
+int RunReportingErrors(F&& f) {
+  const auto report = [](const char* kind, const std::exception& e) {
+    std::cerr << "cablefit: " << kind << e.what() << '\n';
+  };
+  try {
+    f();
+    return kExitOk;
+  } catch (const UsageError& e) {
+    report("error: ", e);
+    return kExitUsage;
+  } catch (const InputError& e) {
+    report("error: ", e);
+    return kExitInput;
+  } catch (const NumericalError& e) {
+    report("error: ", e);
+    return kExitNumerical;
+  } catch (const IoError& e) {
+    report("error: ", e);
+    return kExitIo;
+  } catch (const std::system_error& e) {  // std::filesystem, iostreams
+    report("error: ", e);
+    return kExitIo;
+  } catch (const std::bad_alloc& e) {
+    report("error: out of memory: ", e);
+    return kExitInternal;
+  } catch (const std::exception& e) {
+    report("internal error: ", e);
+    return kExitInternal;
+  } catch (...) {
+    std::cerr << "cablefit: internal error: unknown exception\n";
+    return kExitInternal;
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// cablefit simulate
+
+struct SimulateOptions {
+  std::string case_path;
+  std::string out_path;  // empty: <case stem>.h5 in the current directory
+  std::string csv_path;  // empty: no CSV
+  bool quiet = false;
+};
+
+std::string DefaultOutputPath(const std::string& case_path) {
+  return std::filesystem::path(case_path).stem().string() + ".h5";
+}
+
+CLI::App* AddSimulateCommand(CLI::App* app, SimulateOptions* options) {
+  CLI::App* command = app->add_subcommand(
+      "simulate", "Simulate the case file CASE and write the result (HDF5, optionally CSV)");
+  command->add_option("CASE", options->case_path, "Case file (TOML, docs/case-format.md)")
+      ->required();
+  command->add_option("--out,-o", options->out_path,
+                      "HDF5 result file (default: <CASE stem>.h5 in the current directory)");
+  command->add_option("--csv", options->csv_path,
+                      "Also write the per-sample scalars to this CSV file");
+  command->add_flag("--quiet,-q", options->quiet,
+                    "Print nothing but errors and warnings (no summary)");
+  command->footer("Exit codes: 0 ok, 1 usage, 2 input (case file), 3 numerical, 4 output I/O.");
+  return command;
+}
+
+void RunSimulate(const SimulateOptions& options, const std::string& command_line) {
+  const std::string out_path =
+      options.out_path.empty() ? DefaultOutputPath(options.case_path) : options.out_path;
+  if (!options.csv_path.empty() && std::filesystem::path(options.csv_path).lexically_normal() ==
+                                       std::filesystem::path(out_path).lexically_normal()) {
+    throw UsageError("--out and --csv name the same file '" + out_path + "'");
+  }
+  // Fail before a long run if an output cannot be written.
+  CheckOutputPath(out_path);
+  if (!options.csv_path.empty()) CheckOutputPath(options.csv_path);
+
+  const CaseSpec spec = ReadCaseFile(options.case_path);
+  const SimulationResult result = Simulate(spec);
+
+  if (options.quiet) {
+    for (const std::string& w : result.warnings) std::cerr << "cablefit: warning: " << w << '\n';
+  } else {
+    std::cout << FormatSummary(result);
+  }
+  WriteResultHdf5(result, out_path, command_line);
+  if (!options.quiet) std::cout << "wrote " << out_path << '\n';
+  if (!options.csv_path.empty()) {
+    WriteResultCsv(result, options.csv_path);
+    if (!options.quiet) std::cout << "wrote " << options.csv_path << '\n';
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+
+int Main(int argc, char** argv) {
+  const std::string command_line = JoinCommandLine(argc, argv);
+  CLI::App app(
+      "cablefit: simulate an underwater cable with an end sphere and fit its "
+      "coefficients to tank data.",
+      "cablefit");
+  app.set_version_flag("--version", VersionString(), "Print the version and commit and exit");
+  app.require_subcommand(1);
+  app.footer(
+      "Examples:\n"
+      "  cablefit simulate CASE [--out RESULT.h5] [--csv RESULT.csv] [--quiet]\n"
+      "  cablefit simulate --help");
+
+  SimulateOptions simulate_options;
+  CLI::App* simulate = AddSimulateCommand(&app, &simulate_options);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // Help and version are "errors" with exit code 0; app.exit prints them.
+    return app.exit(e) == 0 ? kExitOk : kExitUsage;
+  }
+  if (simulate->parsed()) {
+    return RunReportingErrors([&] { RunSimulate(simulate_options, command_line); });
+  }
+  std::cerr << "cablefit: error: no subcommand\n";
+  return kExitUsage;
+}
+
+}  // namespace
+}  // namespace cablefit
+
+int main(int argc, char** argv) {
+  // Main reports the errors of a subcommand; this catches anything thrown while setting
+  // up or parsing options, so that no exception escapes.
+  try {
+    return cablefit::Main(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "cablefit: internal error: " << e.what() << '\n';
+  } catch (...) {
+    std::cerr << "cablefit: internal error: unknown exception\n";
+  }
+  return cablefit::kExitInternal;
+}

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Installs every build and test dependency of cablefit from Debian's packages.
+# Non-interactive and idempotent; run as root (or with sudo) on Debian 12.
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config
+  libceres-dev          # nonlinear least squares and Jets (fit/, Jet tests)
+  libeigen3-dev         # dense linear algebra (implicit integrator, statics)
+  libhdf5-dev           # simulation results readable by h5py
+  libfccp-dev           # fast-cpp-csv-parser: reading measured histories
+  libgtest-dev          # test harness
+  libbenchmark-dev      # benchmarks that print tables
+  libtomlplusplus-dev   # case files (TOML) with line/column in errors
+  libcli11-dev          # command line parsing with --help on every subcommand
+  nlohmann-json3-dev    # JSON outputs (fit.json, metrics.json) and meta.json input
+  python3-h5py          # tests check that h5py opens our HDF5 files with no custom code
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]} == 0)); then
+  echo "install-deps: all ${#packages[@]} packages already installed"
+  exit 0
+fi
+SUDO=""
+[[ $(id -u) -ne 0 ]] && SUDO="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+echo "install-deps: installed ${missing[*]}"

@@ -1,0 +1,96 @@
+// Derived physical parameters and physical consistency checks (see cable_system.h).
+#include "src/cable_system.h"
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "src/error.h"
+
+namespace cablefit {
+namespace {
+
+std::string Num(double x) {
+  std::ostringstream s;
+  s.precision(6);
+  s << x;
+  return s.str();
+}
+
+void RequirePositive(double x, const std::string& key) {
+  if (!(x > 0.0) || !std::isfinite(x))
+    throw InputError(key + " = " + Num(x) + ": must be a positive finite number");
+}
+
+}  // namespace
+
+CableSystem MakeCableSystem(const CaseSpec& spec) {
+  const std::string where = spec.source_path.empty() ? "" : spec.source_path + ": ";
+  CableSystem s;
+  s.rho = spec.water.density_kg_m3;
+  s.g = spec.water.gravity_m_s2;
+  s.current = spec.water.current_m_s;
+  s.d0 = spec.cable.diameter_m;
+  RequirePositive(s.d0, where + "cable.diameter_m");
+  s.a = std::numbers::pi * s.d0 * s.d0 / 4;
+  s.m = spec.cable.mass_per_length_kg_m;
+  RequirePositive(s.m, where + "cable.mass_per_length_kg_m");
+  if (IsGiven(spec.cable.saturated_fibre_density_kg_m3)) {
+    RequirePositive(spec.cable.saturated_fibre_density_kg_m3, where + "cable.saturated_fibre_density_kg_m3");
+    const double fibre_area = s.m / spec.cable.saturated_fibre_density_kg_m3;
+    if (fibre_area > s.a)
+      throw InputError(where + "cable.saturated_fibre_density_kg_m3 = " +
+                       Num(spec.cable.saturated_fibre_density_kg_m3) +
+                       ": the fibres would need more than the cable's cross-section");
+    s.m += s.rho * (s.a - fibre_area);
+  }
+  s.radius = spec.sphere.diameter_m / 2;
+  RequirePositive(s.radius, where + "sphere.diameter_m");
+  s.volume = 4.0 / 3.0 * std::numbers::pi * s.radius * s.radius * s.radius;
+  s.mass = spec.sphere.mass_kg;
+  RequirePositive(s.mass, where + "sphere.mass_kg");
+  s.options = spec.model;
+  s.speed_reference = spec.winch.speed_reference;
+  s.coefficients = {spec.cable.EA_N, spec.cable.Cn, spec.cable.Ct,
+                    spec.cable.Cm,   spec.sphere.CD, spec.sphere.CLm};
+  RequirePositive(s.coefficients.EA, where + "cable.EA_N");
+  const double lambda0 = spec.winch.initial_length_m;
+  RequirePositive(lambda0, where + "winch.initial_length_m");
+
+  if (IsGiven(spec.model.smooth_strain_scale)) {
+    RequirePositive(spec.model.smooth_strain_scale, where + "model.smooth_strain_scale");
+    s.smooth_delta = spec.model.smooth_strain_scale;
+  } else {
+    const double strain = (std::fabs(s.SphereWetWeight()) + std::fabs(s.CableWetWeight()) * lambda0) /
+                          s.coefficients.EA;
+    s.smooth_delta = 1e-3 * std::max(strain, 1e-6);
+  }
+
+  // Law P saturates: Te < EA. A static load at or above EA has no equilibrium.
+  const double static_load = std::fabs(s.SphereWetWeight()) + std::max(0.0, s.CableWetWeight()) * lambda0;
+  if (spec.model.law == ConstitutiveLaw::kPaper && static_load >= s.coefficients.EA)
+    throw InputError(where + "cable.EA_N = " + Num(s.coefficients.EA) +
+                     ": law P carries at most EA, but the static load is " + Num(static_load) + " N");
+
+  s.winch = WinchSchedule(spec.winch);
+  s.top = TopMotion(spec.top);
+
+  // The schedule must leave some cable: check lambda(t) > 0 on a fine grid (and at the
+  // breakpoints), for unstretched speeds (stretched ones are checked during the run).
+  const double duration = spec.numerics.duration_s;
+  RequirePositive(duration, where + "numerics.duration_s");
+  if (spec.winch.speed_reference == LengthReference::kUnstretched) {
+    const int samples = 2000;
+    for (int k = 0; k <= samples; ++k) {
+      const double t = duration * k / samples;
+      const double lambda = lambda0 + s.winch.Displacement(t);
+      if (lambda < 0.02 * lambda0)
+        throw InputError(where + "winch: the schedule reels in " + Num(-s.winch.Displacement(t)) +
+                         " m of cable by t = " + Num(t) + " s, but winch.initial_length_m = " +
+                         Num(lambda0) + " (less than 2% would remain)");
+    }
+  }
+  return s;
+}
+
+}  // namespace cablefit

@@ -1,0 +1,60 @@
+// The physical parameters of one cable system, derived from a CaseSpec (model.md §0):
+//   a = pi d0^2 / 4 (unstretched area), m = mass per unstretched length (printed, or the
+//   saturated-braid mass m_dry + rho (a - m_dry / rho_fibre), model.md §8),
+//   Vs = 4/3 pi R^3, Mx = M + CLm rho Vs, Ws = (M - rho Vs) g, w = (m - rho a) g,
+//   kd = CD rho pi R^2 / 2, m_a = Cm rho a.
+// The coefficients that may be fitted (EA, Cn, Ct, Cm, CD, CLm) are Coefficients<T>;
+// everything else is double data.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "src/case_spec.h"
+#include "src/schedules.h"
+
+namespace cablefit {
+
+template <typename T>
+struct Coefficients {
+  T EA;   // axial stiffness, N
+  T Cn;   // cable normal drag
+  T Ct;   // cable tangential drag, surface-area convention
+  T Cm;   // cable normal added mass
+  T CD;   // sphere drag
+  T CLm;  // sphere added mass
+
+  template <typename S>
+  Coefficients<S> Cast() const {
+    return {S(EA), S(Cn), S(Ct), S(Cm), S(CD), S(CLm)};
+  }
+};
+
+struct CableSystem {
+  // Water.
+  double rho = 1000.0, g = 9.81;
+  Vec2 current = {0.0, 0.0};
+  // Cable.
+  double d0 = 0.0, a = 0.0, m = 0.0;
+  // Sphere.
+  double radius = 0.0, volume = 0.0, mass = 0.0;
+  // Options.
+  ModelOptions options;
+  double smooth_delta = 0.0;  // resolved smooth_strain_scale
+  LengthReference speed_reference = LengthReference::kUnstretched;
+  // The coefficients given in the case file (the start of any fit).
+  Coefficients<double> coefficients;
+  // Prescribed motion.
+  WinchSchedule winch{WinchSpec{}};
+  TopMotion top{TopMotionSpec{}};
+
+  double SphereWetWeight() const { return (mass - rho * volume) * g; }   // Ws
+  double CableWetWeight() const { return (m - rho * a) * g; }           // w, per length
+};
+
+// Derives the system from a validated case. Throws InputError (naming the keys) where the
+// case is physically inconsistent: e.g. a winch schedule that reels in all the cable
+// before numerics.duration_s, or law P asked to carry a tension above EA.
+CableSystem MakeCableSystem(const CaseSpec& spec);
+
+}  // namespace cablefit

@@ -1,0 +1,26 @@
+// Case files: the TOML description of one cable system and one simulation
+// (docs/case-format.md), read into a validated cablefit::CaseSpec.
+//
+// Every user mistake (syntax, wrong type, out-of-range value, unknown or missing key,
+// inconsistent table) becomes an InputError whose message names the file, the line and
+// column, the key and the offending value:
+//   data/cases/x.toml:12:1: cable.EA_N = -9: must be a positive number of newtons
+// Checks that need the simulation itself (e.g. reeling in more cable than exists) are
+// made where the simulation runs, not here.
+#pragma once
+
+#include <string>
+
+#include "src/case_spec.h"
+
+namespace cablefit {
+
+// Reads and validates the case file at `path`. Tabulated schedules may live in CSV files
+// named relative to the case file. Throws InputError.
+CaseSpec ReadCaseFile(const std::string& path);
+
+// Same, from the text of a case file; `source_name` stands for the path in messages and
+// CaseSpec::source_path, and its directory anchors relative CSV paths. Throws InputError.
+CaseSpec ParseCaseText(const std::string& text, const std::string& source_name);
+
+}  // namespace cablefit

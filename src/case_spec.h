@@ -1,0 +1,149 @@
+// The description of one cable system and one simulation, as read from a case file
+// (docs/case-format.md). Plain data with defaults: every number is SI and `double`;
+// fitted coefficients are turned into scalars of type T in src/cable_system.h.
+//
+// Conventions (docs/model.md §0): plane x-y, y up, water surface y = 0; arc length s is
+// unstretched, s = 0 at the sphere, s = lambda(t) at the prescribed ("top") end, which
+// is the winch, the ship or an anchor pin. lambda_dot > 0 is payout.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace cablefit {
+
+using Vec2 = std::array<double, 2>;
+
+enum class ConstitutiveLaw { kPaper, kLinear };     // "P": Te = EA(1 - 1/e); "L": EA(e - 1)
+enum class Compression { kSmooth, kZero, kAllow };  // how Te < 0 is treated (model.md §5)
+enum class SphereNode { kWeak, kStrong };           // model.md §2 step 6
+enum class LengthReference { kUnstretched, kStretched };
+enum class WinchKind { kFixed, kRamp, kTable };
+enum class RampShape { kCosine, kSmoothStep, kLinear };
+enum class TopMotionKind { kFixed, kHarmonic, kTable };
+enum class InitialKind { kStatic, kPinnedStatic, kHeldStatic, kStraight };
+enum class IntegratorKind { kRk4, kBs3, kAbm4, kSdirk3 };
+enum class CtConvention { kSurfaceArea, kDiameter };
+
+inline constexpr double kNotGiven = std::numeric_limits<double>::quiet_NaN();
+inline bool IsGiven(double x) { return !std::isnan(x); }
+
+struct CableSpec {
+  double diameter_m = kNotGiven;            // unstretched diameter d0
+  double mass_per_length_kg_m = kNotGiven;  // in air, per unstretched length
+  // If given, the cable is a water-saturated braid of fibres of this density:
+  // m = m_dry + rho (a - m_dry / rho_fibre) (model.md §8).
+  double saturated_fibre_density_kg_m3 = kNotGiven;
+  double EA_N = kNotGiven;  // E times the unstretched area
+  double Cn = kNotGiven;    // normal drag, force/length = 1/2 rho Cn d |u_n| u_n
+  // Tangential drag in the surface-area convention, force/length = 1/2 rho Ct pi d |u_t| u_t.
+  // A case file that gives Ct in the diameter convention is converted on reading (/pi).
+  double Ct = kNotGiven;
+  CtConvention ct_convention_in_file = CtConvention::kSurfaceArea;
+  double Cm = kNotGiven;  // normal added-mass coefficient
+};
+
+struct SphereSpec {
+  double diameter_m = kNotGiven;
+  double mass_kg = kNotGiven;  // in air; derived from weight_in_water_N if that was given
+  double weight_in_water_N = kNotGiven;  // (M - rho Vs) g; positive sinks
+  double CD = kNotGiven;                 // drag, force = 1/2 rho CD pi R^2 |u| u
+  double CLm = kNotGiven;                // added-mass coefficient
+};
+
+struct WaterSpec {
+  double density_kg_m3 = 1000.0;
+  double gravity_m_s2 = 9.81;
+  Vec2 current_m_s = {0.0, 0.0};  // uniform, steady
+};
+
+struct WinchSpec {
+  double initial_length_m = kNotGiven;
+  LengthReference length_reference = LengthReference::kUnstretched;
+  LengthReference speed_reference = LengthReference::kUnstretched;
+  WinchKind kind = WinchKind::kFixed;
+  // kRamp: rest until start_s, then the speed rises to speed_m_s over rise_time_s.
+  double speed_m_s = 0.0;  // signed: > 0 payout, < 0 reel-in
+  double start_s = 0.0;
+  double rise_time_s = 0.0;
+  RampShape shape = RampShape::kCosine;
+  // kTable: speed samples, interpolated by a cubic spline; speed is 0 before the first
+  // sample's time only if the first sample is 0 (otherwise an error).
+  std::vector<double> table_time_s;
+  std::vector<double> table_speed_m_s;
+};
+
+struct TopMotionSpec {
+  TopMotionKind kind = TopMotionKind::kFixed;
+  Vec2 position_m = {0.0, 0.0};  // position at rest (kFixed, kHarmonic mean position)
+  // kHarmonic: U(t) = position + amplitude sin(2 pi (t - start)/period + phase) for t >= start
+  // and position before; the phase must be 0 or pi so that U is continuous at start.
+  Vec2 amplitude_m = {0.0, 0.0};
+  double period_s = kNotGiven;
+  double phase_rad = 0.0;
+  double start_s = 0.0;
+  // kTable: samples of U(t), cubic-spline interpolated.
+  std::vector<double> table_time_s;
+  std::vector<double> table_x_m;
+  std::vector<double> table_y_m;
+};
+
+struct InitialSpec {
+  InitialKind kind = InitialKind::kStatic;
+  // kPinnedStatic: the sphere is held at this point and the cable hangs in equilibrium.
+  // kStraight: a straight line at rest from the top to this point.
+  Vec2 sphere_position_m = {kNotGiven, kNotGiven};
+  // kHeldStatic: a horizontal force holds the sphere at this x; y is free.
+  double sphere_x_m = kNotGiven;
+  // kStraight: if given, the uniform effective tension of the line (sets its stretch;
+  // sphere_position_m then only sets its direction). Otherwise the stretch follows from
+  // the distance between the top and sphere_position_m.
+  double tension_N = kNotGiven;
+};
+
+struct ModelOptions {
+  ConstitutiveLaw law = ConstitutiveLaw::kPaper;
+  Compression compression = Compression::kSmooth;
+  // delta of the smooth law Te = EA delta softplus(eps/delta), eps = Te_law/EA. Not given:
+  // 1e-3 times the static strain scale (|Ws| + |w| lambda0)/EA, so that the law is exact
+  // to exp(-1000) when taut and the rubber and nylon cases need no tuning (model.md §5).
+  double smooth_strain_scale = kNotGiven;
+  double axial_damping_Ns = 0.0;  // Kelvin-Voigt: Te += c_v de/dt
+  bool rotation_term = true;      // added-mass rotation term (model.md §1.2)
+  SphereNode sphere_node = SphereNode::kWeak;
+};
+
+struct NumericsSpec {
+  int nodes = 10;  // N = n + 1 LGL nodes, ends included
+  IntegratorKind integrator = IntegratorKind::kRk4;
+  double duration_s = kNotGiven;
+  double step_s = kNotGiven;  // fixed step; not given: from the stability estimate
+  double safety = 0.8;        // fraction of the explicit stability limit
+  double rtol = 1e-6;         // adaptive schemes
+  double atol = 1e-9;
+};
+
+struct OutputSpec {
+  double sample_interval_s = 0.01;
+};
+
+struct CaseSpec {
+  std::string name;         // [case] name
+  std::string description;  // [case] description
+  std::string source_path;  // the file it was read from ("" if built in code)
+  std::string source_text;  // the file's text, recorded in outputs
+  CableSpec cable;
+  SphereSpec sphere;
+  WaterSpec water;
+  WinchSpec winch;
+  TopMotionSpec top;
+  InitialSpec initial;
+  ModelOptions model;
+  NumericsSpec numerics;
+  OutputSpec output;
+};
+
+}  // namespace cablefit

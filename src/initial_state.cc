@@ -1,0 +1,157 @@
+// Initial states: statics, pinned and held statics, straight lines (see initial_state.h).
+#include "src/initial_state.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "src/cable_model.h"
+#include "src/constitutive.h"
+#include "src/error.h"
+#include "src/statics.h"
+
+namespace cablefit {
+namespace {
+
+std::string Num(double x) {
+  std::ostringstream s;
+  s.precision(6);
+  s << x;
+  return s.str();
+}
+
+// A stretch to start Newton from: that of the sphere's wet weight, or 1 if the law cannot
+// carry it (the static check in MakeCableSystem has already rejected impossible loads).
+double GuessStretch(const CableSystem& sys) {
+  const double e = StretchForTension(std::fabs(sys.SphereWetWeight()), sys.coefficients.EA, sys.options.law);
+  return std::isfinite(e) ? e : 1.0;
+}
+
+StaticConstraint ConstraintOf(InitialKind kind) {
+  switch (kind) {
+    case InitialKind::kPinnedStatic: return StaticConstraint::kPinned;
+    case InitialKind::kHeldStatic: return StaticConstraint::kHeldX;
+    default: return StaticConstraint::kFree;
+  }
+}
+
+// The initial state for a given unstretched length lambda0.
+InitialState ShapeFor(const CaseSpec& spec, const CableSystem& sys, const Collocation& col, double lambda0) {
+  InitialState out;
+  out.lambda0 = lambda0;
+  const InitialSpec& init = spec.initial;
+  const Vec2 top = sys.top.Position(0.0);
+  const double e_guess = GuessStretch(sys);
+  const bool sinks = sys.SphereWetWeight() + sys.CableWetWeight() * lambda0 > 0;
+  CableModel<double> model(sys, sys.coefficients, col, lambda0);
+
+  if (init.kind == InitialKind::kStraight) {
+    const double dx = init.sphere_position_m[0] - top[0], dy = init.sphere_position_m[1] - top[1];
+    const double distance = std::hypot(dx, dy);
+    if (!(distance > 0))
+      throw InputError("initial.sphere_position_m: the sphere must not be at the top position");
+    double stretch = distance / lambda0;
+    if (IsGiven(init.tension_N)) {
+      stretch = StretchForTension(init.tension_N, sys.coefficients.EA, sys.options.law);
+      if (!std::isfinite(stretch))
+        throw InputError("initial.tension_N = " + Num(init.tension_N) + ": law P cannot carry EA = " +
+                         Num(sys.coefficients.EA) + " N or more");
+    }
+    out.y = StraightLineState(model, 0.0, {dx / distance, dy / distance}, stretch);
+    return out;
+  }
+
+  VectorX<double> guess;
+  if (init.kind == InitialKind::kStatic) {
+    guess = StraightLineState(model, 0.0, {0.0, sinks ? -1.0 : 1.0}, e_guess);
+  } else if (init.kind == InitialKind::kPinnedStatic) {
+    const double e = StretchForTension(std::fabs(sys.CableWetWeight()) * lambda0, sys.coefficients.EA,
+                                       sys.options.law);
+    guess = SaggedLineState(model, 0.0, init.sphere_position_m, std::isfinite(e) ? e : 1.0);
+  } else {  // held: the sphere's x fixed, on a straight line from the top
+    const double reach = lambda0 * e_guess, dx = init.sphere_x_m - top[0];
+    if (std::fabs(dx) >= reach)
+      throw InputError("initial.sphere_x_m = " + Num(init.sphere_x_m) + ": farther from the top (x = " +
+                       Num(top[0]) + ") than the cable reaches (" + Num(reach) + " m)");
+    const double dy = (sinks ? -1.0 : 1.0) * std::sqrt(reach * reach - dx * dx);
+    guess = StraightLineState(model, 0.0, {dx / reach, dy / reach}, e_guess);
+  }
+
+  const StaticConstraint constraint = ConstraintOf(init.kind);
+  try {
+    const StaticSolution s = SolveStatics(model, 0.0, guess, constraint);
+    out.y = s.y;
+    out.holding_force_N = s.holding_force_N;
+    out.newton_iterations = s.iterations;
+    return out;
+  } catch (const NumericalError&) {
+    if (sys.current[0] == 0.0 && sys.current[1] == 0.0) throw;
+  }
+  // A strong current can defeat Newton from a vertical guess: continue in the current.
+  VectorX<double> y = guess;
+  const int kSteps = 16;
+  for (int k = 1; k <= kSteps; ++k) {
+    CableSystem scaled = sys;
+    scaled.current = {sys.current[0] * k / kSteps, sys.current[1] * k / kSteps};
+    CableModel<double> step_model(scaled, scaled.coefficients, col, lambda0);
+    const StaticSolution s = SolveStatics(step_model, 0.0, y, constraint);
+    y = s.y;
+    out.holding_force_N = s.holding_force_N;
+    out.newton_iterations += s.iterations;
+  }
+  out.y = y;
+  return out;
+}
+
+double StretchedLength(const CableSystem& sys, const Collocation& col, const InitialState& state) {
+  CableModel<double> model(sys, sys.coefficients, col, state.lambda0);
+  VectorX<double> f(model.Size());
+  const CableWorkspace<double>& w = model.Evaluate(0.0, state.y.data(), f.data());
+  double sum = 0.0;
+  for (int j = 0; j <= col.n; ++j) sum += col.weight[j] * w.e[j];
+  return w.lambda * sum;
+}
+
+}  // namespace
+
+InitialState MakeInitialState(const CaseSpec& spec, const CableSystem& sys, const Collocation& col) {
+  const InitialKind kind = spec.initial.kind;
+  if (kind != InitialKind::kStraight) {
+    const double v = sys.winch.Speed(0.0);
+    const Vec2 u = sys.top.Velocity(0.0);
+    if (v != 0.0)
+      throw InputError("initial.kind needs the cable at rest at t = 0, but the winch speed is " + Num(v) +
+                       " m/s then (start the schedule later, or use initial.kind = \"straight\")");
+    if (u[0] != 0.0 || u[1] != 0.0)
+      throw InputError("initial.kind needs the top at rest at t = 0, but its velocity is (" + Num(u[0]) + ", " +
+                       Num(u[1]) + ") m/s then");
+  }
+  const double length = spec.winch.initial_length_m;
+  InitialState state;
+  if (spec.winch.length_reference == LengthReference::kUnstretched) {
+    state = ShapeFor(spec, sys, col, length);
+  } else {
+    if (kind == InitialKind::kStraight && !IsGiven(spec.initial.tension_N))
+      throw InputError("winch.length_reference = \"stretched\" with initial.kind = \"straight\" needs "
+                       "initial.tension_N (the stretch of the line)");
+    // Fixed point lambda <- lambda L_target / L(lambda): converges fast since L ~ e lambda.
+    double lambda0 = length / GuessStretch(sys);
+    for (int iter = 0; iter < 60; ++iter) {
+      state = ShapeFor(spec, sys, col, lambda0);
+      const double stretched = StretchedLength(sys, col, state);
+      if (std::fabs(stretched - length) < 1e-13 * length) break;
+      lambda0 *= length / stretched;
+      if (iter == 59)
+        throw NumericalError("could not match the stretched initial length winch.initial_length_m = " +
+                             Num(length) + " m (reached " + Num(stretched) + " m)");
+    }
+  }
+  for (int j = 0; j < col.n; ++j)
+    if (state.y[2 * j + 1] > 1e-9) {
+      state.warnings.push_back("the initial shape has node " + std::to_string(j) + " at y = " +
+                               Num(state.y[2 * j + 1]) + " m, above the water surface: the model assumes y <= 0");
+      break;
+    }
+  return state;
+}
+
+}  // namespace cablefit

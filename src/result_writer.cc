@@ -1,0 +1,406 @@
+// HDF5 and CSV output of a SimulationResult (layout in result_writer.h). The HDF5 file is
+// written with the C API; HDF5's automatic error printing is switched off while writing
+// and a failing call becomes one IoError naming the path, the operation and HDF5's own
+// innermost description of the failure.
+#include "src/result_writer.h"
+
+#include <hdf5.h>
+
+#include <charconv>
+#include <ctime>
+#include <stdexcept>
+#include <string_view>
+#include <vector>
+
+#include "src/atomic_file.h"
+#include "src/version.h"
+
+namespace cablefit {
+namespace {
+
+// ---------------------------------------------------------------------------------------
+// Shape checks.
+
+void CheckLength(const char* name, size_t size, size_t samples) {
+  if (size != samples) {
+    throw std::invalid_argument("SimulationResult::" + std::string(name) + " has " +
+                                std::to_string(size) + " entries, time_s has " +
+                                std::to_string(samples));
+  }
+}
+
+void CheckMatrix(const char* name, const Eigen::MatrixXd& m, size_t samples, size_t nodes) {
+  const bool empty_ok = samples == 0 && m.rows() == 0;
+  if (!empty_ok &&
+      (static_cast<size_t>(m.rows()) != samples || static_cast<size_t>(m.cols()) != nodes)) {
+    throw std::invalid_argument("SimulationResult::" + std::string(name) + " is " +
+                                std::to_string(m.rows()) + " x " + std::to_string(m.cols()) +
+                                ", expected samples x nodes = " + std::to_string(samples) + " x " +
+                                std::to_string(nodes));
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// HDF5 helpers.
+
+// Switches HDF5's automatic error printing off for the lifetime of the object.
+class ScopedSilentHdf5Errors {
+ public:
+  ScopedSilentHdf5Errors() {
+    H5Eget_auto2(H5E_DEFAULT, &old_func_, &old_data_);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
+  ~ScopedSilentHdf5Errors() { H5Eset_auto2(H5E_DEFAULT, old_func_, old_data_); }
+  ScopedSilentHdf5Errors(const ScopedSilentHdf5Errors&) = delete;
+  ScopedSilentHdf5Errors& operator=(const ScopedSilentHdf5Errors&) = delete;
+
+ private:
+  H5E_auto2_t old_func_ = nullptr;
+  void* old_data_ = nullptr;
+};
+
+herr_t CollectError(unsigned /*n*/, const H5E_error2_t* error, void* data) {
+  auto* descriptions = static_cast<std::vector<std::string>*>(data);
+  descriptions->push_back(error->desc != nullptr ? error->desc : "");
+  return 0;
+}
+
+// HDF5's innermost description of the current error ("unable to open file: name = ...,
+// errno = 13, error message = 'Permission denied' ..."), then clears the stack.
+std::string Hdf5ErrorDescription() {
+  std::vector<std::string> descriptions;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, CollectError, &descriptions);
+  H5Eclear2(H5E_DEFAULT);
+  for (const std::string& d : descriptions) {
+    if (!d.empty()) return d;
+  }
+  return "unknown HDF5 error";
+}
+
+// An open HDF5 identifier, closed by the destructor.
+class Handle {
+ public:
+  Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  ~Handle() {
+    if (id_ >= 0) close_(id_);
+  }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  hid_t get() const { return id_; }
+  // Closes now; returns HDF5's status.
+  herr_t Close() {
+    const herr_t status = close_(id_);
+    id_ = -1;
+    return status;
+  }
+
+ private:
+  hid_t id_;
+  herr_t (*close_)(hid_t);
+};
+
+// Writes one file; every HDF5 call goes through Check, which throws on failure.
+class Hdf5Writer {
+ public:
+  explicit Hdf5Writer(std::string final_path) : final_path_(std::move(final_path)) {}
+
+  template <typename Id>
+  Id Check(Id status, const std::string& what) const {
+    if (status < 0) {
+      throw IoError("cannot write '" + final_path_ + "': HDF5 failed to " + what + ": " +
+                    Hdf5ErrorDescription());
+    }
+    return status;
+  }
+
+  hid_t VariableStringType() const {
+    const hid_t type = Check(H5Tcopy(H5T_C_S1), "create a string type");
+    if (H5Tset_size(type, H5T_VARIABLE) < 0 || H5Tset_cset(type, H5T_CSET_UTF8) < 0) {
+      H5Tclose(type);
+      Check(-1, "set up a string type");
+    }
+    return type;
+  }
+
+  Handle CreateGroup(hid_t parent, const std::string& name) const {
+    return Handle(Check(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                        "create group " + name),
+                  H5Gclose);
+  }
+
+  void StringAttribute(hid_t loc, const std::string& name, const std::string& value) const {
+    Handle type(VariableStringType(), H5Tclose);
+    Handle space(Check(H5Screate(H5S_SCALAR), "create a dataspace"), H5Sclose);
+    Handle attribute(
+        Check(H5Acreate2(loc, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
+              "create attribute " + name),
+        H5Aclose);
+    const char* data = value.c_str();
+    Check(H5Awrite(attribute.get(), type.get(), &data), "write attribute " + name);
+  }
+
+  void StringArrayAttribute(hid_t loc, const std::string& name,
+                            const std::vector<std::string>& values) const {
+    Handle type(VariableStringType(), H5Tclose);
+    const hsize_t dims[1] = {values.size()};
+    Handle space(Check(H5Screate_simple(1, dims, nullptr), "create a dataspace"), H5Sclose);
+    Handle attribute(
+        Check(H5Acreate2(loc, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
+              "create attribute " + name),
+        H5Aclose);
+    std::vector<const char*> data(values.size() + 1, "");  // never a null buffer
+    for (size_t i = 0; i < values.size(); ++i) data[i] = values[i].c_str();
+    Check(H5Awrite(attribute.get(), type.get(), data.data()), "write attribute " + name);
+  }
+
+  void DoubleAttribute(hid_t loc, const std::string& name, double value) const {
+    Handle space(Check(H5Screate(H5S_SCALAR), "create a dataspace"), H5Sclose);
+    Handle attribute(
+        Check(H5Acreate2(loc, name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+              "create attribute " + name),
+        H5Aclose);
+    Check(H5Awrite(attribute.get(), H5T_NATIVE_DOUBLE, &value), "write attribute " + name);
+  }
+
+  void IntegerAttribute(hid_t loc, const std::string& name, long long value) const {
+    Handle space(Check(H5Screate(H5S_SCALAR), "create a dataspace"), H5Sclose);
+    Handle attribute(
+        Check(H5Acreate2(loc, name.c_str(), H5T_STD_I64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+              "create attribute " + name),
+        H5Aclose);
+    Check(H5Awrite(attribute.get(), H5T_NATIVE_LLONG, &value), "write attribute " + name);
+  }
+
+  // A float64 dataset of the given shape from row-major data, with `units` and
+  // `description` attributes.
+  void Dataset(hid_t loc, const std::string& name, const std::vector<hsize_t>& dims,
+               const double* row_major, const char* units, const std::string& description) const {
+    Handle space(Check(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
+                       "create the dataspace of " + name),
+                 H5Sclose);
+    Handle dataset(Check(H5Dcreate2(loc, name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT,
+                                    H5P_DEFAULT, H5P_DEFAULT),
+                         "create dataset " + name),
+                   H5Dclose);
+    hsize_t count = 1;
+    for (hsize_t d : dims) count *= d;
+    if (count > 0) {
+      Check(H5Dwrite(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, row_major),
+            "write dataset " + name);
+    }
+    StringAttribute(dataset.get(), "units", units);
+    StringAttribute(dataset.get(), "description", description);
+  }
+
+  void Series(hid_t loc, const std::string& name, const std::vector<double>& values,
+              const char* units, const std::string& description) const {
+    Dataset(loc, name, {values.size()}, values.data(), units, description);
+  }
+
+  // samples x nodes, converted from Eigen's column-major storage to C order.
+  void NodeMatrix(hid_t loc, const std::string& name, const Eigen::MatrixXd& m, size_t samples,
+                  size_t nodes, const char* units, const std::string& description) const {
+    std::vector<double> row_major(samples * nodes);
+    if (m.rows() > 0) {
+      for (size_t i = 0; i < samples; ++i) {
+        for (size_t j = 0; j < nodes; ++j) {
+          row_major[i * nodes + j] = m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+        }
+      }
+    }
+    Dataset(loc, name, {samples, nodes}, row_major.data(), units, description);
+  }
+
+ private:
+  std::string final_path_;
+};
+
+const char* IntegratorName(IntegratorKind kind) {
+  switch (kind) {
+    case IntegratorKind::kRk4:
+      return "rk4";
+    case IntegratorKind::kBs3:
+      return "bs3";
+    case IntegratorKind::kAbm4:
+      return "abm4";
+    case IntegratorKind::kSdirk3:
+      return "sdirk3";
+  }
+  return "unknown";
+}
+
+std::string UtcNow() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buffer[32];
+  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buffer;
+}
+
+void WriteContents(const Hdf5Writer& w, hid_t file, const SimulationResult& r,
+                   const std::string& command_line) {
+  const size_t samples = r.time_s.size();
+  const size_t nodes = r.node_sigma.size();
+
+  w.StringAttribute(file, "format", "cablefit-result");
+  w.IntegerAttribute(file, "format_version", 1);
+  w.StringAttribute(file, "case_name", r.spec.name);
+  w.StringAttribute(file, "case_description", r.spec.description);
+  w.StringAttribute(file, "case_path", r.spec.source_path);
+  w.StringAttribute(file, "case_text", r.spec.source_text);
+  w.StringAttribute(file, "cablefit_version", kVersion);
+  w.StringAttribute(file, "git_commit", kGitCommit);
+  w.StringAttribute(file, "command_line", command_line);
+  w.StringAttribute(file, "created_utc", UtcNow());
+  w.DoubleAttribute(file, "wall_time_s", r.wall_time_s);
+  w.DoubleAttribute(file, "initial_top_tension_N", r.initial_top_tension_N);
+  w.DoubleAttribute(file, "slack_time_s", r.slack_time_s);
+  w.DoubleAttribute(file, "first_slack_time_s", r.first_slack_time_s);
+  w.DoubleAttribute(file, "max_node_y_m", r.max_node_y_m);
+  w.StringArrayAttribute(file, "warnings", r.warnings);
+
+  w.Series(file, "time_s", r.time_s, "s", "sample time");
+
+  {
+    Handle top = w.CreateGroup(file, "top");
+    w.Series(top.get(), "tension_N", r.top_tension_N, "N",
+             "effective tension at the prescribed (top) end");
+    w.Series(top.get(), "wall_tension_N", r.top_wall_tension_N, "N",
+             "wall tension at the prescribed (top) end");
+  }
+  {
+    Handle sphere = w.CreateGroup(file, "sphere");
+    w.Series(sphere.get(), "tension_N", r.sphere_tension_N, "N",
+             "effective tension at the sphere end");
+    w.Series(sphere.get(), "wall_tension_N", r.sphere_wall_tension_N, "N",
+             "wall tension at the sphere end");
+    w.Series(sphere.get(), "x_m", r.sphere_x_m, "m", "sphere position x");
+    w.Series(sphere.get(), "y_m", r.sphere_y_m, "m", "sphere position y (up, surface y = 0)");
+    w.Series(sphere.get(), "vx_m_s", r.sphere_vx_m_s, "m/s", "sphere velocity x");
+    w.Series(sphere.get(), "vy_m_s", r.sphere_vy_m_s, "m/s", "sphere velocity y");
+  }
+  {
+    Handle winch = w.CreateGroup(file, "winch");
+    w.Series(winch.get(), "unstretched_length_m", r.unstretched_length_m, "m",
+             "unstretched cable length lambda(t)");
+    w.Series(winch.get(), "payout_rate_m_s", r.payout_rate_m_s, "m/s",
+             "d lambda / dt (unstretched), > 0 payout");
+  }
+  {
+    Handle cable = w.CreateGroup(file, "cable");
+    w.Series(cable.get(), "stretched_length_m", r.stretched_length_m, "m",
+             "stretched cable length");
+    w.Series(cable.get(), "min_tension_N", r.min_tension_N, "N",
+             "minimum over nodes of the effective tension");
+  }
+  {
+    Handle group = w.CreateGroup(file, "nodes");
+    w.Series(group.get(), "sigma", r.node_sigma, "1",
+             "LGL node coordinate sigma = s / lambda, node 0 = sphere");
+    w.NodeMatrix(group.get(), "x_m", r.node_x_m, samples, nodes, "m",
+                 "node position x, samples x nodes");
+    w.NodeMatrix(group.get(), "y_m", r.node_y_m, samples, nodes, "m",
+                 "node position y, samples x nodes");
+    w.NodeMatrix(group.get(), "vx_m_s", r.node_vx_m_s, samples, nodes, "m/s",
+                 "node velocity x, samples x nodes");
+    w.NodeMatrix(group.get(), "vy_m_s", r.node_vy_m_s, samples, nodes, "m/s",
+                 "node velocity y, samples x nodes");
+    w.NodeMatrix(group.get(), "tension_N", r.node_tension_N, samples, nodes, "N",
+                 "node effective tension, samples x nodes");
+  }
+  {
+    Handle integrator = w.CreateGroup(file, "integrator");
+    const IntegratorStats& s = r.stats;
+    w.StringAttribute(integrator.get(), "name", IntegratorName(r.spec.numerics.integrator));
+    w.IntegerAttribute(integrator.get(), "steps", s.steps);
+    w.IntegerAttribute(integrator.get(), "rejected_steps", s.rejected_steps);
+    w.IntegerAttribute(integrator.get(), "rhs_evaluations", s.rhs_evaluations);
+    w.IntegerAttribute(integrator.get(), "jacobian_evaluations", s.jacobian_evaluations);
+    w.IntegerAttribute(integrator.get(), "lu_factorizations", s.lu_factorizations);
+    w.IntegerAttribute(integrator.get(), "newton_iterations", s.newton_iterations);
+    w.DoubleAttribute(integrator.get(), "min_step_s", s.min_step_s);
+    w.DoubleAttribute(integrator.get(), "max_step_s", s.max_step_s);
+  }
+}
+
+void AppendNumber(std::string* out, double x) {
+  char buffer[32];
+  const auto [end, ec] =
+      std::to_chars(buffer, buffer + sizeof buffer, x, std::chars_format::general, 17);
+  if (ec != std::errc()) throw std::logic_error("to_chars failed");  // 32 chars always suffice
+  out->append(buffer, end);
+}
+
+}  // namespace
+
+void CheckResultShapes(const SimulationResult& r) {
+  const size_t n = r.time_s.size();
+  CheckLength("unstretched_length_m", r.unstretched_length_m.size(), n);
+  CheckLength("payout_rate_m_s", r.payout_rate_m_s.size(), n);
+  CheckLength("stretched_length_m", r.stretched_length_m.size(), n);
+  CheckLength("top_tension_N", r.top_tension_N.size(), n);
+  CheckLength("top_wall_tension_N", r.top_wall_tension_N.size(), n);
+  CheckLength("sphere_tension_N", r.sphere_tension_N.size(), n);
+  CheckLength("sphere_wall_tension_N", r.sphere_wall_tension_N.size(), n);
+  CheckLength("min_tension_N", r.min_tension_N.size(), n);
+  CheckLength("sphere_x_m", r.sphere_x_m.size(), n);
+  CheckLength("sphere_y_m", r.sphere_y_m.size(), n);
+  CheckLength("sphere_vx_m_s", r.sphere_vx_m_s.size(), n);
+  CheckLength("sphere_vy_m_s", r.sphere_vy_m_s.size(), n);
+  const size_t m = r.node_sigma.size();
+  CheckMatrix("node_x_m", r.node_x_m, n, m);
+  CheckMatrix("node_y_m", r.node_y_m, n, m);
+  CheckMatrix("node_vx_m_s", r.node_vx_m_s, n, m);
+  CheckMatrix("node_vy_m_s", r.node_vy_m_s, n, m);
+  CheckMatrix("node_tension_N", r.node_tension_N, n, m);
+}
+
+void WriteResultHdf5(const SimulationResult& result, const std::string& path,
+                     const std::string& command_line) {
+  CheckResultShapes(result);
+  WriteFileAtomically(path, [&](const std::string& temporary) {
+    ScopedSilentHdf5Errors silent;
+    const Hdf5Writer w(path);
+    Handle file(w.Check(H5Fcreate(temporary.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT),
+                        "create temporary file '" + temporary + "'"),
+                H5Fclose);
+    WriteContents(w, file.get(), result, command_line);
+    w.Check(H5Fflush(file.get(), H5F_SCOPE_LOCAL), "flush the file");
+    w.Check(file.Close(), "close the file");
+  });
+}
+
+void WriteResultCsv(const SimulationResult& r, const std::string& path) {
+  CheckResultShapes(r);
+  std::string text =
+      "time_s,top_tension_N,top_wall_tension_N,sphere_tension_N,sphere_wall_tension_N,"
+      "sphere_x_m,sphere_y_m,sphere_vx_m_s,sphere_vy_m_s,unstretched_length_m,"
+      "payout_rate_m_s,stretched_length_m,min_tension_N\n";
+  text.reserve(text.size() + r.time_s.size() * 13 * 25);
+  const std::vector<double>* columns[] = {&r.time_s,
+                                          &r.top_tension_N,
+                                          &r.top_wall_tension_N,
+                                          &r.sphere_tension_N,
+                                          &r.sphere_wall_tension_N,
+                                          &r.sphere_x_m,
+                                          &r.sphere_y_m,
+                                          &r.sphere_vx_m_s,
+                                          &r.sphere_vy_m_s,
+                                          &r.unstretched_length_m,
+                                          &r.payout_rate_m_s,
+                                          &r.stretched_length_m,
+                                          &r.min_tension_N};
+  for (size_t i = 0; i < r.time_s.size(); ++i) {
+    bool first = true;
+    for (const std::vector<double>* column : columns) {
+      if (!first) text += ',';
+      first = false;
+      AppendNumber(&text, (*column)[i]);
+    }
+    text += '\n';
+  }
+  WriteFileAtomically(path, std::string_view(text));
+}
+
+}  // namespace cablefit

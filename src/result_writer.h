@@ -1,0 +1,48 @@
+// Writes a SimulationResult to disk: an HDF5 file with every output and its provenance,
+// and a CSV of the per-sample scalars. Both are written atomically (src/atomic_file.h):
+// an existing file is replaced only by a complete new one.
+//
+// HDF5 layout (every dataset float64, SI, the unit in the name and in a `units`
+// attribute; samples along the first axis; h5py reads it with no custom code):
+//   /time_s                                         (samples,)
+//   /top/tension_N, /top/wall_tension_N             (samples,)
+//   /sphere/tension_N, /sphere/wall_tension_N, /sphere/x_m, /sphere/y_m,
+//   /sphere/vx_m_s, /sphere/vy_m_s                  (samples,)
+//   /winch/unstretched_length_m, /winch/payout_rate_m_s          (samples,)
+//   /cable/stretched_length_m, /cable/min_tension_N              (samples,)
+//   /nodes/sigma                                    (nodes,)   node 0 = sphere
+//   /nodes/x_m, y_m, vx_m_s, vy_m_s, tension_N      (samples, nodes), C order
+//   /integrator  group; attributes name, steps, rejected_steps, rhs_evaluations,
+//                jacobian_evaluations, lu_factorizations, newton_iterations,
+//                min_step_s, max_step_s
+// Root attributes: format ("cablefit-result"), format_version (1), case_name,
+// case_description, case_path, case_text, cablefit_version, git_commit, command_line,
+// created_utc, wall_time_s, initial_top_tension_N, slack_time_s, first_slack_time_s
+// (NaN if never slack), max_node_y_m, warnings (1-D array of strings, possibly empty).
+// Strings are variable-length UTF-8 (h5py: str).
+#pragma once
+
+#include <string>
+
+#include "src/simulation.h"
+
+namespace cablefit {
+
+// Throws IoError if the file cannot be written (the message names the path and the
+// HDF5 or system error), std::invalid_argument if the result's arrays disagree in size.
+// command_line is recorded as the root attribute `command_line`.
+void WriteResultHdf5(const SimulationResult& result, const std::string& path,
+                     const std::string& command_line = "");
+
+// One row per sample, header
+// time_s,top_tension_N,top_wall_tension_N,sphere_tension_N,sphere_wall_tension_N,
+// sphere_x_m,sphere_y_m,sphere_vx_m_s,sphere_vy_m_s,unstretched_length_m,
+// payout_rate_m_s,stretched_length_m,min_tension_N
+// with 17 significant digits (exact round trip). Errors as WriteResultHdf5.
+void WriteResultCsv(const SimulationResult& result, const std::string& path);
+
+// Throws std::invalid_argument, naming the field and both sizes, unless every
+// per-sample vector has time_s.size() entries and every node matrix is samples x nodes.
+void CheckResultShapes(const SimulationResult& result);
+
+}  // namespace cablefit

@@ -1,0 +1,173 @@
+// Winch schedules, top motion and the natural cubic spline they share (see schedules.h).
+#include "src/schedules.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "src/error.h"
+
+namespace cablefit {
+
+CubicSpline::CubicSpline(std::vector<double> x, std::vector<double> y)
+    : x_(std::move(x)), y_(std::move(y)) {
+  const int k = static_cast<int>(x_.size());
+  if (k < 2 || y_.size() != x_.size()) throw InputError("a spline table needs >= 2 (x, y) pairs");
+  for (int i = 1; i < k; ++i)
+    if (!(x_[i] > x_[i - 1])) throw InputError("a spline table's times must increase strictly");
+  // Natural spline: tridiagonal system for the second derivatives (Thomas algorithm).
+  m_.assign(k, 0.0);
+  if (k > 2) {
+    std::vector<double> c(k, 0.0), r(k, 0.0);
+    for (int i = 1; i < k - 1; ++i) {
+      const double h0 = x_[i] - x_[i - 1], h1 = x_[i + 1] - x_[i];
+      const double a = h0 / 6, b = (h0 + h1) / 3, cc = h1 / 6;
+      const double rhs = (y_[i + 1] - y_[i]) / h1 - (y_[i] - y_[i - 1]) / h0;
+      const double denom = b - a * c[i - 1];
+      c[i] = cc / denom;
+      r[i] = (rhs - a * r[i - 1]) / denom;
+    }
+    for (int i = k - 2; i >= 1; --i) m_[i] = r[i] - c[i] * m_[i + 1];
+  }
+  cumulative_.assign(k, 0.0);
+  for (int i = 0; i + 1 < k; ++i) {
+    const double h = x_[i + 1] - x_[i];
+    cumulative_[i + 1] =
+        cumulative_[i] + h * (y_[i] + y_[i + 1]) / 2 - h * h * h * (m_[i] + m_[i + 1]) / 24;
+  }
+}
+
+int CubicSpline::Segment(double x) const {
+  const auto it = std::upper_bound(x_.begin(), x_.end(), x);
+  const int i = static_cast<int>(it - x_.begin()) - 1;
+  return std::clamp(i, 0, static_cast<int>(x_.size()) - 2);
+}
+
+double CubicSpline::Value(double x) const {
+  if (x <= x_.front()) return y_.front();
+  if (x >= x_.back()) return y_.back();
+  const int i = Segment(x);
+  const double h = x_[i + 1] - x_[i], a = (x_[i + 1] - x) / h, b = (x - x_[i]) / h;
+  return a * y_[i] + b * y_[i + 1] + ((a * a * a - a) * m_[i] + (b * b * b - b) * m_[i + 1]) * h * h / 6;
+}
+
+double CubicSpline::Derivative(double x) const {
+  if (x <= x_.front() || x >= x_.back()) return 0.0;
+  const int i = Segment(x);
+  const double h = x_[i + 1] - x_[i], a = (x_[i + 1] - x) / h, b = (x - x_[i]) / h;
+  return (y_[i + 1] - y_[i]) / h + ((1 - 3 * a * a) * m_[i] + (3 * b * b - 1) * m_[i + 1]) * h / 6;
+}
+
+double CubicSpline::Integral(double x) const {
+  if (x <= x_.front()) return (x - x_.front()) * y_.front();
+  if (x >= x_.back()) return cumulative_.back() + (x - x_.back()) * y_.back();
+  const int i = Segment(x);
+  const double h = x_[i + 1] - x_[i], u = x - x_[i];
+  const double b = u / h, a = 1 - b;
+  // int_{x_i}^{x} of the segment's cubic, written in a = (x_{i+1} - x)/h, b = (x - x_i)/h.
+  const double lin = h * (y_[i] * (1 - a * a) / 2 + y_[i + 1] * b * b / 2);
+  const double cub = h * h * h / 6 *
+                     (m_[i] * (-(a * a * a * a) / 4 + a * a / 2 - 0.25) +
+                      m_[i + 1] * (b * b * b * b / 4 - b * b / 2));
+  return cumulative_[i] + lin + cub;
+}
+
+WinchSchedule::WinchSchedule(const WinchSpec& spec) : spec_(spec) {
+  if (spec_.kind == WinchKind::kTable) table_ = CubicSpline(spec_.table_time_s, spec_.table_speed_m_s);
+}
+
+double WinchSchedule::RampShape(double tau) const {
+  switch (spec_.shape) {
+    case cablefit::RampShape::kCosine: return 0.5 * (1 - std::cos(std::numbers::pi * tau));
+    case cablefit::RampShape::kSmoothStep: return tau * tau * (3 - 2 * tau);
+    case cablefit::RampShape::kLinear: return tau;
+  }
+  return tau;
+}
+
+double WinchSchedule::RampShapeIntegral(double tau) const {
+  switch (spec_.shape) {
+    case cablefit::RampShape::kCosine:
+      return 0.5 * (tau - std::sin(std::numbers::pi * tau) / std::numbers::pi);
+    case cablefit::RampShape::kSmoothStep: return tau * tau * tau * (1 - tau / 2);
+    case cablefit::RampShape::kLinear: return tau * tau / 2;
+  }
+  return tau * tau / 2;
+}
+
+double WinchSchedule::Speed(double t) const {
+  switch (spec_.kind) {
+    case WinchKind::kFixed: return 0.0;
+    case WinchKind::kTable: return table_.Value(t);
+    case WinchKind::kRamp: break;
+  }
+  if (t <= spec_.start_s) return 0.0;
+  if (spec_.rise_time_s <= 0 || t >= spec_.start_s + spec_.rise_time_s) return spec_.speed_m_s;
+  return spec_.speed_m_s * RampShape((t - spec_.start_s) / spec_.rise_time_s);
+}
+
+double WinchSchedule::Displacement(double t) const {
+  switch (spec_.kind) {
+    case WinchKind::kFixed: return 0.0;
+    case WinchKind::kTable: return table_.Integral(t) - table_.Integral(0.0);
+    case WinchKind::kRamp: break;
+  }
+  auto from_start = [&](double tt) {
+    if (tt <= spec_.start_s) return 0.0;
+    const double tr = spec_.rise_time_s;
+    if (tr <= 0) return spec_.speed_m_s * (tt - spec_.start_s);
+    if (tt < spec_.start_s + tr) return spec_.speed_m_s * tr * RampShapeIntegral((tt - spec_.start_s) / tr);
+    return spec_.speed_m_s * (tr * RampShapeIntegral(1.0) + (tt - spec_.start_s - tr));
+  };
+  return from_start(t) - from_start(0.0);
+}
+
+std::vector<double> WinchSchedule::Breakpoints() const {
+  switch (spec_.kind) {
+    case WinchKind::kFixed: return {};
+    case WinchKind::kTable: return {table_.front_x(), table_.back_x()};
+    case WinchKind::kRamp: return {spec_.start_s, spec_.start_s + spec_.rise_time_s};
+  }
+  return {};
+}
+
+TopMotion::TopMotion(const TopMotionSpec& spec) : spec_(spec) {
+  if (spec_.kind == TopMotionKind::kTable) {
+    x_ = CubicSpline(spec_.table_time_s, spec_.table_x_m);
+    y_ = CubicSpline(spec_.table_time_s, spec_.table_y_m);
+  }
+}
+
+Vec2 TopMotion::Position(double t) const {
+  switch (spec_.kind) {
+    case TopMotionKind::kFixed: return spec_.position_m;
+    case TopMotionKind::kTable: return {x_.Value(t), y_.Value(t)};
+    case TopMotionKind::kHarmonic: break;
+  }
+  if (t < spec_.start_s) return spec_.position_m;
+  const double s = std::sin(2 * std::numbers::pi * (t - spec_.start_s) / spec_.period_s + spec_.phase_rad);
+  return {spec_.position_m[0] + spec_.amplitude_m[0] * s, spec_.position_m[1] + spec_.amplitude_m[1] * s};
+}
+
+Vec2 TopMotion::Velocity(double t) const {
+  switch (spec_.kind) {
+    case TopMotionKind::kFixed: return {0.0, 0.0};
+    case TopMotionKind::kTable: return {x_.Derivative(t), y_.Derivative(t)};
+    case TopMotionKind::kHarmonic: break;
+  }
+  if (t < spec_.start_s) return {0.0, 0.0};
+  const double w = 2 * std::numbers::pi / spec_.period_s;
+  const double c = w * std::cos(w * (t - spec_.start_s) + spec_.phase_rad);
+  return {spec_.amplitude_m[0] * c, spec_.amplitude_m[1] * c};
+}
+
+std::vector<double> TopMotion::Breakpoints() const {
+  switch (spec_.kind) {
+    case TopMotionKind::kFixed: return {};
+    case TopMotionKind::kTable: return {x_.front_x(), x_.back_x()};
+    case TopMotionKind::kHarmonic: return {spec_.start_s};
+  }
+  return {};
+}
+
+}  // namespace cablefit

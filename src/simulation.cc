@@ -1,0 +1,162 @@
+// One forward simulation of a case (see simulation.h): initial state, time integration,
+// outputs sampled from the dense output.
+#include "src/simulation.h"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "src/cable_model.h"
+#include "src/cable_system.h"
+#include "src/collocation.h"
+#include "src/error.h"
+#include "src/initial_state.h"
+#include "src/integrate.h"
+
+namespace cablefit {
+namespace {
+
+std::string Num(double x) {
+  std::ostringstream s;
+  s.precision(6);
+  s << x;
+  return s.str();
+}
+
+IntegratorOptions MakeIntegratorOptions(const NumericsSpec& numerics) {
+  IntegratorOptions o;
+  o.kind = numerics.integrator;
+  o.step_s = numerics.step_s;
+  o.safety = numerics.safety;
+  o.rtol = numerics.rtol;
+  o.atol = numerics.atol;
+  return o;
+}
+
+// Samples the outputs at t_k = k * interval from each accepted step's dense output.
+class OutputSampler {
+ public:
+  OutputSampler(const CableModel<double>& model, double interval, double duration, SimulationResult* result)
+      : model_(model), interval_(interval), duration_(duration), result_(result),
+        state_(model.Size()), slope_(model.Size()) {
+    const long samples = std::lround(std::floor(duration / interval * (1 + 1e-12))) + 1;
+    result_->time_s.reserve(samples);
+    rows_.reserve(samples);
+  }
+
+  void operator()(const DenseStep<double>& step) {
+    while (true) {
+      const double t = next_ * interval_;
+      if (t > step.t1 + 1e-12 * std::max(1.0, step.t1) || t > duration_ * (1 + 1e-12)) break;
+      step.Evaluate(std::min(t, step.t1), &state_);
+      Record(t);
+      ++next_;
+    }
+  }
+
+  void Finish() {
+    const int nodes = model_.num_nodes();
+    const long count = static_cast<long>(rows_.size());
+    for (auto* m : {&result_->node_x_m, &result_->node_y_m, &result_->node_vx_m_s, &result_->node_vy_m_s,
+                    &result_->node_tension_N})
+      m->resize(count, nodes);
+    for (long k = 0; k < count; ++k)
+      for (int j = 0; j < nodes; ++j) {
+        const NodeRow& row = rows_[k];
+        result_->node_x_m(k, j) = row.x[j];
+        result_->node_y_m(k, j) = row.y[j];
+        result_->node_vx_m_s(k, j) = row.vx[j];
+        result_->node_vy_m_s(k, j) = row.vy[j];
+        result_->node_tension_N(k, j) = row.te[j];
+      }
+  }
+
+ private:
+  struct NodeRow {
+    std::vector<double> x, y, vx, vy, te;
+  };
+
+  void Record(double t) {
+    const CableWorkspace<double>& w = model_.Evaluate(t, state_.data(), slope_.data());
+    const CableSystem& sys = model_.system();
+    const int n = model_.collocation().n;
+    SimulationResult& r = *result_;
+    auto wall = [&](int j) { return w.te[j] + sys.rho * sys.g * sys.a * w.py[j] / w.e[j]; };
+    double stretched = 0.0, min_te = w.te[0];
+    bool slack = false;  // compressed (e < 1) or, with damping, pushing (Te < 0) anywhere
+    for (int j = 0; j <= n; ++j) {
+      stretched += model_.collocation().weight[j] * w.e[j];
+      min_te = std::min(min_te, w.te[j]);
+      slack = slack || w.e[j] < 1.0 || w.te[j] < 0.0;
+      if (w.py[j] > r.max_node_y_m) r.max_node_y_m = w.py[j];
+    }
+    r.time_s.push_back(t);
+    r.unstretched_length_m.push_back(w.lambda);
+    r.payout_rate_m_s.push_back(w.lambda_dot);
+    r.stretched_length_m.push_back(w.lambda * stretched);
+    r.top_tension_N.push_back(w.te[n]);
+    r.top_wall_tension_N.push_back(wall(n));
+    r.sphere_tension_N.push_back(w.te[0]);
+    r.sphere_wall_tension_N.push_back(wall(0));
+    r.min_tension_N.push_back(min_te);
+    r.sphere_x_m.push_back(w.px[0]);
+    r.sphere_y_m.push_back(w.py[0]);
+    r.sphere_vx_m_s.push_back(w.vx[0]);
+    r.sphere_vy_m_s.push_back(w.vy[0]);
+    if (slack) {
+      if (!IsGiven(r.first_slack_time_s)) r.first_slack_time_s = t;
+      r.slack_time_s += interval_;
+    }
+    rows_.push_back({w.px, w.py, w.vx, w.vy, w.te});
+  }
+
+  const CableModel<double>& model_;
+  double interval_, duration_;
+  SimulationResult* result_;
+  VectorX<double> state_, slope_;
+  long next_ = 0;
+  std::vector<NodeRow> rows_;
+};
+
+}  // namespace
+
+SimulationResult Simulate(const CaseSpec& spec) {
+  const CableSystem system = MakeCableSystem(spec);
+  const Collocation collocation = MakeLglCollocation(spec.numerics.nodes);
+  const InitialState initial = MakeInitialState(spec, system, collocation);
+  CableModel<double> model(system, system.coefficients, collocation, initial.lambda0);
+
+  SimulationResult result;
+  result.spec = spec;
+  result.node_sigma = collocation.sigma;
+  result.warnings = initial.warnings;
+  {
+    VectorX<double> f(model.Size());
+    const CableWorkspace<double>& w = model.Evaluate(0.0, initial.y.data(), f.data());
+    result.initial_top_tension_N = w.te[collocation.n];
+  }
+
+  const double duration = spec.numerics.duration_s;
+  const double interval = spec.output.sample_interval_s;
+  OutputSampler sampler(model, interval, duration, &result);
+  VectorX<double> y = initial.y;
+  const auto start = std::chrono::steady_clock::now();
+  result.stats = Integrate(model, 0.0, duration, &y, MakeIntegratorOptions(spec.numerics), sampler);
+  result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  sampler.Finish();
+
+  if (result.max_node_y_m > 1e-9)
+    result.warnings.push_back("a node rose to y = " + Num(result.max_node_y_m) +
+                              " m, above the water surface: the model assumes y <= 0 (model.md §8)");
+  if (IsGiven(result.first_slack_time_s)) {
+    const bool ill_posed = spec.model.compression == Compression::kAllow;
+    result.warnings.push_back("the cable went slack (a node with strain <= 0) from t = " + Num(result.first_slack_time_s) +
+                              " s (slack for " + Num(result.slack_time_s) + " s)" +
+                              (ill_posed ? ": with compression = allow the transverse problem is ill-posed "
+                                           "there (model.md §5)"
+                                         : ""));
+  }
+  return result;
+}
+
+}  // namespace cablefit

@@ -1,0 +1,36 @@
+// Static equilibrium of the discrete cable (model.md §2, "Static solver"): Newton on the
+// node accelerations A_j(P) = 0 with V = 0 and the winch at rest, the Jacobian exact by
+// forward-mode differentiation of the same RHS that the dynamics use, so the static state
+// is an exact equilibrium of the semi-discrete system (no start-up transient).
+// Variants: free (the sphere finds its place; vertical, or a catenary in current),
+// pinned (the sphere held at a point: the anchor-last start), held (the sphere's x held by
+// a horizontal force, y free: the buoy-relaxation start).
+#pragma once
+
+#include "src/cable_model.h"
+#include "src/ode.h"
+
+namespace cablefit {
+
+enum class StaticConstraint { kFree, kPinned, kHeldX };
+
+struct StaticSolution {
+  VectorX<double> y;       // the full state, velocities zero
+  int iterations = 0;
+  double residual = 0.0;   // max |A_j| over the free coordinates, m/s^2
+  Vec2 holding_force_N = {0.0, 0.0};  // force on the sphere that keeps it pinned/held
+};
+
+// Solves from the initial guess `guess` (a full state; the fixed sphere coordinates are
+// taken from it). Throws NumericalError if Newton does not converge, naming the residual.
+StaticSolution SolveStatics(const CableModel<double>& model, double t, const VectorX<double>& guess,
+                            StaticConstraint constraint);
+
+// Initial guesses. Straight line from the top towards `direction` (unit) of stretch e.
+VectorX<double> StraightLineState(const CableModel<double>& model, double t, Vec2 direction,
+                                  double stretch);
+// A parabola from the top to the point `sphere` whose arc length is the cable's at stretch
+// e, sagging in the direction of the cable's wet weight.
+VectorX<double> SaggedLineState(const CableModel<double>& model, double t, Vec2 sphere, double stretch);
+
+}  // namespace cablefit

@@ -1,0 +1,548 @@
+// Tests of the case-file reader (src/case_file.h, docs/case-format.md): the four case
+// files of the paper's experiments give the numbers of the paper and model.md §6, the
+// complete example of docs/case-format.md parses, CSV tables are read, and every kind of
+// bad input is an InputError whose message names the file, the line, the key and the value.
+#include "src/case_file.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "src/error.h"
+
+namespace cablefit {
+namespace {
+
+const std::string kSourceDir = CABLEFIT_SOURCE_DIR;
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void WriteText(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+
+// A fresh directory under the test temp dir.
+std::filesystem::path ScratchDir(const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::path(testing::TempDir()) /
+                                    ("cablefit_case_file_test_" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+// ---------------------------------------------------------------------------------------
+// The paper's four experiments.
+
+CaseSpec ReadDataCase(const std::string& name) {
+  return ReadCaseFile(kSourceDir + "/data/cases/" + name + ".toml");
+}
+
+void ExpectPaperCommon(const CaseSpec& spec) {
+  EXPECT_DOUBLE_EQ(spec.cable.Cn, 1.35);
+  EXPECT_DOUBLE_EQ(spec.cable.Cm, 1.0);
+  EXPECT_EQ(spec.cable.ct_convention_in_file, CtConvention::kSurfaceArea);
+  EXPECT_FALSE(IsGiven(spec.cable.saturated_fibre_density_kg_m3));
+  EXPECT_DOUBLE_EQ(spec.sphere.diameter_m, 0.0508);
+  EXPECT_DOUBLE_EQ(spec.sphere.CD, 0.5);
+  EXPECT_DOUBLE_EQ(spec.sphere.CLm, 0.5);
+  EXPECT_DOUBLE_EQ(spec.water.density_kg_m3, 1000.0);
+  EXPECT_DOUBLE_EQ(spec.water.gravity_m_s2, 9.81);
+  EXPECT_EQ(spec.water.current_m_s, (Vec2{0.0, 0.0}));
+  EXPECT_EQ(spec.model.law, ConstitutiveLaw::kPaper);
+  EXPECT_EQ(spec.numerics.integrator, IntegratorKind::kRk4);
+  EXPECT_DOUBLE_EQ(spec.output.sample_interval_s, 0.01);
+  EXPECT_EQ(spec.top.kind, TopMotionKind::kFixed);
+  EXPECT_EQ(spec.winch.length_reference, LengthReference::kUnstretched);
+  EXPECT_EQ(spec.source_text, ReadText(spec.source_path));
+}
+
+void ExpectRubber(const CableSpec& cable) {
+  EXPECT_DOUBLE_EQ(cable.diameter_m, 0.00404);
+  EXPECT_DOUBLE_EQ(cable.mass_per_length_kg_m, 0.0137);
+  EXPECT_DOUBLE_EQ(cable.EA_N, 9.0);
+  EXPECT_DOUBLE_EQ(cable.Ct, 0.0);
+}
+
+void ExpectNylon(const CableSpec& cable) {
+  EXPECT_DOUBLE_EQ(cable.diameter_m, 0.0015);
+  EXPECT_DOUBLE_EQ(cable.mass_per_length_kg_m, 0.00118);
+  EXPECT_DOUBLE_EQ(cable.EA_N, 1000.0);
+  EXPECT_DOUBLE_EQ(cable.Ct, 0.01);
+}
+
+TEST(PaperCases, WardRubberPayout) {
+  const CaseSpec spec = ReadDataCase("ward_rubber_payout");
+  ExpectPaperCommon(spec);
+  ExpectRubber(spec.cable);
+  EXPECT_EQ(spec.name, "ward_rubber_payout");
+  EXPECT_EQ(spec.source_path, kSourceDir + "/data/cases/ward_rubber_payout.toml");
+  // model.md §6: 445.4 g in water => M = 0.5140420 kg.
+  EXPECT_NEAR(spec.sphere.weight_in_water_N, 4.369374, 1e-12);
+  EXPECT_NEAR(spec.sphere.mass_kg, 0.5140420, 5e-8);
+  EXPECT_DOUBLE_EQ(spec.winch.initial_length_m, 1.52);
+  EXPECT_EQ(spec.winch.kind, WinchKind::kRamp);
+  EXPECT_EQ(spec.winch.speed_reference, LengthReference::kUnstretched);
+  EXPECT_DOUBLE_EQ(spec.winch.speed_m_s, 0.61);
+  EXPECT_DOUBLE_EQ(spec.winch.start_s, 0.0);
+  EXPECT_DOUBLE_EQ(spec.winch.rise_time_s, 0.7);
+  EXPECT_EQ(spec.winch.shape, RampShape::kCosine);
+  EXPECT_EQ(spec.top.position_m, (Vec2{0.0, 0.0}));
+  EXPECT_EQ(spec.initial.kind, InitialKind::kStatic);
+  EXPECT_EQ(spec.model.compression, Compression::kSmooth);
+  EXPECT_DOUBLE_EQ(spec.model.axial_damping_Ns, 0.0);
+  EXPECT_EQ(spec.numerics.nodes, 10);
+  EXPECT_DOUBLE_EQ(spec.numerics.duration_s, 5.0);
+  EXPECT_FALSE(IsGiven(spec.numerics.step_s));
+}
+
+TEST(PaperCases, WardNylonReelIn) {
+  const CaseSpec spec = ReadDataCase("ward_nylon_reelin");
+  ExpectPaperCommon(spec);
+  ExpectNylon(spec.cable);
+  EXPECT_NEAR(spec.sphere.mass_kg, 0.5140420, 5e-8);
+  EXPECT_DOUBLE_EQ(spec.winch.initial_length_m, 16.7);
+  EXPECT_EQ(spec.winch.kind, WinchKind::kRamp);
+  EXPECT_DOUBLE_EQ(spec.winch.speed_m_s, -0.61);
+  EXPECT_DOUBLE_EQ(spec.winch.rise_time_s, 0.7);
+  EXPECT_EQ(spec.initial.kind, InitialKind::kStatic);
+  EXPECT_EQ(spec.numerics.nodes, 10);
+  EXPECT_DOUBLE_EQ(spec.numerics.duration_s, 5.0);
+}
+
+TEST(PaperCases, MeggittRubberAnchorLast) {
+  const CaseSpec spec = ReadDataCase("meggitt_rubber_anchor_last");
+  ExpectPaperCommon(spec);
+  ExpectRubber(spec.cable);
+  // 0.48 N in water => M = 0.48/9.81 + rho Vs = 0.117572 kg (data/README.md, model.md §6g).
+  EXPECT_DOUBLE_EQ(spec.sphere.weight_in_water_N, 0.48);
+  EXPECT_NEAR(spec.sphere.mass_kg, 0.117572, 5e-7);
+  EXPECT_DOUBLE_EQ(spec.winch.initial_length_m, 1.8);
+  EXPECT_EQ(spec.winch.kind, WinchKind::kFixed);
+  EXPECT_EQ(spec.top.position_m, (Vec2{0.0, 0.0}));
+  EXPECT_EQ(spec.initial.kind, InitialKind::kPinnedStatic);
+  EXPECT_EQ(spec.initial.sphere_position_m, (Vec2{1.5, 0.0}));
+  EXPECT_EQ(spec.model.compression, Compression::kSmooth);
+  EXPECT_DOUBLE_EQ(spec.model.axial_damping_Ns, 0.05);
+  EXPECT_EQ(spec.numerics.nodes, 25);
+  EXPECT_DOUBLE_EQ(spec.numerics.duration_s, 3.0);
+}
+
+TEST(PaperCases, MeggittNylonBuoyRelaxation) {
+  const CaseSpec spec = ReadDataCase("meggitt_nylon_buoy_relaxation");
+  ExpectPaperCommon(spec);
+  ExpectNylon(spec.cable);
+  // Net buoyancy 0.54 N => M = 0.0135961 kg (data/README.md).
+  EXPECT_DOUBLE_EQ(spec.sphere.weight_in_water_N, -0.54);
+  EXPECT_NEAR(spec.sphere.mass_kg, 0.0135961, 5e-8);
+  EXPECT_DOUBLE_EQ(spec.winch.initial_length_m, 1.8);
+  EXPECT_EQ(spec.winch.kind, WinchKind::kFixed);
+  EXPECT_EQ(spec.top.position_m, (Vec2{0.0, -3.0}));
+  EXPECT_EQ(spec.initial.kind, InitialKind::kHeldStatic);
+  EXPECT_DOUBLE_EQ(spec.initial.sphere_x_m, 0.6);
+  EXPECT_EQ(spec.model.compression, Compression::kZero);
+  EXPECT_EQ(spec.numerics.nodes, 10);
+  EXPECT_DOUBLE_EQ(spec.numerics.duration_s, 8.0);
+}
+
+// ---------------------------------------------------------------------------------------
+// The complete example of docs/case-format.md.
+
+std::string DocExample() {
+  const std::string doc = ReadText(kSourceDir + "/docs/case-format.md");
+  const std::size_t section = doc.find("## Complete annotated example");
+  const std::string fence = "```toml\n";
+  const std::size_t begin = doc.find(fence, section);
+  const std::size_t end = doc.find("\n```", begin + fence.size());
+  if (section == std::string::npos || begin == std::string::npos || end == std::string::npos) {
+    return "";
+  }
+  return doc.substr(begin + fence.size(), end + 1 - begin - fence.size());
+}
+
+TEST(DocExample, ParsesWithEveryKey) {
+  const std::string text = DocExample();
+  ASSERT_FALSE(text.empty()) << "no ```toml block under '## Complete annotated example'";
+  const CaseSpec spec = ParseCaseText(text, "docs/case-format.md");
+  EXPECT_EQ(spec.name, "example_rubber_payout");
+  EXPECT_EQ(spec.source_text, text);
+  EXPECT_DOUBLE_EQ(spec.cable.EA_N, 9.0);
+  EXPECT_NEAR(spec.sphere.mass_kg, 0.5140420, 5e-8);
+  EXPECT_EQ(spec.top.kind, TopMotionKind::kHarmonic);
+  EXPECT_EQ(spec.top.amplitude_m, (Vec2{0.0, 0.02}));
+  EXPECT_DOUBLE_EQ(spec.top.period_s, 2.0);
+  EXPECT_DOUBLE_EQ(spec.top.phase_rad, 0.0);
+  EXPECT_DOUBLE_EQ(spec.top.start_s, 1.0);
+  EXPECT_DOUBLE_EQ(spec.model.smooth_strain_scale, 1e-4);
+  EXPECT_TRUE(spec.model.rotation_term);
+  EXPECT_EQ(spec.model.sphere_node, SphereNode::kWeak);
+  EXPECT_DOUBLE_EQ(spec.numerics.step_s, 0.002);
+  EXPECT_DOUBLE_EQ(spec.numerics.rtol, 1e-6);
+  EXPECT_DOUBLE_EQ(spec.numerics.atol, 1e-9);
+}
+
+// ---------------------------------------------------------------------------------------
+// A minimal valid case, edited into bad ones.
+
+const char kBase[] = R"([case]
+name = "base"
+
+[cable]
+diameter_m = 0.00404
+mass_per_length_kg_m = 0.0137
+EA_N = 9.0
+Cn = 1.35
+Ct = 0.0
+Cm = 1.0
+
+[sphere]
+diameter_m = 0.0508
+weight_in_water_N = 4.369374
+CD = 0.5
+CLm = 0.5
+
+[winch]
+initial_length_m = 1.52
+kind = "ramp"
+speed_m_s = 0.61
+rise_time_s = 0.7
+
+[numerics]
+duration_s = 5.0
+)";
+
+std::string Replace(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+// Inserts `line` just after the header `[table]`, appending the table if absent.
+std::string AddLine(std::string text, const std::string& table, const std::string& line) {
+  const std::string header = "[" + table + "]\n";
+  const std::size_t at = text.find(header);
+  if (at == std::string::npos) return text + "\n" + header + line + "\n";
+  return text.insert(at + header.size(), line + "\n");
+}
+
+// 1-based line of the first occurrence of `marker`.
+int LineOf(const std::string& text, const std::string& marker) {
+  const std::size_t at = text.find(marker);
+  EXPECT_NE(at, std::string::npos) << marker;
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
+}
+
+TEST(BaseCase, IsValid) {
+  const CaseSpec spec = ParseCaseText(kBase, "base.toml");
+  EXPECT_EQ(spec.name, "base");
+  EXPECT_EQ(spec.numerics.nodes, 10);  // defaults from case_spec.h
+  EXPECT_DOUBLE_EQ(spec.numerics.safety, 0.8);
+  EXPECT_DOUBLE_EQ(spec.output.sample_interval_s, 0.01);
+  EXPECT_EQ(spec.top.kind, TopMotionKind::kFixed);
+  EXPECT_EQ(spec.initial.kind, InitialKind::kStatic);
+  EXPECT_EQ(spec.winch.shape, RampShape::kCosine);
+  EXPECT_FALSE(IsGiven(spec.model.smooth_strain_scale));  // chosen by the model
+  EXPECT_FALSE(IsGiven(spec.numerics.step_s));
+}
+
+struct BadCase {
+  std::string name;     // also the file name in messages: <name>.toml
+  std::string text;
+  std::string marker;   // text on the line the message must point at
+  std::vector<std::string> needles;  // the key, the value and what is wrong
+};
+
+std::ostream& operator<<(std::ostream& os, const BadCase& c) { return os << c.name; }
+
+std::vector<BadCase> BadCases() {
+  const std::string base = kBase;
+  auto winch_table = [&](const std::string& times, const std::string& speeds) {
+    return Replace(base, "kind = \"ramp\"\nspeed_m_s = 0.61\nrise_time_s = 0.7\n",
+                   "kind = \"table\"\ntable_time_s = " + times + "\ntable_speed_m_s = " + speeds +
+                       "\n");
+  };
+  return {
+      {"negative_ea", Replace(base, "EA_N = 9.0", "EA_N = -9"), "EA_N",
+       {"cable.EA_N = -9", "must be a positive number of newtons"}},
+      {"string_for_number", Replace(base, "diameter_m = 0.00404", "diameter_m = \"4 mm\""),
+       "diameter_m = \"4 mm\"", {"cable.diameter_m = \"4 mm\"", "must be a number, not a string"}},
+      {"nan", Replace(base, "Cn = 1.35", "Cn = nan"), "Cn = nan",
+       {"cable.Cn = nan", "finite"}},
+      {"infinity", Replace(base, "CD = 0.5", "CD = inf"), "CD = inf",
+       {"sphere.CD = inf", "finite"}},
+      {"zero_sphere_diameter", Replace(base, "diameter_m = 0.0508", "diameter_m = 0"),
+       "diameter_m = 0\n", {"sphere.diameter_m = 0", "positive number of metres"}},
+      {"negative_drag", Replace(base, "Ct = 0.0", "Ct = -0.01"), "Ct = -0.01",
+       {"cable.Ct = -0.01", "must not be negative"}},
+      {"negative_added_mass", Replace(base, "CLm = 0.5", "CLm = -0.5"), "CLm",
+       {"sphere.CLm = -0.5", "must not be negative"}},
+      {"too_few_nodes", AddLine(base, "numerics", "nodes = 2"), "nodes",
+       {"numerics.nodes = 2", "integer in [3, 64]"}},
+      {"too_many_nodes", AddLine(base, "numerics", "nodes = 65"), "nodes",
+       {"numerics.nodes = 65", "integer in [3, 64]"}},
+      {"fractional_nodes", AddLine(base, "numerics", "nodes = 10.5"), "nodes",
+       {"numerics.nodes = 10.5", "must be an integer"}},
+      {"unknown_enum", Replace(base, "kind = \"ramp\"", "kind = \"rmap\""), "kind",
+       {"winch.kind = \"rmap\"", "allowed: \"fixed\", \"ramp\", \"table\""}},
+      {"enum_not_string", AddLine(base, "model", "law = 1"), "law",
+       {"model.law = 1", "must be a string", "\"P\", \"L\""}},
+      {"unknown_key", AddLine(base, "cable", "EA = 9"), "EA = 9",
+       {"unknown key 'EA' in [cable]", "did you mean 'EA_N'?"}},
+      {"unknown_table", AddLine(base, "cabel", "EA_N = 9"), "[cabel]",
+       {"unknown table [cabel]", "did you mean 'cable'?"}},
+      {"missing_required_key", Replace(base, "EA_N = 9.0\n", ""), "[cable]",
+       {"missing required key cable.EA_N"}},
+      {"missing_required_table", Replace(base, "[numerics]\nduration_s = 5.0\n", ""), "[case]",
+       {"missing required table [numerics]"}},
+      {"missing_key_for_ramp", Replace(base, "rise_time_s = 0.7\n", ""), "[winch]",
+       {"missing required key winch.rise_time_s", "winch.kind = \"ramp\""}},
+      {"missing_key_for_pinned",
+       AddLine(base, "initial", "kind = \"pinned_static\""), "[initial]",
+       {"missing required key initial.sphere_position_m", "initial.kind = \"pinned_static\""}},
+      {"key_unused_by_kind", AddLine(base, "top", "period_s = 2.0"), "period_s",
+       {"top.period_s = 2", "not used when top.kind = \"fixed\""}},
+      {"zero_rise_time", Replace(base, "rise_time_s = 0.7", "rise_time_s = 0"), "rise_time_s",
+       {"winch.rise_time_s = 0", "positive number of seconds"}},
+      {"table_not_increasing", winch_table("[0.0, 0.5, 0.3]", "[0.0, 0.3, 0.6]"), "table_time_s",
+       {"winch.table_time_s[2] = 0.3", "strictly increasing"}},
+      {"table_lengths_differ", winch_table("[0.0, 0.5, 1.0]", "[0.0, 0.6]"), "table_speed_m_s",
+       {"winch.table_speed_m_s = [0, 0.6]", "has 2 values but winch.table_time_s has 3"}},
+      {"table_one_point", winch_table("[0.0]", "[0.0]"), "table_time_s",
+       {"winch.table_time_s = [0]", "at least 2 points"}},
+      {"table_late_start_moving", winch_table("[0.5, 1.0]", "[0.3, 0.6]"), "table_speed_m_s",
+       {"winch.table_speed_m_s[0] = 0.3", "first speed must be 0"}},
+      {"array_wrong_length", AddLine(base, "water", "current_m_s = [0.1, 0.0, 0.0]"),
+       "current_m_s", {"water.current_m_s = [0.1, 0, 0]", "2 numbers"}},
+      {"array_element_type", AddLine(base, "water", "current_m_s = [0.1, \"x\"]"),
+       "current_m_s", {"water.current_m_s[1] = \"x\"", "must be a number"}},
+      {"safety_out_of_range", AddLine(base, "numerics", "safety = 1.5"), "safety",
+       {"numerics.safety = 1.5", "(0, 1]"}},
+      {"rtol_out_of_range", AddLine(base, "numerics", "rtol = 0"), "rtol",
+       {"numerics.rtol = 0", "(0, 1)"}},
+      {"atol_negative", AddLine(base, "numerics", "atol = -1e-9"), "atol",
+       {"numerics.atol = -1e-09", "positive"}},
+      {"sample_interval_too_long", AddLine(base, "output", "sample_interval_s = 10"),
+       "sample_interval_s", {"output.sample_interval_s = 10", "must not exceed numerics.duration_s"}},
+      {"non_positive_sample_interval", AddLine(base, "output", "sample_interval_s = -0.01"),
+       "sample_interval_s", {"output.sample_interval_s = -0.01", "positive number of seconds"}},
+      {"mass_and_weight", AddLine(base, "sphere", "mass_kg = 0.5"), "weight_in_water_N",
+       {"sphere.weight_in_water_N = 4.369374", "not both"}},
+      {"impossible_buoy", Replace(base, "weight_in_water_N = 4.369374", "weight_in_water_N = -1"),
+       "weight_in_water_N", {"sphere.weight_in_water_N = -1", "mass in air"}},
+      {"non_positive_density", AddLine(base, "water", "density_kg_m3 = 0"), "density_kg_m3",
+       {"water.density_kg_m3 = 0", "positive number of kilograms per cubic metre"}},
+      {"non_positive_gravity", AddLine(base, "water", "gravity_m_s2 = -9.81"), "gravity_m_s2",
+       {"water.gravity_m_s2 = -9.81", "positive"}},
+      {"non_positive_length", Replace(base, "initial_length_m = 1.52", "initial_length_m = 0"),
+       "initial_length_m", {"winch.initial_length_m = 0", "positive number of metres"}},
+      {"non_positive_duration", Replace(base, "duration_s = 5.0", "duration_s = -5"),
+       "duration_s", {"numerics.duration_s = -5", "positive number of seconds"}},
+      {"non_positive_mass_per_length",
+       Replace(base, "mass_per_length_kg_m = 0.0137", "mass_per_length_kg_m = 0"),
+       "mass_per_length_kg_m", {"cable.mass_per_length_kg_m = 0", "kilograms per metre"}},
+      {"bool_expected", AddLine(base, "model", "rotation_term = \"yes\""), "rotation_term",
+       {"model.rotation_term = \"yes\"", "true or false"}},
+      {"harmonic_phase", AddLine(base, "top",
+                                 "kind = \"harmonic\"\namplitude_m = [0, 0.1]\nperiod_s = 2\n"
+                                 "phase_deg = 90"),
+       "phase_deg", {"top.phase_deg = 90", "0 or 180"}},
+      {"section_not_table", Replace(base, "[case]\nname = \"base\"\n", "case = 3\n"), "case = 3",
+       {"case = 3", "must be a table [case]"}},
+      {"syntax_error", Replace(base, "EA_N = 9.0", "EA_N = = 9"), "EA_N",
+       {"TOML syntax error"}},
+      {"duplicate_key", AddLine(base, "cable", "Cn = 1.2"), "Cn = 1.35",
+       {"TOML syntax error", "Cn"}},
+  };
+}
+
+class BadCaseTest : public testing::TestWithParam<BadCase> {};
+
+TEST_P(BadCaseTest, ThrowsInputErrorNamingFileLineKeyAndValue) {
+  const BadCase& c = GetParam();
+  const std::string file = "tests/bad/" + c.name + ".toml";
+  const std::string where = file + ":" + std::to_string(LineOf(c.text, c.marker)) + ":";
+  try {
+    ParseCaseText(c.text, file);
+    FAIL() << "no error for " << c.name << " in\n" << c.text;
+  } catch (const InputError& error) {
+    const std::string message = error.what();
+    EXPECT_EQ(message.rfind(where, 0), 0u) << message << "\n(expected to start with " << where
+                                           << ")";
+    for (const std::string& needle : c.needles) {
+      EXPECT_NE(message.find(needle), std::string::npos)
+          << "'" << needle << "' not in: " << message;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(CaseFile, BadCaseTest, testing::ValuesIn(BadCases()),
+                         [](const testing::TestParamInfo<BadCase>& info) {
+                           return info.param.name;
+                         });
+
+// ---------------------------------------------------------------------------------------
+// Conversions and options.
+
+TEST(CaseFile, CtInDiameterConventionIsDividedByPi) {
+  const std::string text = AddLine(Replace(kBase, "Ct = 0.0", "Ct = 0.0314159265358979"),
+                                   "cable", "Ct_convention = \"diameter\"");
+  const CaseSpec spec = ParseCaseText(text, "ct.toml");
+  EXPECT_NEAR(spec.cable.Ct, 0.01, 1e-15);
+  EXPECT_EQ(spec.cable.ct_convention_in_file, CtConvention::kDiameter);
+}
+
+TEST(CaseFile, MassGivesWeightInWater) {
+  const CaseSpec spec = ParseCaseText(
+      Replace(kBase, "weight_in_water_N = 4.369374", "mass_kg = 0.514042"), "mass.toml");
+  EXPECT_DOUBLE_EQ(spec.sphere.mass_kg, 0.514042);
+  EXPECT_NEAR(spec.sphere.weight_in_water_N, 4.369374, 1e-5);
+}
+
+TEST(CaseFile, NameDefaultsToFileStem) {
+  const CaseSpec spec = ParseCaseText(Replace(kBase, "name = \"base\"\n", ""), "dir/my_case.toml");
+  EXPECT_EQ(spec.name, "my_case");
+}
+
+TEST(CaseFile, StraightInitialAndInlineTopTable) {
+  std::string text = AddLine(kBase, "initial",
+                             "kind = \"straight\"\nsphere_position_m = [0.6, -1.30185]\n"
+                             "tension_N = 0.573");
+  text = AddLine(text, "top",
+                 "kind = \"table\"\ntable_time_s = [0, 1, 2]\ntable_x_m = [0, 0.1, 0]\n"
+                 "table_y_m = [0, 0, 0]");
+  const CaseSpec spec = ParseCaseText(text, "straight.toml");
+  EXPECT_EQ(spec.initial.kind, InitialKind::kStraight);
+  EXPECT_EQ(spec.initial.sphere_position_m, (Vec2{0.6, -1.30185}));
+  EXPECT_DOUBLE_EQ(spec.initial.tension_N, 0.573);
+  EXPECT_EQ(spec.top.kind, TopMotionKind::kTable);
+  EXPECT_EQ(spec.top.table_x_m, (std::vector<double>{0, 0.1, 0}));
+  EXPECT_EQ(spec.top.position_m, (Vec2{0.0, 0.0}));
+}
+
+// ---------------------------------------------------------------------------------------
+// CSV tables.
+
+std::string CsvCase() {
+  return Replace(kBase, "kind = \"ramp\"\nspeed_m_s = 0.61\nrise_time_s = 0.7\n",
+                 "kind = \"table\"\ntable_csv = \"speed.csv\"\n");
+}
+
+TEST(CsvTable, WinchSpeedFromCsv) {
+  const auto dir = ScratchDir("csv_ok");
+  WriteText(dir / "speed.csv", "# payout ramp\ntime_s,speed_m_s\n0,0\n0.35,0.305\n0.7,0.61\n5,0.61\n");
+  WriteText(dir / "case.toml", CsvCase());
+  const CaseSpec spec = ReadCaseFile((dir / "case.toml").string());
+  EXPECT_EQ(spec.winch.kind, WinchKind::kTable);
+  EXPECT_EQ(spec.winch.table_time_s, (std::vector<double>{0, 0.35, 0.7, 5}));
+  EXPECT_EQ(spec.winch.table_speed_m_s, (std::vector<double>{0, 0.305, 0.61, 0.61}));
+}
+
+TEST(CsvTable, TopMotionFromCsv) {
+  const auto dir = ScratchDir("csv_top");
+  WriteText(dir / "ship.csv", "time_s,x_m,y_m\n0,0,0\n1,0,-0.1\n2,0,0\n");
+  WriteText(dir / "case.toml", AddLine(kBase, "top", "kind = \"table\"\ntable_csv = \"ship.csv\""));
+  const CaseSpec spec = ReadCaseFile((dir / "case.toml").string());
+  EXPECT_EQ(spec.top.table_y_m, (std::vector<double>{0, -0.1, 0}));
+}
+
+TEST(CsvTable, NonIncreasingTimeNamesCsvFileAndLine) {
+  const auto dir = ScratchDir("csv_order");
+  WriteText(dir / "speed.csv", "time_s,speed_m_s\n0,0\n0.3,0.2\n0.3,0.4\n");
+  WriteText(dir / "case.toml", CsvCase());
+  try {
+    ReadCaseFile((dir / "case.toml").string());
+    FAIL();
+  } catch (const InputError& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find("speed.csv:4: time_s = 0.3"), std::string::npos) << message;
+    EXPECT_NE(message.find("strictly increasing"), std::string::npos) << message;
+    EXPECT_NE(message.find("winch.table_csv"), std::string::npos) << message;
+  }
+}
+
+TEST(CsvTable, BadCsvNamesCaseKeyAndCsvFile) {
+  const auto dir = ScratchDir("csv_bad");
+  WriteText(dir / "speed.csv", "time_s,velocity\n0,0\n1,1\n");
+  const std::string text = CsvCase();
+  WriteText(dir / "case.toml", text);
+  const std::string where = (dir / "case.toml").string() + ":" +
+                            std::to_string(LineOf(text, "table_csv")) + ":";
+  try {
+    ReadCaseFile((dir / "case.toml").string());
+    FAIL();
+  } catch (const InputError& error) {
+    const std::string message = error.what();
+    EXPECT_EQ(message.rfind(where, 0), 0u) << message;
+    EXPECT_NE(message.find("winch.table_csv = \"speed.csv\""), std::string::npos) << message;
+    EXPECT_NE(message.find("speed.csv"), std::string::npos) << message;
+    EXPECT_NE(message.find("velocity"), std::string::npos) << message;
+  }
+}
+
+TEST(CsvTable, MissingCsvFile) {
+  const auto dir = ScratchDir("csv_missing");
+  WriteText(dir / "case.toml", CsvCase());
+  try {
+    ReadCaseFile((dir / "case.toml").string());
+    FAIL();
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("no such file"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("speed.csv"), std::string::npos) << error.what();
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// The file itself.
+
+void ExpectFileError(const std::string& path, const std::string& what) {
+  try {
+    ReadCaseFile(path);
+    FAIL() << "no error for " << path;
+  } catch (const InputError& error) {
+    const std::string message = error.what();
+    EXPECT_EQ(message.rfind(path, 0), 0u) << message;
+    EXPECT_NE(message.find(what), std::string::npos) << message;
+  }
+}
+
+TEST(CaseFileErrors, MissingFile) {
+  ExpectFileError(ScratchDir("missing").string() + "/nope.toml", "no such file");
+}
+
+TEST(CaseFileErrors, DirectoryGivenAsFile) {
+  ExpectFileError(ScratchDir("directory").string(), "is a directory");
+}
+
+TEST(CaseFileErrors, EmptyFile) {
+  const auto dir = ScratchDir("empty");
+  WriteText(dir / "empty.toml", "");
+  ExpectFileError((dir / "empty.toml").string(), ":1:1: empty case file");
+}
+
+TEST(CaseFileErrors, OnlyComments) {
+  const auto dir = ScratchDir("comments");
+  WriteText(dir / "comments.toml", "# nothing here\n\n# at all\n");
+  ExpectFileError((dir / "comments.toml").string(), ":1:1: case file has no keys");
+}
+
+TEST(CaseFileErrors, SyntaxErrorFromFileNamesPath) {
+  const auto dir = ScratchDir("syntax");
+  WriteText(dir / "bad.toml", std::string(kBase) + "[winch\n");
+  const std::string path = (dir / "bad.toml").string();
+  ExpectFileError(path, ":" + std::to_string(LineOf(std::string(kBase) + "[winch\n", "[winch\n")) +
+                            ":");
+}
+
+}  // namespace
+}  // namespace cablefit

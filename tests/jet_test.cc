@@ -1,0 +1,144 @@
+// The model instantiated on ceres::Jet: derivatives of the simulation with respect to
+// the six coefficients (EA, Cn, Ct, Cm, CD, CLm) against central finite differences of the
+// double simulation with the same fixed steps, and the RHS Jacobian df/dy (Eigen
+// AutoDiffScalar inside the model) against finite differences. Ceres is included only
+// here: the model receives Jets through its template parameter.
+#include <ceres/jet.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "src/cable_model.h"
+#include "src/initial_state.h"
+#include "src/integrate.h"
+#include "tests/test_support.h"
+
+namespace cablefit {
+namespace {
+
+using Jet6 = ceres::Jet<double, 6>;
+
+// A buoy relaxation on the rubber cable (2-D: every coefficient acts; its axial modes are
+// slow, so the run is smooth in the coefficients), 0.6 s from its held static start.
+CaseSpec BuoyCase() {
+  CaseSpec spec = testing::VerificationCase(testing::Material::kRubber, 1.8, 8);
+  spec.sphere.mass_kg = -0.54 / 9.81 + 1000.0 * testing::SphereVolume(0.0254);
+  spec.top.position_m = {0.0, -3.0};
+  spec.initial.kind = InitialKind::kHeldStatic;
+  spec.initial.sphere_x_m = 0.6;
+  spec.model.compression = Compression::kSmooth;
+  return spec;
+}
+
+constexpr double kDuration = 0.6;
+constexpr double kStep = 1e-4;
+
+// Final state of the double simulation with coefficients c.
+VectorX<double> RunDouble(const CableSystem& sys, const Collocation& col, const InitialState& init,
+                          const Coefficients<double>& c) {
+  CableModel<double> model(sys, c, col, init.lambda0);
+  VectorX<double> y = init.y;
+  IntegratorOptions options;
+  options.kind = IntegratorKind::kRk4;
+  options.step_s = kStep;
+  Integrate(model, 0.0, kDuration, &y, options, [](const DenseStep<double>&) {});
+  return y;
+}
+
+double& Component(Coefficients<double>& c, int k) {
+  double* fields[] = {&c.EA, &c.Cn, &c.Ct, &c.Cm, &c.CD, &c.CLm};
+  return *fields[k];
+}
+
+TEST(JetThroughSimulation, DerivativesMatchCentralDifferences) {
+  const CaseSpec spec = BuoyCase();
+  const CableSystem sys = MakeCableSystem(spec);
+  const Collocation col = MakeLglCollocation(spec.numerics.nodes);
+  const InitialState init = MakeInitialState(spec, sys, col);
+
+  Coefficients<double> c = sys.coefficients;
+  c.Ct = 0.01;  // nonzero so that every derivative is exercised
+  Coefficients<Jet6> cj{Jet6(c.EA, 0), Jet6(c.Cn, 1), Jet6(c.Ct, 2),
+                        Jet6(c.Cm, 3), Jet6(c.CD, 4), Jet6(c.CLm, 5)};
+  CableModel<Jet6> model(sys, cj, col, init.lambda0);
+  VectorX<Jet6> y(init.y.size());
+  for (int i = 0; i < y.size(); ++i) y[i] = Jet6(init.y[i]);  // the start does not depend on c here
+  IntegratorOptions options;
+  options.kind = IntegratorKind::kRk4;
+  options.step_s = kStep;
+  Integrate(model, 0.0, kDuration, &y, options, [](const DenseStep<Jet6>&) {});
+
+  const VectorX<double> base = RunDouble(sys, col, init, c);
+  // Same arithmetic up to rounding order (Jet division, sqrt): 6000 steps of a stiff
+  // system amplify last-bit differences to ~1e-11; 1e-9 would still catch any real change.
+  for (int i = 0; i < y.size(); ++i) EXPECT_NEAR(y[i].a, base[i], 1e-9 * (1 + std::fabs(base[i])));
+
+  // Reference: central differences D(h) and D(h/2). The drag
+  // terms |u|u are only C^1 in the state, so do not assume the O(h^2) error constant: for
+  // any convergence order p >= 1 the error of D(h/2) is at most |D(h/2) - D(h)|, which is
+  // the tolerance, plus the runs' round-off (~1e-11, as the value check above shows) over
+  // the step. A wrong derivative is off by O(1).
+  auto central = [&](int k, double h) {
+    Coefficients<double> up = c, down = c;
+    Component(up, k) += h;
+    Component(down, k) -= h;
+    return VectorX<double>((RunDouble(sys, col, init, up) - RunDouble(sys, col, init, down)) / (2 * h));
+  };
+  for (int k = 0; k < 6; ++k) {
+    // Choose the step with the smallest error bound: EA is strongly nonlinear (wants small
+    // steps), Ct's runs are noisy (wants large ones).
+    VectorX<double> fine, coarse;
+    double best = INFINITY, noise = 0;
+    for (double relative : {1e-2, 1e-3, 1e-4}) {
+      const double h = relative * std::max(std::fabs(Component(c, k)), 1e-2);
+      const VectorX<double> d1 = central(k, h), d2 = central(k, h / 2);
+      const double bound = (d2 - d1).lpNorm<Eigen::Infinity>() + 4e-11 / h;
+      if (bound < best) {
+        best = bound;
+        fine = d2;
+        coarse = d1;
+        noise = 4e-11 / h;  // the runs' round-off over the difference step h/2
+      }
+    }
+    const double scale = fine.lpNorm<Eigen::Infinity>();
+    ASSERT_GT(scale, 0.0) << "coefficient " << k << " has no effect: the test would be vacuous";
+    EXPECT_LT(best, 1e-3 * scale) << "the reference itself is poor for coefficient " << k;
+    for (int i = 0; i < y.size(); ++i)
+      EXPECT_NEAR(y[i].v[k], fine[i], noise + std::fabs(fine[i] - coarse[i]))
+          << "coefficient " << k << " component " << i;
+  }
+}
+
+TEST(RhsJacobian, MatchesFiniteDifferences) {
+  // A moving, stretched, drag-loaded state: take the buoy 0.3 s after release.
+  const CaseSpec spec = BuoyCase();
+  const CableSystem sys = MakeCableSystem(spec);
+  const Collocation col = MakeLglCollocation(spec.numerics.nodes);
+  const InitialState init = MakeInitialState(spec, sys, col);
+  CableModel<double> model(sys, sys.coefficients, col, init.lambda0);
+  VectorX<double> y = init.y;
+  IntegratorOptions options;
+  options.kind = IntegratorKind::kRk4;
+  Integrate(model, 0.0, 0.3, &y, options, [](const DenseStep<double>&) {});
+
+  Eigen::MatrixXd jac;
+  model.Jacobian(0.3, y.data(), &jac);
+  const int size = model.Size();
+  VectorX<double> fp(size), fm(size);
+  for (int k = 0; k < size; ++k) {
+    const double h = 1e-6 * std::max(1.0, std::fabs(y[k]));
+    VectorX<double> yp = y, ym = y;
+    yp[k] += h;
+    ym[k] -= h;
+    model.Rhs(0.3, yp.data(), fp.data());
+    model.Rhs(0.3, ym.data(), fm.data());
+    const VectorX<double> column = (fp - fm) / (2 * h);
+    // Central differences: truncation ~h^2 f''' and round-off ~eps |f| / h; 1e-6 of the
+    // column's scale covers both for the stiff axial entries (|J| up to ~1e8).
+    const double scale = std::max(column.lpNorm<Eigen::Infinity>(), 1.0);
+    for (int i = 0; i < size; ++i) EXPECT_NEAR(jac(i, k), column[i], 1e-6 * scale) << i << "," << k;
+  }
+}
+
+}  // namespace
+}  // namespace cablefit
