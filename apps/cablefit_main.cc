@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <filesystem>
+#include <map>
 #include <iostream>
 #include <new>
 #include <string>
@@ -100,6 +101,11 @@ struct SimulateOptions {
   std::string out_path;  // empty: <case stem>.h5 in the current directory
   std::string csv_path;  // empty: no CSV
   bool quiet = false;
+  // Numerics overrides for convergence studies (0 / empty: the case file's value).
+  int nodes = 0;
+  std::string integrator;
+  double step_s = 0.0;
+  double rtol = 0.0;
 };
 
 std::string DefaultOutputPath(const std::string& case_path) {
@@ -117,8 +123,29 @@ CLI::App* AddSimulateCommand(CLI::App* app, SimulateOptions* options) {
                       "Also write the per-sample scalars to this CSV file");
   command->add_flag("--quiet,-q", options->quiet,
                     "Print nothing but errors and warnings (no summary)");
+  command->add_option("--nodes", options->nodes, "Override numerics.nodes (LGL nodes, ends included)")
+      ->check(CLI::Range(3, 64));
+  command->add_option("--integrator", options->integrator, "Override numerics.integrator")
+      ->check(CLI::IsMember({"rk4", "bs3", "abm4", "sdirk3"}));
+  command->add_option("--step-s", options->step_s, "Override numerics.step_s (fixed step, s)")
+      ->check(CLI::PositiveNumber);
+  command->add_option("--rtol", options->rtol, "Override numerics.rtol (adaptive schemes)")
+      ->check(CLI::Range(1e-14, 0.1));
   command->footer("Exit codes: 0 ok, 1 usage, 2 input (case file), 3 numerical, 4 output I/O.");
   return command;
+}
+
+void ApplyNumericsOverrides(const SimulateOptions& options, CaseSpec* spec) {
+  if (options.nodes > 0) spec->numerics.nodes = options.nodes;
+  if (!options.integrator.empty()) {
+    const std::map<std::string, IntegratorKind> kinds = {{"rk4", IntegratorKind::kRk4},
+                                                         {"bs3", IntegratorKind::kBs3},
+                                                         {"abm4", IntegratorKind::kAbm4},
+                                                         {"sdirk3", IntegratorKind::kSdirk3}};
+    spec->numerics.integrator = kinds.at(options.integrator);
+  }
+  if (options.step_s > 0) spec->numerics.step_s = options.step_s;
+  if (options.rtol > 0) spec->numerics.rtol = options.rtol;
 }
 
 void RunSimulate(const SimulateOptions& options, const std::string& command_line) {
@@ -132,7 +159,8 @@ void RunSimulate(const SimulateOptions& options, const std::string& command_line
   CheckOutputPath(out_path);
   if (!options.csv_path.empty()) CheckOutputPath(options.csv_path);
 
-  const CaseSpec spec = ReadCaseFile(options.case_path);
+  CaseSpec spec = ReadCaseFile(options.case_path);
+  ApplyNumericsOverrides(options, &spec);
   const SimulationResult result = Simulate(spec);
 
   if (options.quiet) {

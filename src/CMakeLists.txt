@@ -14,4 +14,36 @@ add_library(cablefit_sim
 target_include_directories(cablefit_sim PUBLIC ${CABLEFIT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(cablefit_sim
   PUBLIC Eigen3::Eigen
-  PRIVATE tomlplusplus::tomlplusplus hdf5::hdf5 Threads::Threads)
+  PRIVATE tomlplusplus::tomlplusplus Threads::Threads)
+
+# HDF5: Debian's shared libhdf5 links libcurl (for its S3 driver) and with it ~30 TLS and
+# Kerberos libraries whose start-up costs 4.5 ms per process, a third of the nylon
+# reel-in's time budget (docs/performance.md). The static archive, from the same package,
+# pulls in only the objects we call, so no curl. Fall back to the shared one if absent.
+option(CABLEFIT_STATIC_HDF5 "Link the static HDF5 archive (faster process start-up)" ON)
+set(_hdf5_static "")
+if(CABLEFIT_STATIC_HDF5)
+  foreach(_dir IN LISTS HDF5_LIBRARY_DIRS HDF5_C_LIBRARY_DIRS)
+    if(EXISTS "${_dir}/libhdf5.a")
+      set(_hdf5_static "${_dir}/libhdf5.a")
+    endif()
+  endforeach()
+  if(NOT _hdf5_static)
+    foreach(_lib IN LISTS HDF5_C_LIBRARIES HDF5_LIBRARIES)
+      get_filename_component(_dir "${_lib}" DIRECTORY)
+      if(EXISTS "${_dir}/libhdf5.a")
+        set(_hdf5_static "${_dir}/libhdf5.a")
+      endif()
+    endforeach()
+  endif()
+endif()
+if(_hdf5_static)
+  find_library(CABLEFIT_SZ_LIBRARY NAMES sz)
+  find_package(ZLIB REQUIRED)
+  target_include_directories(cablefit_sim PRIVATE ${HDF5_INCLUDE_DIRS})
+  target_link_libraries(cablefit_sim PRIVATE ${_hdf5_static} ${CABLEFIT_SZ_LIBRARY} ZLIB::ZLIB ${CMAKE_DL_LIBS} m)
+  message(STATUS "cablefit: static HDF5 ${_hdf5_static}")
+else()
+  target_link_libraries(cablefit_sim PRIVATE hdf5::hdf5)
+  message(STATUS "cablefit: shared HDF5")
+endif()

@@ -26,7 +26,12 @@
 #include <vector>
 
 #define CSV_IO_NO_THREAD  // the tables are tiny; no reader thread
+// csv.h copies file names with strncpy into a fixed buffer, which GCC flags; the
+// truncation is its documented behaviour, not ours to fix in a system header.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wstringop-truncation"
 #include <libfccp/csv.h>
+#pragma GCC diagnostic pop
 #include <toml++/toml.h>
 
 #include "src/error.h"
@@ -287,7 +292,10 @@ class Section {
          std::string_view fallback, std::string* chosen = nullptr) {
     std::string allowed;
     for (const auto& [spelling, value] : names) {
-      allowed += (allowed.empty() ? "" : ", ") + ("\"" + std::string(spelling) + "\"");
+      if (!allowed.empty()) allowed += ", ";
+      allowed += '"';
+      allowed += spelling;
+      allowed += '"';
     }
     const toml::node* node = Node(key);
     if (node != nullptr && !node->is_string()) {

@@ -151,7 +151,7 @@ TEST(PaperCases, MeggittNylonBuoyRelaxation) {
   EXPECT_EQ(spec.initial.kind, InitialKind::kHeldStatic);
   EXPECT_DOUBLE_EQ(spec.initial.sphere_x_m, 0.6);
   EXPECT_EQ(spec.model.compression, Compression::kZero);
-  EXPECT_EQ(spec.numerics.nodes, 10);
+  EXPECT_EQ(spec.numerics.nodes, 16);
   EXPECT_DOUBLE_EQ(spec.numerics.duration_s, 8.0);
 }
 
@@ -540,8 +540,10 @@ TEST(CaseFileErrors, SyntaxErrorFromFileNamesPath) {
   const auto dir = ScratchDir("syntax");
   WriteText(dir / "bad.toml", std::string(kBase) + "[winch\n");
   const std::string path = (dir / "bad.toml").string();
-  ExpectFileError(path, ":" + std::to_string(LineOf(std::string(kBase) + "[winch\n", "[winch\n")) +
-                            ":");
+  std::string line_marker = ":";  // built piecewise: GCC 12's -Wrestrict misfires on "x" + string
+  line_marker += std::to_string(LineOf(std::string(kBase) + "[winch\n", "[winch\n"));
+  line_marker += ":";
+  ExpectFileError(path, line_marker);
 }
 
 }  // namespace

@@ -536,5 +536,43 @@ TEST_F(CliTest, UnwritableOutputFailsBeforeSimulating) {
   EXPECT_NE(r.err.find(out), std::string::npos) << r.err;
 }
 
+TEST_F(CliTest, SimulatesABundledCaseEndToEnd) {
+  REQUIRE_BINARY();
+  const std::string case_path = CABLEFIT_SOURCE_DIR "/data/cases/ward_rubber_payout.toml";
+  const fs::path out = dir_ / "payout.h5", csv = dir_ / "payout.csv";
+  const CommandResult r = RunCablefit("simulate " + ShellQuote(case_path) + " --out " +
+                                      ShellQuote(out.string()) + " --csv " + ShellQuote(csv.string()));
+  ASSERT_EQ(r.exit_code, kExitOk) << r.out << r.err;
+  EXPECT_NE(r.out.find("initial top tension"), std::string::npos) << r.out;
+  bool ok = false;
+  const json j = CheckWithH5py(out, &ok);
+  ASSERT_TRUE(ok);
+  EXPECT_TRUE(fs::exists(csv));
+  EXPECT_TRUE(Temporaries().empty());
+}
+
+TEST_F(CliTest, DivergingRunExitsNumericalAndWritesNothing) {
+  REQUIRE_BINARY();
+  // RK4 at a 0.01 s step on the nylon reel-in is ~6x beyond its stability limit.
+  const std::string case_path = CABLEFIT_SOURCE_DIR "/data/cases/ward_nylon_reelin.toml";
+  const fs::path out = dir_ / "diverged.h5", csv = dir_ / "diverged.csv";
+  const CommandResult r = RunCablefit("simulate " + ShellQuote(case_path) + " --step-s 0.01 --out " +
+                                      ShellQuote(out.string()) + " --csv " + ShellQuote(csv.string()));
+  EXPECT_EQ(r.exit_code, kExitNumerical) << r.out << r.err;
+  EXPECT_NE(r.err.find("diverged at t = "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("node"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(csv));
+  EXPECT_TRUE(Temporaries().empty());
+}
+
+TEST_F(CliTest, NumericsOverridesAreValidated) {
+  REQUIRE_BINARY();
+  const std::string case_path = CABLEFIT_SOURCE_DIR "/data/cases/ward_rubber_payout.toml";
+  EXPECT_EQ(RunCablefit("simulate " + ShellQuote(case_path) + " --nodes 2").exit_code, kExitUsage);
+  EXPECT_EQ(RunCablefit("simulate " + ShellQuote(case_path) + " --integrator euler").exit_code, kExitUsage);
+  EXPECT_EQ(RunCablefit("simulate " + ShellQuote(case_path) + " --step-s -1").exit_code, kExitUsage);
+}
+
 }  // namespace
 }  // namespace cablefit
