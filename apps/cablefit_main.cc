@@ -8,6 +8,7 @@
 //   kExitNumerical (NumericalError), kExitIo (IoError and other system errors).
 // Later subcommands (fit, report, validate) follow the same pattern.
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <exception>
 #include <filesystem>
 #include <map>
@@ -15,7 +16,12 @@
 #include <new>
 #include <string>
 #include <system_error>
+#include <vector>
 
+#include "fit/experiment.h"
+#include "fit/experiment_cost.h"
+#include "fit/fit.h"
+#include "fit/fit_output.h"
 #include "src/atomic_file.h"
 #include "src/case_file.h"
 #include "src/error.h"
@@ -176,6 +182,109 @@ void RunSimulate(const SimulateOptions& options, const std::string& command_line
   }
 }
 
+
+// ---------------------------------------------------------------------------------------
+// cablefit fit
+
+struct FitOptions {
+  std::vector<std::string> experiment_paths;
+  std::vector<std::string> free;   // coefficient names to free
+  std::vector<std::string> fix;    // coefficient names to fix
+  std::vector<std::string> bounds; // NAME=LOWER:UPPER (either side may be empty)
+  std::string out_dir = "fit_out";
+  int max_iterations = 50;
+  int threads = 2;
+  bool quiet = false;
+};
+
+CLI::App* AddFitCommand(CLI::App* app, FitOptions* options) {
+  CLI::App* command = app->add_subcommand(
+      "fit", "Fit EA, Cn, Ct, Cm, CD (and optionally CLm, time shifts) to one or more experiments jointly");
+  command->add_option("EXPERIMENT", options->experiment_paths, "Experiment files (docs/experiment-format.md)")
+      ->required();
+  command->add_option("--free", options->free, "Coefficients to fit, comma-separated (EA,Cn,Ct,Cm,CD,CLm)")
+      ->delimiter(',');
+  command->add_option("--fix", options->fix, "Coefficients to hold at the case file's values")->delimiter(',');
+  command->add_option("--bound", options->bounds, "Bounds NAME=LOWER:UPPER, e.g. --bound CD=0.3:0.8");
+  command->add_option("--out,-o", options->out_dir, "Output directory for fit.json and fit.h5 (default fit_out)");
+  command->add_option("--max-iterations", options->max_iterations, "Solver iterations at most (default 50)")
+      ->check(CLI::Range(1, 10000));
+  command->add_option("--threads", options->threads, "Threads evaluating the experiments (default 2)")
+      ->check(CLI::Range(1, 64));
+  command->add_flag("--quiet,-q", options->quiet, "No per-iteration progress");
+  command->footer(
+      "Default: EA, Cn, Ct, Cm, CD free, CLm fixed, each from its case file's value, all >= 0.\n"
+      "Exit codes: 0 converged, 1 usage, 2 input, 3 numerical (also: did not converge; the\n"
+      "outputs are still written), 4 output I/O.");
+  return command;
+}
+
+int CoefficientIndex(const std::string& name, const std::string& option) {
+  for (int k = 0; k < kNumCoefficients; ++k)
+    if (name == kCoefficientNames[k]) return k;
+  throw UsageError(option + " " + name + ": unknown coefficient (one of EA, Cn, Ct, Cm, CD, CLm)");
+}
+
+double ParseBound(const std::string& text, const std::string& spec) {
+  if (text.empty()) return kNotGiven;
+  size_t used = 0;
+  double value = 0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || !std::isfinite(value)) throw UsageError("--bound " + spec + ": '" + text + "' is not a number");
+  return value;
+}
+
+FitSettings MakeFitSettings(const FitOptions& options) {
+  FitSettings settings;
+  for (const std::string& name : options.free) settings.free[CoefficientIndex(name, "--free")] = true;
+  for (const std::string& name : options.fix) {
+    const int k = CoefficientIndex(name, "--fix");
+    for (const std::string& f : options.free)
+      if (f == name) throw UsageError("--free and --fix both name " + name);
+    settings.free[k] = false;
+  }
+  for (const std::string& spec : options.bounds) {
+    const size_t eq = spec.find('='), colon = spec.find(':', eq == std::string::npos ? 0 : eq);
+    if (eq == std::string::npos || colon == std::string::npos)
+      throw UsageError("--bound " + spec + ": expected NAME=LOWER:UPPER");
+    const int k = CoefficientIndex(spec.substr(0, eq), "--bound");
+    settings.bounds[k] = {ParseBound(spec.substr(eq + 1, colon - eq - 1), spec), ParseBound(spec.substr(colon + 1), spec)};
+  }
+  settings.max_iterations = options.max_iterations;
+  settings.threads = options.threads;
+  settings.progress = options.quiet ? nullptr : &std::cout;
+  return settings;
+}
+
+int RunFit(const FitOptions& options, const std::string& command_line) {
+  const FitSettings settings = MakeFitSettings(options);
+  std::vector<Experiment> experiments;
+  for (const std::string& path : options.experiment_paths) experiments.push_back(ReadExperimentFile(path));
+  for (size_t a = 0; a < experiments.size(); ++a)
+    for (size_t b = a + 1; b < experiments.size(); ++b)
+      if (experiments[a].name == experiments[b].name)
+        throw InputError(experiments[b].path + ": experiment name '" + experiments[b].name + "' is also used by " +
+                         experiments[a].path);
+  for (const Experiment& e : experiments)
+    for (const MeasuredHistory& h : e.histories)
+      for (const std::string& w : h.warnings) std::cerr << "cablefit: warning: " << e.name << "/" << h.label << ": " << w << '\n';
+  if (!options.quiet) std::cout << "fitting " << experiments.size() << " experiment(s)\n";
+  const FitResult result = Fit(experiments, settings);
+  std::cout << FormatFitSummary(result);
+  WriteFitOutputs(options.out_dir, result, experiments, command_line);
+  if (!options.quiet) std::cout << "wrote " << options.out_dir << "/fit.json and " << options.out_dir << "/fit.h5\n";
+  if (!result.converged) {
+    std::cerr << "cablefit: error: the fit did not converge: " << result.termination
+              << " (the best parameters so far are written)\n";
+    return kExitNumerical;
+  }
+  return kExitOk;
+}
+
 // ---------------------------------------------------------------------------------------
 
 int Main(int argc, char** argv) {
@@ -189,10 +298,13 @@ int Main(int argc, char** argv) {
   app.footer(
       "Examples:\n"
       "  cablefit simulate CASE [--out RESULT.h5] [--csv RESULT.csv] [--quiet]\n"
-      "  cablefit simulate --help");
+      "  cablefit fit EXPERIMENT [EXPERIMENT ...] [--free Cn,CD] [--fix EA] [--out DIR]\n"
+      "  cablefit simulate --help, cablefit fit --help");
 
   SimulateOptions simulate_options;
   CLI::App* simulate = AddSimulateCommand(&app, &simulate_options);
+  FitOptions fit_options;
+  CLI::App* fit = AddFitCommand(&app, &fit_options);
 
   try {
     app.parse(argc, argv);
@@ -202,6 +314,11 @@ int Main(int argc, char** argv) {
   }
   if (simulate->parsed()) {
     return RunReportingErrors([&] { RunSimulate(simulate_options, command_line); });
+  }
+  if (fit->parsed()) {
+    int code = kExitOk;
+    const int error = RunReportingErrors([&] { code = RunFit(fit_options, command_line); });
+    return error != kExitOk ? error : code;
   }
   std::cerr << "cablefit: error: no subcommand\n";
   return kExitUsage;

@@ -4,6 +4,7 @@ add_library(cablefit_sim
   schedules.cc
   cable_system.cc
   case_file.cc
+  toml_section.cc
   simulation.cc
   statics.cc
   initial_state.cc
@@ -13,8 +14,8 @@ add_library(cablefit_sim
 )
 target_include_directories(cablefit_sim PUBLIC ${CABLEFIT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(cablefit_sim
-  PUBLIC Eigen3::Eigen
-  PRIVATE tomlplusplus::tomlplusplus Threads::Threads)
+  PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus  # toml++: src/toml_section.h includes it
+  PRIVATE Threads::Threads)
 
 # HDF5: Debian's shared libhdf5 links libcurl (for its S3 driver) and with it ~30 TLS and
 # Kerberos libraries whose start-up costs 4.5 ms per process, a third of the nylon

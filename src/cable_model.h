@@ -28,6 +28,7 @@
 #include "src/cable_system.h"
 #include "src/collocation.h"
 #include "src/constitutive.h"
+#include "src/error.h"
 #include "src/ode.h"
 
 namespace cablefit {
@@ -110,7 +111,10 @@ class CableModel {
         qx += col_.D(i, j) * px;
         qy += col_.D(i, j) * py;
       }
-      const double e = std::max(std::hypot(qx, qy) / lambda, 1e-3);
+      // A compressed node is stiff under law P (K = EA/e^2) only if compression is allowed;
+      // under zero/smooth handling it carries nothing.
+      const double floor = sys_.options.compression == Compression::kAllow ? 1e-3 : 1.0;
+      const double e = std::max(std::hypot(qx, qy) / lambda, floor);
       k_max = std::max(k_max, AxialStiffness(e, ValueOf(c_.EA), sys_.options.law));
     }
     const double wavenumber = 1.2 / (col_.sigma[1] * lambda);
@@ -181,6 +185,7 @@ class CableModel {
     w.px[n] = S(top[0]);
     w.py[n] = S(top[1]);
     w.lambda = stretched_speed_ ? y[4 * n] : S(lambda0_ + sys_.winch.Displacement(t));
+    if (!(ValueOf(w.lambda) > 0.02 * lambda0_)) ThrowCableUsedUp(t, ValueOf(w.lambda));
     const S inv_lambda = 1.0 / w.lambda;
     for (int i = 0; i < nodes; ++i) {
       S qx(0.0), qy(0.0);
@@ -193,6 +198,9 @@ class CableModel {
       w.qy[i] = qy * inv_lambda;
       S e = sqrt(w.qx[i] * w.qx[i] + w.qy[i] * w.qy[i]);
       if (ValueOf(e) < 1e-8) e = S(1e-8);
+      // No cable stretches a hundredfold: such a node means the integration has lost
+      // stability (law P keeps Te < EA, so a blow-up stays bounded and would go unseen).
+      if (!(ValueOf(e) < kMaxStretch)) ThrowUnphysicalStretch(t, i, ValueOf(e));
       w.e[i] = e;
       w.tx[i] = w.qx[i] / e;
       w.ty[i] = w.qy[i] / e;
@@ -216,9 +224,10 @@ class CableModel {
       }
       w.dvx[i] = dvx;
       w.dvy[i] = dvy;
-      S te = EffectiveTension(w.e[i], c_.EA, opt.law, opt.compression, sys_.smooth_delta);
-      if (opt.axial_damping_Ns > 0)
-        te += opt.axial_damping_Ns * (w.tx[i] * dvx + w.ty[i] * dvy) * inv_lambda;
+      S eps = LawStrain<S>(w.e[i], opt.law);
+      if (opt.axial_damping_Ns > 0)  // Kelvin–Voigt: c_v de/dt, de/dt = t . D V / lambda
+        eps += (opt.axial_damping_Ns / c_.EA) * (w.tx[i] * dvx + w.ty[i] * dvy) * inv_lambda;
+      const S te = c_.EA * CompressionHandled<S>(eps, opt.compression, sys_.smooth_delta);
       w.te[i] = te;
       w.fx[i] = te * w.tx[i];
       w.fy[i] = te * w.ty[i];
@@ -270,6 +279,19 @@ class CableModel {
       dydt[2 * n + 2 * j + 1] = ay + transport * inv_lambda * w.dvy[j];
     }
     if (stretched_speed_) dydt[4 * n] = w.lambda_dot;
+  }
+
+  static constexpr double kMaxStretch = 100.0;
+
+  [[noreturn]] void ThrowUnphysicalStretch(double t, int node, double e) const {
+    throw NumericalError("integration diverged at t = " + std::to_string(t) + " s: node " + std::to_string(node) +
+                         " is stretched to e = " + std::to_string(e) +
+                         " (unphysical: the scheme has lost stability; reduce numerics.step_s or safety)");
+  }
+  [[noreturn]] void ThrowCableUsedUp(double t, double lambda) const {
+    throw NumericalError("at t = " + std::to_string(t) + " s the winch has reeled in all but " +
+                         std::to_string(lambda) + " m of the " + std::to_string(lambda0_) +
+                         " m of cable (less than 2% left): shorten numerics.duration_s or the schedule");
   }
 
   // Sphere node: weak form (E3) + w0 (E1), or the paper's strong form (E3) alone.

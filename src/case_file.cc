@@ -8,18 +8,12 @@
 // (fast-cpp-csv-parser); its errors name the CSV file and line as well.
 #include "src/case_file.h"
 
-#include <algorithm>
 #include <array>
-#include <cctype>
-#include <cerrno>
 #include <charconv>
-#include <cstring>
+#include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <initializer_list>
-#include <map>
-#include <optional>
-#include <sstream>
+#include <string>
 #include <string_view>
 #include <tuple>
 #include <utility>
@@ -35,354 +29,19 @@
 #include <toml++/toml.h>
 
 #include "src/error.h"
+#include "src/toml_section.h"
 
 namespace cablefit {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// ---------------------------------------------------------------------------------------
-// Rendering values and places for messages.
+using Range = TomlSection::Range;
 
-std::string FormatDouble(double x) {
-  if (std::isnan(x)) return "nan";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  char buffer[64];
-  // Shortest text that reads back to the same double: 0.00404, not 0.0040400000000000002.
-  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), x);
-  return std::string(buffer, result.ptr);
-}
-
-const char* TypeName(const toml::node& node) {
-  switch (node.type()) {
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a floating-point number";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::table: return "a table";
-    case toml::node_type::date: return "a date";
-    case toml::node_type::time: return "a time";
-    case toml::node_type::date_time: return "a date-time";
-    default: return "nothing";
-  }
-}
-
-// The value as the user would recognise it; long arrays are cut short.
-std::string Render(const toml::node& node) {
-  if (const auto* v = node.as_integer()) return std::to_string(v->get());
-  if (const auto* v = node.as_floating_point()) return FormatDouble(v->get());
-  if (const auto* v = node.as_boolean()) return v->get() ? "true" : "false";
-  if (const auto* v = node.as_string()) return "\"" + v->get() + "\"";
-  if (const auto* array = node.as_array()) {
-    constexpr std::size_t kShown = 6;
-    std::string text = "[";
-    for (std::size_t i = 0; i < array->size() && i < kShown; ++i) {
-      if (i > 0) text += ", ";
-      text += Render((*array)[i]);
-    }
-    if (array->size() > kShown) text += ", ... (" + std::to_string(array->size()) + " values)";
-    return text + "]";
-  }
-  if (node.is_table()) return "{...}";
-  std::ostringstream os;  // dates and times
-  node.visit([&os](auto&& n) { os << n; });
-  return os.str();
-}
-
-std::string Position(const std::string& file, const toml::source_position& at) {
-  // toml++ leaves line 0 for nodes it made implicitly; point at the file's start then.
-  const auto line = at.line > 0 ? at.line : 1u;
-  const auto column = at.line > 0 ? at.column : 1u;
-  return file + ":" + std::to_string(line) + ":" + std::to_string(column);
-}
-
-// The unit a key's suffix names, for "must be a positive number of newtons".
-std::string UnitOf(std::string_view key) {
-  static const std::pair<std::string_view, std::string_view> kSuffixes[] = {
-      {"_kg_m3", "kilograms per cubic metre"}, {"_kg_m", "kilograms per metre"},
-      {"_m_s2", "metres per second squared"},  {"_m_s", "metres per second"},
-      {"_Ns", "newton-seconds"},                {"_kg", "kilograms"},
-      {"_N", "newtons"},                        {"_deg", "degrees"},
-      {"_s", "seconds"},                        {"_m", "metres"}};
-  for (const auto& [suffix, unit] : kSuffixes) {
-    if (key.size() > suffix.size() && key.ends_with(suffix)) return std::string(unit);
-  }
-  return "";
-}
-
-// Optimal-string-alignment distance (Levenshtein plus adjacent transpositions, so that
-// "cabel" is closer to "cable" than to "case"), case-insensitive, for "did you mean".
-std::size_t EditDistance(std::string_view a, std::string_view b) {
-  auto same = [](char x, char y) {
-    return std::tolower(static_cast<unsigned char>(x)) ==
-           std::tolower(static_cast<unsigned char>(y));
-  };
-  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
-  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
-  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t cost = same(a[i - 1], b[j - 1]) ? 0 : 1;
-      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
-      if (i > 1 && j > 1 && same(a[i - 1], b[j - 2]) && same(a[i - 2], b[j - 1])) {
-        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
-      }
-    }
-  }
-  return d[a.size()][b.size()];
-}
-
-std::string Suggestion(std::string_view unknown, const std::vector<std::string_view>& known) {
-  std::string_view best;
-  std::size_t best_distance = std::string_view::npos;
-  for (std::string_view candidate : known) {
-    // A key written without its unit suffix ("speed" for "speed_m_s") is the usual slip.
-    const std::size_t distance =
-        candidate.starts_with(unknown) ? 1 : EditDistance(unknown, candidate);
-    // Ties go to the shorter key: "speed" means "speed_m_s", not "speed_reference".
-    if (distance < best_distance ||
-        (distance == best_distance && candidate.size() < best.size())) {
-      best_distance = distance;
-      best = candidate;
-    }
-  }
-  const std::size_t limit = std::max<std::size_t>(2, best.size() / 3);
-  if (best.empty() || best_distance > limit) return "";
-  return "; did you mean '" + std::string(best) + "'?";
-}
-
-// ---------------------------------------------------------------------------------------
-// One table of the case file, with typed, checked accessors.
-
-enum class Range {
-  kFinite,       // any finite number
-  kPositive,     // > 0
-  kNonNegative,  // >= 0
-  kFraction,     // (0, 1]
-  kOpenUnit,     // (0, 1)
-};
-
+// Where the case file is: its name for messages, its directory for CSV paths.
 struct Context {
   std::string file;                 // as given: used in every message
   std::filesystem::path directory;  // anchors relative CSV paths
-};
-
-class Section {
- public:
-  // `table` may be null (the table is absent); messages then point at the file's start.
-  Section(const Context& context, std::string name, const toml::table* table,
-          std::vector<std::string_view> known)
-      : context_(context), name_(std::move(name)), table_(table), known_(std::move(known)) {
-    if (table_ == nullptr) return;
-    for (const auto& [key, node] : *table_) {
-      entries_.emplace(std::string(key.str()), Entry{&key, &node, false});
-    }
-    RejectUnknownKeys();
-  }
-
-  bool Has(std::string_view key) const { return entries_.find(key) != entries_.end(); }
-
-  // Marks `key` as read; null if absent.
-  const toml::node* Node(std::string_view key) {
-    const auto it = entries_.find(key);
-    if (it == entries_.end()) return nullptr;
-    it->second.used = true;
-    return it->second.node;
-  }
-
-  std::string Label(std::string_view key) const { return name_ + "." + std::string(key); }
-
-  // "<file>:<line>:<col>: <table>.<key> = <value>: <message>", at the key.
-  [[noreturn]] void Fail(std::string_view key, const std::string& message) const {
-    const Entry& entry = entries_.at(std::string(key));
-    throw InputError(Position(context_.file, entry.key->source().begin) + ": " + Label(key) +
-                     " = " + Render(*entry.node) + ": " + message);
-  }
-
-  // Same at an element of an array value: "<table>.<key>[i] = <value>: <message>".
-  [[noreturn]] void FailElement(std::string_view key, std::size_t i,
-                                const std::string& message) const {
-    const toml::node& element = (*entries_.at(std::string(key)).node->as_array())[i];
-    throw InputError(Position(context_.file, element.source().begin) + ": " + Label(key) + "[" +
-                     std::to_string(i) + "] = " + Render(element) + ": " + message);
-  }
-
-  // "missing required key <table>.<key>[ <condition>]", at the table's header.
-  [[noreturn]] void FailMissing(std::string_view key, const std::string& condition = "") const {
-    throw InputError(Here() + ": missing required key " + Label(key) +
-                     (condition.empty() ? "" : " " + condition));
-  }
-
-  std::string Here() const {
-    return table_ ? Position(context_.file, table_->source().begin) : context_.file + ":1:1";
-  }
-
-  // ---- numbers -------------------------------------------------------------------------
-  double RequiredNumber(std::string_view key, Range range, const std::string& condition = "") {
-    if (!Has(key)) FailMissing(key, condition);
-    return CheckedNumber(key, *Node(key), range);
-  }
-
-  double OptionalNumber(std::string_view key, Range range, double fallback) {
-    return Has(key) ? CheckedNumber(key, *Node(key), range) : fallback;
-  }
-
-  int Integer(std::string_view key, int low, int high, int fallback) {
-    const toml::node* node = Node(key);
-    if (node == nullptr) return fallback;
-    const auto* value = node->as_integer();
-    const std::string range = "[" + std::to_string(low) + ", " + std::to_string(high) + "]";
-    if (value == nullptr) {
-      Fail(key, std::string("must be an integer in ") + range + ", not " + TypeName(*node));
-    }
-    if (value->get() < low || value->get() > high) Fail(key, "must be an integer in " + range);
-    return static_cast<int>(value->get());
-  }
-
-  // [x, y] of finite numbers.
-  Vec2 Pair(std::string_view key, Vec2 fallback) {
-    if (!Has(key)) return fallback;
-    const std::vector<double> values = Numbers(key, Range::kFinite);
-    if (values.size() != 2) {
-      Fail(key, "must be an array of 2 numbers [x, y], not " + std::to_string(values.size()));
-    }
-    return {values[0], values[1]};
-  }
-
-  std::vector<double> Numbers(std::string_view key, Range range) {
-    const toml::node* node = Node(key);
-    const auto* array = node->as_array();
-    if (array == nullptr) {
-      Fail(key, std::string("must be an array of numbers, not ") + TypeName(*node));
-    }
-    std::vector<double> values;
-    for (std::size_t i = 0; i < array->size(); ++i) {
-      const toml::node& element = (*array)[i];
-      const std::optional<double> value = AsNumber(element);
-      if (!value) {
-        FailElement(key, i, std::string("must be a number, not ") + TypeName(element));
-      }
-      if (const std::string problem = RangeProblem(key, *value, range); !problem.empty()) {
-        FailElement(key, i, problem);
-      }
-      values.push_back(*value);
-    }
-    return values;
-  }
-
-  // ---- other types ---------------------------------------------------------------------
-  bool Bool(std::string_view key, bool fallback) {
-    const toml::node* node = Node(key);
-    if (node == nullptr) return fallback;
-    if (!node->is_boolean()) Fail(key, std::string("must be true or false, not ") + TypeName(*node));
-    return node->as_boolean()->get();
-  }
-
-  std::string String(std::string_view key, const std::string& fallback) {
-    const toml::node* node = Node(key);
-    if (node == nullptr) return fallback;
-    if (!node->is_string()) Fail(key, std::string("must be a string, not ") + TypeName(*node));
-    return node->as_string()->get();
-  }
-
-  // A string from a fixed set; `*chosen` receives the spelling used (for later messages).
-  template <typename E>
-  E Enum(std::string_view key, std::initializer_list<std::pair<std::string_view, E>> names,
-         std::string_view fallback, std::string* chosen = nullptr) {
-    std::string allowed;
-    for (const auto& [spelling, value] : names) {
-      if (!allowed.empty()) allowed += ", ";
-      allowed += '"';
-      allowed += spelling;
-      allowed += '"';
-    }
-    const toml::node* node = Node(key);
-    if (node != nullptr && !node->is_string()) {
-      Fail(key, std::string("must be a string, one of ") + allowed + ", not " + TypeName(*node));
-    }
-    const std::string text = node ? node->as_string()->get() : std::string(fallback);
-    for (const auto& [spelling, value] : names) {
-      if (spelling == text) {
-        if (chosen != nullptr) *chosen = text;
-        return value;
-      }
-    }
-    Fail(key, "unknown value; allowed: " + allowed);
-  }
-
-  // Known keys that are present but were never read belong to another kind/option:
-  // an error, because the user expects them to act.
-  void RejectUnused(const std::string& because) const {
-    const Entry* first = nullptr;
-    for (const auto& [key, entry] : entries_) {
-      if (!entry.used && (first == nullptr || Before(entry, *first))) first = &entry;
-    }
-    if (first != nullptr) Fail(first->key->str(), "not used " + because);
-  }
-
- private:
-  struct Entry {
-    const toml::key* key;
-    const toml::node* node;
-    bool used;
-  };
-
-  static bool Before(const Entry& a, const Entry& b) {
-    const auto& pa = a.key->source().begin;
-    const auto& pb = b.key->source().begin;
-    return std::tie(pa.line, pa.column) < std::tie(pb.line, pb.column);
-  }
-
-  // The first unknown key in file order, so the message points where the reader looks.
-  void RejectUnknownKeys() const {
-    const Entry* first = nullptr;
-    for (const auto& [key, entry] : entries_) {
-      const bool known = std::find(known_.begin(), known_.end(), key) != known_.end();
-      if (!known && (first == nullptr || Before(entry, *first))) first = &entry;
-    }
-    if (first == nullptr) return;
-    const std::string key(first->key->str());
-    throw InputError(Position(context_.file, first->key->source().begin) + ": unknown key '" +
-                     key + "' in [" + name_ + "]" + Suggestion(key, known_));
-  }
-
-  static std::optional<double> AsNumber(const toml::node& node) {
-    // TOML integers are accepted where a real is expected: `EA_N = 9`.
-    if (const auto* v = node.as_integer()) return static_cast<double>(v->get());
-    if (const auto* v = node.as_floating_point()) return v->get();
-    return std::nullopt;
-  }
-
-  static std::string RangeProblem(std::string_view key, double x, Range range) {
-    if (!std::isfinite(x)) return "must be a finite number";
-    const std::string unit = UnitOf(key);
-    switch (range) {
-      case Range::kFinite: return "";
-      case Range::kPositive:
-        if (x > 0) return "";
-        return unit.empty() ? "must be positive" : "must be a positive number of " + unit;
-      case Range::kNonNegative: return x >= 0 ? "" : "must not be negative";
-      case Range::kFraction: return (x > 0 && x <= 1) ? "" : "must be in (0, 1]";
-      case Range::kOpenUnit: return (x > 0 && x < 1) ? "" : "must be in (0, 1)";
-    }
-    return "";
-  }
-
-  double CheckedNumber(std::string_view key, const toml::node& node, Range range) const {
-    const std::optional<double> value = AsNumber(node);
-    if (!value) Fail(key, std::string("must be a number, not ") + TypeName(node));
-    if (const std::string problem = RangeProblem(key, *value, range); !problem.empty()) {
-      Fail(key, problem);
-    }
-    return *value;
-  }
-
-  const Context& context_;
-  std::string name_;
-  const toml::table* table_;
-  std::vector<std::string_view> known_;
-  std::map<std::string, Entry, std::less<>> entries_;
 };
 
 // ---------------------------------------------------------------------------------------
@@ -398,7 +57,7 @@ using CsvReader = io::CSVReader<kColumns, io::trim_chars<' ', '\t'>, io::no_quot
                                 io::throw_on_overflow, io::single_line_comment<'#'>>;
 
 template <std::size_t kColumns, typename... Names>
-Table ReadCsvTable(Section& section, std::string_view key, const Context& context,
+Table ReadCsvTable(const TomlSection& section, std::string_view key, const Context& context,
                    Names... names) {
   const std::string relative = section.String(key, "");
   if (relative.empty()) section.Fail(key, "must name a CSV file");
@@ -453,7 +112,7 @@ Table ReadCsvTable(Section& section, std::string_view key, const Context& contex
 }
 
 // Inline table: `time_key` and `value_keys` are arrays of equal length >= 2.
-Table ReadInlineTable(Section& section, std::string_view time_key,
+Table ReadInlineTable(const TomlSection& section, std::string_view time_key,
                       std::initializer_list<std::string_view> value_keys,
                       const std::string& condition) {
   Table table;
@@ -485,7 +144,8 @@ Table ReadInlineTable(Section& section, std::string_view time_key,
 
 // Either the inline arrays or `table_csv`, never both.
 template <std::size_t kColumns, typename... Names>
-Table ReadScheduleTable(Section& section, const Context& context, const std::string& condition,
+Table ReadScheduleTable(const TomlSection& section, const Context& context,
+                        const std::string& condition,
                         std::initializer_list<std::string_view> value_keys, Names... csv_names) {
   if (section.Has("table_csv")) {
     if (section.Has("table_time_s")) {
@@ -502,40 +162,20 @@ Table ReadScheduleTable(Section& section, const Context& context, const std::str
 // ---------------------------------------------------------------------------------------
 // The sections, in the order their values are needed (water before sphere).
 
-const toml::table* SubTable(const Context& context, const toml::table& root,
-                            std::string_view name) {
-  const toml::node* node = root.get(name);
-  if (node == nullptr) return nullptr;
-  if (!node->is_table()) {
-    throw InputError(Position(context.file, node->source().begin) + ": " + std::string(name) +
-                     " = " + Render(*node) + ": must be a table [" + std::string(name) + "]");
-  }
-  return node->as_table();
-}
-
-Section Open(const Context& context, const toml::table& root, std::string_view name,
-             bool required, std::vector<std::string_view> known) {
-  const toml::table* table = SubTable(context, root, name);
-  if (table == nullptr && required) {
-    throw InputError(context.file + ":1:1: missing required table [" + std::string(name) + "]");
-  }
-  return Section(context, std::string(name), table, std::move(known));
-}
-
 std::string Stem(const std::string& source_name) {
   const std::string stem = std::filesystem::path(source_name).stem().string();
   return stem.empty() ? source_name : stem;
 }
 
 void ReadCase(const Context& context, const toml::table& root, CaseSpec* spec) {
-  Section s = Open(context, root, "case", false, {"name", "description"});
+  const TomlSection s = OpenSection(context.file, root, "case", false, {"name", "description"});
   spec->name = s.String("name", Stem(context.file));
   if (spec->name.empty()) s.Fail("name", "must not be empty");
   spec->description = s.String("description", "");
 }
 
 void ReadWater(const Context& context, const toml::table& root, WaterSpec* water) {
-  Section s = Open(context, root, "water", false,
+  const TomlSection s = OpenSection(context.file, root, "water", false,
                    {"density_kg_m3", "gravity_m_s2", "current_m_s"});
   water->density_kg_m3 = s.OptionalNumber("density_kg_m3", Range::kPositive, 1000.0);
   water->gravity_m_s2 = s.OptionalNumber("gravity_m_s2", Range::kPositive, 9.81);
@@ -543,7 +183,7 @@ void ReadWater(const Context& context, const toml::table& root, WaterSpec* water
 }
 
 void ReadCable(const Context& context, const toml::table& root, CableSpec* cable) {
-  Section s = Open(context, root, "cable", true,
+  const TomlSection s = OpenSection(context.file, root, "cable", true,
                    {"diameter_m", "mass_per_length_kg_m", "saturated_fibre_density_kg_m3", "EA_N",
                     "Cn", "Ct", "Ct_convention", "Cm"});
   cable->diameter_m = s.RequiredNumber("diameter_m", Range::kPositive);
@@ -574,7 +214,7 @@ void ReadCable(const Context& context, const toml::table& root, CableSpec* cable
 
 void ReadSphere(const Context& context, const toml::table& root, const WaterSpec& water,
                 SphereSpec* sphere) {
-  Section s = Open(context, root, "sphere", true,
+  const TomlSection s = OpenSection(context.file, root, "sphere", true,
                    {"diameter_m", "mass_kg", "weight_in_water_N", "CD", "CLm"});
   sphere->diameter_m = s.RequiredNumber("diameter_m", Range::kPositive);
   const double radius = sphere->diameter_m / 2.0;
@@ -602,7 +242,7 @@ void ReadSphere(const Context& context, const toml::table& root, const WaterSpec
 }
 
 void ReadWinch(const Context& context, const toml::table& root, WinchSpec* winch) {
-  Section s = Open(context, root, "winch", true,
+  const TomlSection s = OpenSection(context.file, root, "winch", true,
                    {"initial_length_m", "length_reference", "speed_reference", "kind", "speed_m_s",
                     "start_s", "rise_time_s", "shape", "table_time_s", "table_speed_m_s",
                     "table_csv"});
@@ -613,7 +253,7 @@ void ReadWinch(const Context& context, const toml::table& root, WinchSpec* winch
   std::string kind;
   winch->kind = s.Enum<WinchKind>(
       "kind", {{"fixed", WinchKind::kFixed}, {"ramp", WinchKind::kRamp}, {"table", WinchKind::kTable}},
-      "fixed", &kind);
+      "fixed", {.chosen = &kind});
   const std::string condition = "for winch.kind = \"" + kind + "\"";
   // Accepted for every kind: it states a convention of the winch, like length_reference.
   winch->speed_reference = s.Enum<LengthReference>("speed_reference", references, "unstretched");
@@ -643,7 +283,7 @@ void ReadWinch(const Context& context, const toml::table& root, WinchSpec* winch
 }
 
 void ReadTop(const Context& context, const toml::table& root, TopMotionSpec* top) {
-  Section s = Open(context, root, "top", false,
+  const TomlSection s = OpenSection(context.file, root, "top", false,
                    {"kind", "position_m", "amplitude_m", "period_s", "phase_deg", "start_s",
                     "table_time_s", "table_x_m", "table_y_m", "table_csv"});
   std::string kind;
@@ -651,7 +291,7 @@ void ReadTop(const Context& context, const toml::table& root, TopMotionSpec* top
                                     {{"fixed", TopMotionKind::kFixed},
                                      {"harmonic", TopMotionKind::kHarmonic},
                                      {"table", TopMotionKind::kTable}},
-                                    "fixed", &kind);
+                                    "fixed", {.chosen = &kind});
   const std::string condition = "for top.kind = \"" + kind + "\"";
   if (top->kind != TopMotionKind::kTable) top->position_m = s.Pair("position_m", {0.0, 0.0});
   if (top->kind == TopMotionKind::kHarmonic) {
@@ -678,7 +318,7 @@ void ReadTop(const Context& context, const toml::table& root, TopMotionSpec* top
 
 void ReadInitial(const Context& context, const toml::table& root, const Vec2& top_position,
                  InitialSpec* initial) {
-  Section s = Open(context, root, "initial", false,
+  const TomlSection s = OpenSection(context.file, root, "initial", false,
                    {"kind", "sphere_position_m", "sphere_x_m", "tension_N"});
   std::string kind;
   initial->kind = s.Enum<InitialKind>("kind",
@@ -686,7 +326,7 @@ void ReadInitial(const Context& context, const toml::table& root, const Vec2& to
                                        {"pinned_static", InitialKind::kPinnedStatic},
                                        {"held_static", InitialKind::kHeldStatic},
                                        {"straight", InitialKind::kStraight}},
-                                      "static", &kind);
+                                      "static", {.chosen = &kind});
   const std::string condition = "for initial.kind = \"" + kind + "\"";
   if (initial->kind == InitialKind::kPinnedStatic || initial->kind == InitialKind::kStraight) {
     if (!s.Has("sphere_position_m")) s.FailMissing("sphere_position_m", condition);
@@ -705,7 +345,7 @@ void ReadInitial(const Context& context, const toml::table& root, const Vec2& to
 }
 
 void ReadModel(const Context& context, const toml::table& root, ModelOptions* model) {
-  Section s = Open(context, root, "model", false,
+  const TomlSection s = OpenSection(context.file, root, "model", false,
                    {"law", "compression", "smooth_strain_scale", "axial_damping_Ns",
                     "rotation_term", "sphere_node"});
   model->law = s.Enum<ConstitutiveLaw>(
@@ -715,7 +355,7 @@ void ReadModel(const Context& context, const toml::table& root, ModelOptions* mo
                                            {{"smooth", Compression::kSmooth},
                                             {"zero", Compression::kZero},
                                             {"allow", Compression::kAllow}},
-                                           "smooth", &compression);
+                                           "smooth", {.chosen = &compression});
   if (model->compression == Compression::kSmooth) {
     model->smooth_strain_scale =
         s.OptionalNumber("smooth_strain_scale", Range::kPositive, model->smooth_strain_scale);
@@ -729,7 +369,7 @@ void ReadModel(const Context& context, const toml::table& root, ModelOptions* mo
 
 void ReadNumericsAndOutput(const Context& context, const toml::table& root, NumericsSpec* numerics,
                            OutputSpec* output) {
-  Section s = Open(context, root, "numerics", true,
+  const TomlSection s = OpenSection(context.file, root, "numerics", true,
                    {"nodes", "integrator", "duration_s", "step_s", "safety", "rtol", "atol"});
   numerics->nodes = s.Integer("nodes", 3, 64, numerics->nodes);
   numerics->integrator = s.Enum<IntegratorKind>("integrator",
@@ -747,7 +387,7 @@ void ReadNumericsAndOutput(const Context& context, const toml::table& root, Nume
   numerics->rtol = s.OptionalNumber("rtol", Range::kOpenUnit, numerics->rtol);
   numerics->atol = s.OptionalNumber("atol", Range::kPositive, numerics->atol);
 
-  Section o = Open(context, root, "output", false, {"sample_interval_s"});
+  const TomlSection o = OpenSection(context.file, root, "output", false, {"sample_interval_s"});
   output->sample_interval_s =
       o.OptionalNumber("sample_interval_s", Range::kPositive, output->sample_interval_s);
   if (output->sample_interval_s > numerics->duration_s) {
@@ -760,34 +400,6 @@ void ReadNumericsAndOutput(const Context& context, const toml::table& root, Nume
   }
 }
 
-// Top-level keys must all be the known tables.
-void RejectUnknownTables(const Context& context, const toml::table& root) {
-  static const std::vector<std::string_view> kTables = {
-      "case", "cable", "sphere", "water", "winch", "top", "initial", "model", "numerics", "output"};
-  for (const auto& [key, node] : root) {
-    if (std::find(kTables.begin(), kTables.end(), key.str()) != kTables.end()) continue;
-    const std::string what = node.is_table() ? "unknown table [" + std::string(key.str()) + "]"
-                                             : "unknown top-level key '" +
-                                                   std::string(key.str()) + "'";
-    throw InputError(Position(context.file, key.source().begin) + ": " + what +
-                     Suggestion(key.str(), kTables));
-  }
-}
-
-bool IsBlank(const std::string& text) {
-  return std::all_of(text.begin(), text.end(),
-                     [](unsigned char c) { return std::isspace(c) != 0; });
-}
-
-toml::table ParseToml(const std::string& text, const std::string& source_name) {
-  try {
-    return toml::parse(std::string_view(text), std::string_view(source_name));
-  } catch (const toml::parse_error& error) {
-    throw InputError(Position(source_name, error.source().begin) +
-                     ": TOML syntax error: " + std::string(error.description()));
-  }
-}
-
 }  // namespace
 
 CaseSpec ParseCaseText(const std::string& text, const std::string& source_name) {
@@ -796,7 +408,9 @@ CaseSpec ParseCaseText(const std::string& text, const std::string& source_name) 
   if (root.empty()) throw InputError(source_name + ":1:1: case file has no keys, only comments");
 
   const Context context{source_name, std::filesystem::path(source_name).parent_path()};
-  RejectUnknownTables(context, root);
+  RejectUnknownTables(context.file, root,
+                      {"case", "cable", "sphere", "water", "winch", "top", "initial", "model",
+                       "numerics", "output"});
   CaseSpec spec;
   spec.source_path = source_name;
   spec.source_text = text;
@@ -813,22 +427,7 @@ CaseSpec ParseCaseText(const std::string& text, const std::string& source_name) 
 }
 
 CaseSpec ReadCaseFile(const std::string& path) {
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (!std::filesystem::exists(status)) {
-    throw InputError(path + ": cannot read case file: no such file");
-  }
-  if (std::filesystem::is_directory(status)) {
-    throw InputError(path + ": cannot read case file: it is a directory");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw InputError(path + ": cannot read case file: " + std::strerror(errno));
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError(path + ": cannot read case file: read error");
-  return ParseCaseText(text.str(), path);
+  return ParseCaseText(ReadInputFile(path, "case file"), path);
 }
 
 }  // namespace cablefit

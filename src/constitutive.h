@@ -5,8 +5,8 @@
 // Compression (e < 1 gives Te < 0, an ill-posed transverse problem):
 //   allow:  Te as above;  zero: EA max(0, eps);
 //   smooth: EA delta softplus(eps / delta), exact to exp(-eps/delta) when taut.
-// Strain energy W(e) = int_1^e Te de: EA (e - 1 - ln e) (P) or EA (e - 1)^2 / 2 (L);
-// with compression handling other than allow, W is that of the law actually used.
+// Strain energy W(e) = int_1^e Te de: EA (e - 1 - ln e) (P) or EA (e - 1)^2 / 2 (L), of
+// the elastic law without compression handling (the energy tests run taut or with allow).
 #pragma once
 
 #include <cmath>
@@ -31,21 +31,28 @@ S Softplus(const S& x) {
   return log(1.0 + exp(x));
 }
 
-template <typename S, typename T>
-S EffectiveTension(const S& e, const T& EA, ConstitutiveLaw law, Compression compression,
-                   double delta) {
-  const S eps = LawStrain<S>(e, law);
+// Compression handling applied to a strain measure eps (Te = EA eps before handling).
+template <typename S>
+S CompressionHandled(const S& eps, Compression compression, double delta) {
   switch (compression) {
     case Compression::kAllow:
-      return EA * eps;
+      return eps;
     case Compression::kZero:
-      return ValueOf(eps) > 0.0 ? S(EA * eps) : S(0.0);
+      return ValueOf(eps) > 0.0 ? eps : S(0.0);
     case Compression::kSmooth:
       break;
   }
   // Far above delta the softplus equals its argument to double precision: skip exp/log.
-  if (ValueOf(eps) > 40.0 * delta) return EA * eps;
-  return EA * (delta * Softplus<S>(S(eps / delta)));
+  if (ValueOf(eps) > 40.0 * delta) return eps;
+  return delta * Softplus<S>(S(eps / delta));
+}
+
+// Te(e) of the law with compression handling. Kelvin–Voigt damping, when present, is
+// added to eps before the handling (src/cable_model.h), so a slack cable never pushes.
+template <typename S, typename T>
+S EffectiveTension(const S& e, const T& EA, ConstitutiveLaw law, Compression compression,
+                   double delta) {
+  return EA * CompressionHandled<S>(LawStrain<S>(e, law), compression, delta);
 }
 
 // dTe/de, the axial stiffness that sets the axial wave speed sqrt(K/m) (double only).

@@ -1,6 +1,8 @@
 // Initial states: statics, pinned and held statics, straight lines (see initial_state.h).
 #include "src/initial_state.h"
 
+#include <Eigen/LU>
+
 #include <cmath>
 #include <sstream>
 
@@ -152,6 +154,71 @@ InitialState MakeInitialState(const CaseSpec& spec, const CableSystem& sys, cons
       break;
     }
   return state;
+}
+
+}  // namespace cablefit
+
+namespace cablefit {
+
+Eigen::MatrixXd InitialStateSensitivity(const CaseSpec& spec, const CableSystem& sys, const Collocation& col,
+                                        const InitialState& state) {
+  const int n = col.n;
+  CableModel<double> model(sys, sys.coefficients, col, state.lambda0);
+  const int size = model.Size();
+  Eigen::MatrixXd sensitivity = Eigen::MatrixXd::Zero(size, 6);
+  if (spec.winch.length_reference == LengthReference::kStretched)
+    throw InputError("winch.length_reference = \"stretched\": derivatives with respect to the coefficients are "
+                     "not supported for a stretched initial length (lambda0 would depend on EA)");
+  const InitialKind kind = spec.initial.kind;
+  if (kind == InitialKind::kStraight) {
+    if (!IsGiven(spec.initial.tension_N)) return sensitivity;  // the shape is given outright
+    const double te = spec.initial.tension_N, ea = sys.coefficients.EA;
+    const double de_dea = sys.options.law == ConstitutiveLaw::kPaper ? -te / ((ea - te) * (ea - te)) : -te / (ea * ea);
+    const Vec2 top = sys.top.Position(0.0);
+    const double dx = state.y[0] - top[0], dy = state.y[1] - top[1], distance = std::hypot(dx, dy);
+    for (int j = 0; j < n; ++j) {
+      const double along = (1.0 - col.sigma[j]) * state.lambda0 * de_dea;
+      sensitivity(2 * j, 0) = along * dx / distance;
+      sensitivity(2 * j + 1, 0) = along * dy / distance;
+    }
+    return sensitivity;
+  }
+  // Static: the free coordinates as in SolveStatics.
+  std::vector<int> free;
+  for (int k = 0; k < 2 * n; ++k) {
+    if (kind == InitialKind::kPinnedStatic && k < 2) continue;
+    if (kind == InitialKind::kHeldStatic && k == 0) continue;
+    free.push_back(k);
+  }
+  const int offset = model.VelocityIndex(0, 0);
+  Eigen::MatrixXd jacobian;
+  model.Jacobian(0.0, state.y.data(), &jacobian);
+  Eigen::MatrixXd a_y(free.size(), free.size());
+  for (size_t i = 0; i < free.size(); ++i)
+    for (size_t k = 0; k < free.size(); ++k) a_y(i, k) = jacobian(offset + free[i], free[k]);
+  // dA/dc: the model on coefficients carrying derivative directions.
+  using Ad = Eigen::AutoDiffScalar<Eigen::Matrix<double, 6, 1>>;
+  auto seeded = [](double value, int k) {
+    Ad x(value);
+    x.derivatives().setZero();
+    x.derivatives()[k] = 1.0;
+    return x;
+  };
+  const Coefficients<double>& c = sys.coefficients;
+  const Coefficients<Ad> ca{seeded(c.EA, 0), seeded(c.Cn, 1), seeded(c.Ct, 2),
+                            seeded(c.Cm, 3), seeded(c.CD, 4), seeded(c.CLm, 5)};
+  CableModel<Ad> ad_model(sys, ca, col, state.lambda0);
+  std::vector<Ad> y(size), f(size);
+  for (int i = 0; i < size; ++i) {
+    y[i] = Ad(state.y[i]);
+    y[i].derivatives().setZero();
+  }
+  ad_model.Rhs(0.0, y.data(), f.data());
+  Eigen::MatrixXd a_c(free.size(), 6);
+  for (size_t i = 0; i < free.size(); ++i) a_c.row(i) = f[offset + free[i]].derivatives().transpose();
+  const Eigen::MatrixXd d_free = -a_y.fullPivLu().solve(a_c);
+  for (size_t i = 0; i < free.size(); ++i) sensitivity.row(free[i]) = d_free.row(i);
+  return sensitivity;
 }
 
 }  // namespace cablefit

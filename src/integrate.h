@@ -6,7 +6,8 @@
 //
 // Schemes (model.md §4; equations, coefficients and sources at the top of each file):
 //   kRk4    classical RK4, fixed step (src/integrator_rk4.h)
-//   kBs3    Bogacki–Shampine 3(2), FSAL, PI-controlled adaptive (src/integrator_bs3.h)
+//   kBs3    Bogacki–Shampine 3(2), FSAL, PI-controlled adaptive (src/integrator_bs3.h);
+//           with step_s given, steps of step_s (after a start-up ramp), no error control
 //   kAbm4   Adams–Bashforth–Moulton 4 PECE with RK4 start (src/integrator_abm4.h)
 //   kSdirk3 Alexander's L-stable SDIRK3, double only (src/integrator_sdirk3.h)
 // Without step_s the explicit schemes take their steps from the imaginary-axis
@@ -24,6 +25,7 @@
 // A NumericalError leaves *y at its initial value; no NaN ever reaches *y or the observer.
 #pragma once
 
+#include <algorithm>
 #include <type_traits>
 
 #include "src/error.h"
@@ -52,8 +54,17 @@ IntegratorStats Integrate(const System& system, double t0, double t1,
   switch (options.kind) {
     case IntegratorKind::kRk4:
       return internal::IntegrateRk4(system, t0, t1, y, options, observer);
-    case IntegratorKind::kBs3:
-      return internal::IntegrateBs3(system, t0, t1, y, options, observer);
+    case IntegratorKind::kBs3: {
+      if (!IsGiven(options.step_s)) return internal::IntegrateBs3(system, t0, t1, y, options, observer);
+      // A given step makes BS3 a fixed-step scheme after a short start-up (the step grows
+      // from the initial-step estimate by up to 5x a step): tolerances too loose to reject
+      // anything, the step capped at step_s (and, as always, at the stability limit).
+      IntegratorOptions fixed = options;
+      fixed.rtol = 1e3;
+      fixed.atol = 1e3;
+      fixed.max_step_s = IsGiven(options.max_step_s) ? std::min(options.max_step_s, options.step_s) : options.step_s;
+      return internal::IntegrateBs3(system, t0, t1, y, fixed, observer);
+    }
     case IntegratorKind::kAbm4:
       return internal::IntegrateAbm4(system, t0, t1, y, options, observer);
     case IntegratorKind::kSdirk3:

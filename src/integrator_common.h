@@ -207,7 +207,7 @@ template <class System, typename T>
 double StabilityStep(const System& system, double t, const VectorX<T>& y, double beta,
                      double safety) {
   const double omega = system.MaxFrequency(t, y.data());
-  if (std::isnan(omega) || omega < 0) {
+  if (std::isnan(omega) || omega < 0 || std::isinf(omega)) {
     throw NumericalError("MaxFrequency returned " + FormatNumber(omega) +
                          " at t = " + FormatNumber(t) + " s");
   }

@@ -77,7 +77,9 @@ struct IntegratorOptions {
   double rtol = 1e-6;         // adaptive schemes: per-component tolerance
   double atol = 1e-9;
   double max_step_s = kNotGiven;  // upper bound on any step (e.g. the output interval)
-  int reestimate_every = 100;     // steps between MaxFrequency estimates
+  // Steps between MaxFrequency estimates. Every step by default: omega_max grows like
+  // 1/lambda during reel-in, and an estimate (one D P product) costs far less than a step.
+  int reestimate_every = 1;
   long max_steps = 50'000'000;    // a run that needs more stops with an error
 };
 

@@ -229,15 +229,6 @@ const char* IntegratorName(IntegratorKind kind) {
   return "unknown";
 }
 
-std::string UtcNow() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buffer[32];
-  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buffer;
-}
-
 void WriteContents(const Hdf5Writer& w, hid_t file, const SimulationResult& r,
                    const std::string& command_line) {
   const size_t samples = r.time_s.size();
@@ -252,7 +243,7 @@ void WriteContents(const Hdf5Writer& w, hid_t file, const SimulationResult& r,
   w.StringAttribute(file, "cablefit_version", kVersion);
   w.StringAttribute(file, "git_commit", kGitCommit);
   w.StringAttribute(file, "command_line", command_line);
-  w.StringAttribute(file, "created_utc", UtcNow());
+  w.StringAttribute(file, "created_utc", UtcTimestamp());
   w.DoubleAttribute(file, "wall_time_s", r.wall_time_s);
   w.DoubleAttribute(file, "initial_top_tension_N", r.initial_top_tension_N);
   w.DoubleAttribute(file, "slack_time_s", r.slack_time_s);
@@ -334,6 +325,15 @@ void AppendNumber(std::string* out, double x) {
 
 }  // namespace
 
+std::string UtcTimestamp() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buffer[32];
+  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buffer;
+}
+
 void CheckResultShapes(const SimulationResult& r) {
   const size_t n = r.time_s.size();
   CheckLength("unstretched_length_m", r.unstretched_length_m.size(), n);
@@ -356,18 +356,52 @@ void CheckResultShapes(const SimulationResult& r) {
   CheckMatrix("node_tension_N", r.node_tension_N, n, m);
 }
 
-void WriteResultHdf5(const SimulationResult& result, const std::string& path,
-                     const std::string& command_line) {
-  CheckResultShapes(result);
+namespace {
+
+// Writes an HDF5 file atomically: `contents(writer, file)` fills a new file under a
+// temporary name, which is flushed, closed and renamed over path.
+template <typename Contents>
+void WriteHdf5Atomically(const std::string& path, Contents&& contents) {
   WriteFileAtomically(path, [&](const std::string& temporary) {
     ScopedSilentHdf5Errors silent;
     const Hdf5Writer w(path);
     Handle file(w.Check(H5Fcreate(temporary.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT),
                         "create temporary file '" + temporary + "'"),
                 H5Fclose);
-    WriteContents(w, file.get(), result, command_line);
+    contents(w, file.get());
     w.Check(H5Fflush(file.get(), H5F_SCOPE_LOCAL), "flush the file");
     w.Check(file.Close(), "close the file");
+  });
+}
+
+}  // namespace
+
+void WriteResultHdf5(const SimulationResult& result, const std::string& path,
+                     const std::string& command_line) {
+  CheckResultShapes(result);
+  WriteHdf5Atomically(path, [&](const Hdf5Writer& w, hid_t file) { WriteContents(w, file, result, command_line); });
+}
+
+void WriteResultsHdf5(const std::vector<std::pair<std::string, SimulationResult>>& results,
+                      const std::string& path, const std::string& command_line,
+                      const std::vector<std::pair<std::string, std::string>>& root_attributes) {
+  for (const auto& [name, result] : results) {
+    if (name.empty() || name.find('/') != std::string::npos || name == ".")
+      throw std::invalid_argument("result group name '" + name + "' is empty or contains '/'");
+    CheckResultShapes(result);
+  }
+  WriteHdf5Atomically(path, [&](const Hdf5Writer& w, hid_t file) {
+    w.StringAttribute(file, "format", "cablefit-results");
+    w.IntegerAttribute(file, "format_version", 1);
+    w.StringAttribute(file, "cablefit_version", kVersion);
+    w.StringAttribute(file, "git_commit", kGitCommit);
+    w.StringAttribute(file, "command_line", command_line);
+    w.StringAttribute(file, "created_utc", UtcTimestamp());
+    for (const auto& [key, value] : root_attributes) w.StringAttribute(file, key, value);
+    for (const auto& [name, result] : results) {
+      Handle group = w.CreateGroup(file, name);
+      WriteContents(w, group.get(), result, command_line);
+    }
   });
 }
 

@@ -23,6 +23,8 @@
 #pragma once
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "src/simulation.h"
 
@@ -34,12 +36,24 @@ namespace cablefit {
 void WriteResultHdf5(const SimulationResult& result, const std::string& path,
                      const std::string& command_line = "");
 
+// Several results in one file (e.g. the fitted simulation of each experiment of a fit):
+// each in a group /<name> with the layout above (its attributes on the group); root
+// attributes format ("cablefit-results"), format_version, cablefit_version, git_commit,
+// command_line, created_utc and the given extra string attributes. Names must be
+// non-empty and contain no '/'.
+void WriteResultsHdf5(const std::vector<std::pair<std::string, SimulationResult>>& results,
+                      const std::string& path, const std::string& command_line = "",
+                      const std::vector<std::pair<std::string, std::string>>& root_attributes = {});
+
 // One row per sample, header
 // time_s,top_tension_N,top_wall_tension_N,sphere_tension_N,sphere_wall_tension_N,
 // sphere_x_m,sphere_y_m,sphere_vx_m_s,sphere_vy_m_s,unstretched_length_m,
 // payout_rate_m_s,stretched_length_m,min_tension_N
 // with 17 significant digits (exact round trip). Errors as WriteResultHdf5.
 void WriteResultCsv(const SimulationResult& result, const std::string& path);
+
+// The current UTC time as 2026-12-13T10:45:47Z, recorded in outputs.
+std::string UtcTimestamp();
 
 // Throws std::invalid_argument, naming the field and both sizes, unless every
 // per-sample vector has time_s.size() entries and every node matrix is samples x nodes.

@@ -52,7 +52,9 @@ double CubicSpline::Value(double x) const {
 }
 
 double CubicSpline::Derivative(double x) const {
-  if (x <= x_.front() || x >= x_.back()) return 0.0;
+  // The spline's own slope on [x_0, x_k] (ends included, so that a table that starts
+  // moving is seen to move at its first time); 0 on the constant extensions outside.
+  if (x < x_.front() || x > x_.back()) return 0.0;
   const int i = Segment(x);
   const double h = x_[i + 1] - x_[i], a = (x_[i + 1] - x) / h, b = (x - x_[i]) / h;
   return (y_[i + 1] - y_[i]) / h + ((1 - 3 * a * a) * m_[i] + (3 * b * b - 1) * m_[i + 1]) * h / 6;
@@ -164,7 +166,7 @@ Vec2 TopMotion::Velocity(double t) const {
 std::vector<double> TopMotion::Breakpoints() const {
   switch (spec_.kind) {
     case TopMotionKind::kFixed: return {};
-    case TopMotionKind::kTable: return {x_.front_x(), x_.back_x()};
+    case TopMotionKind::kTable: return x_.knots();  // dU/dt is only C^1 across knots
     case TopMotionKind::kHarmonic: return {spec_.start_s};
   }
   return {};

@@ -27,6 +27,7 @@ class CubicSpline {
   double Integral(double x) const;
   bool empty() const { return x_.empty(); }
   double front_x() const { return x_.front(); }
+  const std::vector<double>& knots() const { return x_; }
   double back_x() const { return x_.back(); }
 
  private:

@@ -44,13 +44,24 @@ class OutputSampler {
     rows_.reserve(samples);
   }
 
+  // Samples every k * interval up to the duration, and the duration itself if the
+  // interval does not divide it.
   void operator()(const DenseStep<double>& step) {
-    while (true) {
-      const double t = next_ * interval_;
-      if (t > step.t1 + 1e-12 * std::max(1.0, step.t1) || t > duration_ * (1 + 1e-12)) break;
+    const double tiny = 1e-12 * std::max(1.0, duration_);
+    while (!done_) {
+      double t = next_ * interval_;
+      if (t > duration_ - tiny) {
+        if (!(result_->time_s.empty() || result_->time_s.back() < duration_ - tiny)) {
+          done_ = true;
+          break;
+        }
+        t = duration_;
+      }
+      if (t > step.t1 + tiny) break;
       step.Evaluate(std::min(t, step.t1), &state_);
       Record(t);
       ++next_;
+      if (t == duration_) done_ = true;
     }
   }
 
@@ -105,8 +116,10 @@ class OutputSampler {
     r.sphere_vy_m_s.push_back(w.vy[0]);
     if (slack) {
       if (!IsGiven(r.first_slack_time_s)) r.first_slack_time_s = t;
-      r.slack_time_s += interval_;
+      if (previous_slack_) r.slack_time_s += t - previous_time_;  // slack across the interval
     }
+    previous_slack_ = slack;
+    previous_time_ = t;
     rows_.push_back({w.px, w.py, w.vx, w.vy, w.te});
   }
 
@@ -115,6 +128,9 @@ class OutputSampler {
   SimulationResult* result_;
   VectorX<double> state_, slope_;
   long next_ = 0;
+  bool previous_slack_ = false;
+  bool done_ = false;
+  double previous_time_ = 0.0;
   std::vector<NodeRow> rows_;
 };
 

@@ -71,10 +71,10 @@ std::string FormatSummary(const SimulationResult& r) {
   }
 
   if (r.slack_time_s > 0.0 || IsGiven(r.first_slack_time_s)) {
-    Line(&out, "slack time (Te < 0)",
+    Line(&out, "slack time (strain <= 0)",
          Format("%.6g s, first at t = %.6g s", r.slack_time_s, r.first_slack_time_s));
   } else {
-    Line(&out, "slack time (Te < 0)", "0 s (never slack)");
+    Line(&out, "slack time (strain <= 0)", "0 s (never slack)");
   }
   Line(&out, "max node y", Format("%.6g m", r.max_node_y_m));
 

@@ -328,5 +328,43 @@ TEST(Divergence, ExplicitStepAboveStabilityLimitStopsWithTimeAndNode) {
   }
 }
 
+// ---------------------------------------------------------------------------------------
+// Observed order of every scheme on the cable itself: the rubber payout through its ramp
+// (0.6 s, N = 8) at fixed steps h, h/2, h/4; the ratio |y_h - y_h/2| / |y_h/2 - y_h/4|
+// tends to 2^p. The steps (h omega_max = 0.2 .. 0.05) are well inside every scheme's
+// stability region and the breakpoint at 0.7 s is outside the run, so the ratio reflects
+// the order alone; accept 2^p within 25%.
+
+double StepRatio(IntegratorKind kind, double h_omega = 0.2) {
+  CaseSpec spec = VerificationCase(Material::kRubber, 1.52, 8);
+  spec.winch.kind = WinchKind::kRamp;
+  spec.winch.speed_m_s = 0.61;
+  spec.winch.rise_time_s = 0.7;
+  ModelUnderTest s(spec);
+  const double h = h_omega / s.model.MaxFrequency(0.0, s.init.y.data());
+  auto run = [&](double step) {
+    VectorX<double> y = s.init.y;
+    IntegratorOptions options;
+    options.kind = kind;
+    options.step_s = 0.6 / std::ceil(0.6 / step);  // equal steps
+    Integrate(s.model, 0.0, 0.6, &y, options, [](const DenseStep<double>&) {});
+    return y;
+  };
+  const VectorX<double> y1 = run(h), y2 = run(h / 2), y4 = run(h / 4);
+  return (y1 - y2).lpNorm<Eigen::Infinity>() / (y2 - y4).lpNorm<Eigen::Infinity>();
+}
+
+TEST(ObservedOrder, EverySchemeOnTheCable) {
+  EXPECT_NEAR(StepRatio(IntegratorKind::kRk4), 16.0, 4.0);
+  // ABM4-PECE's error here is dominated by its h^5 term all the way down to round-off
+  // (ratio 27.7 at h omega = 0.2 and 0.1, then the 1e-11 floor); its asymptotic 16 shows
+  // on the scalar problems of tests/integrators_test.cc. Assert order 4 to 5: 12 .. 40.
+  const double abm4 = StepRatio(IntegratorKind::kAbm4, 0.1);
+  EXPECT_GT(abm4, 12.0);
+  EXPECT_LT(abm4, 40.0);
+  EXPECT_NEAR(StepRatio(IntegratorKind::kBs3), 8.0, 2.0);
+  EXPECT_NEAR(StepRatio(IntegratorKind::kSdirk3), 8.0, 2.0);
+}
+
 }  // namespace
 }  // namespace cablefit

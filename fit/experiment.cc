@@ -1,0 +1,309 @@
+// Reads a TOML experiment file (docs/experiment-format.md): the case it runs (read with
+// ReadCaseFile) and its measured histories (read with ReadHistoryCsv), validated against
+// each other.
+//
+// Strict as the case-file reader (docs/style.md, habit 6): unknown keys are errors with a
+// "did you mean", and every message has the form
+//   <file>:<line>:<column>: <table>.<key> = <value>: <what is wrong>
+// Errors inside the case file keep the case file's own place; errors inside a CSV file name
+// the CSV file, line and column and then the experiment file's line that names it.
+#include "fit/experiment.h"
+
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <initializer_list>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "fit/history_csv.h"
+#include "src/case_file.h"
+#include "src/collocation.h"
+#include "src/error.h"
+#include "src/toml_section.h"
+
+namespace cablefit {
+namespace {
+
+Dimension DimensionOf(Quantity q) {
+  switch (q) {
+    case Quantity::kTopTension:
+    case Quantity::kSphereTension: return Dimension::kForce;
+    case Quantity::kSphereX:
+    case Quantity::kSphereY: return Dimension::kLength;
+    case Quantity::kSphereVx:
+    case Quantity::kSphereVy: return Dimension::kSpeed;
+  }
+  return Dimension::kForce;
+}
+
+// A unit key (time_units, value_units) of a history; nullopt if absent.
+std::optional<Unit> UnitKey(const TomlSection& s, std::string_view key, Dimension dimension,
+                            const std::string& what) {
+  if (!s.Has(key)) return std::nullopt;
+  const std::string spelling = s.String(key, "");
+  const std::optional<Unit> unit = ParseUnit(spelling);
+  if (!unit) {
+    s.Fail(key, "unknown unit; allowed for " + what + ": " + UnitList(dimension));
+  }
+  if (unit->dimension != dimension) {
+    s.Fail(key, std::string("a ") + DimensionName(unit->dimension) + " unit does not fit " + what +
+                    ", a " + DimensionName(dimension) + " (" + UnitList(dimension) + ")");
+  }
+  return unit;
+}
+
+// A file named by `key`, relative to the experiment file's directory; must exist.
+std::string ResolveFile(const TomlSection& s, std::string_view key,
+                        const std::filesystem::path& directory, const char* what) {
+  const std::string relative = s.RequiredString(key);
+  const std::filesystem::path path = (directory / relative).lexically_normal();
+  const std::string shown = path.string();
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (!std::filesystem::exists(status)) s.Fail(key, std::string("no such ") + what + " " + shown);
+  if (std::filesystem::is_directory(status)) {
+    s.Fail(key, shown + " is a directory, not a " + what);
+  }
+  return shown;
+}
+
+struct Context {
+  std::string file;
+  std::filesystem::path directory;
+  const CaseSpec* spec;
+};
+
+const std::initializer_list<std::pair<std::string_view, Quantity>> kQuantities = {
+    {"top_tension", Quantity::kTopTension}, {"sphere_tension", Quantity::kSphereTension},
+    {"sphere_x", Quantity::kSphereX},       {"sphere_y", Quantity::kSphereY},
+    {"sphere_vx", Quantity::kSphereVx},     {"sphere_vy", Quantity::kSphereVy}};
+
+const std::vector<std::string_view> kHistoryKeys = {
+    "label",       "file",     "quantity", "column", "time_column", "headerless",   "time_units",
+    "value_units", "window_s", "sigma",    "sort",   "time_shift",  "time_shift_s", "provenance"};
+
+MeasuredHistory ReadHistory(const Context& context, const toml::table& table, std::size_t index) {
+  const TomlSection s(context.file, "history[" + std::to_string(index) + "]", &table, kHistoryKeys);
+  MeasuredHistory history;
+  history.quantity =
+      s.Enum<Quantity>("quantity", kQuantities, "", {.required = true, .suggest = true});
+  const Dimension dimension = DimensionOf(history.quantity);
+  const std::string quantity_text =
+      std::string("quantity \"") + QuantityName(history.quantity) + "\"";
+  history.label = s.String("label", QuantityName(history.quantity));
+  if (history.label.empty()) s.Fail("label", "must not be empty");
+  history.provenance = s.String("provenance", "");
+
+  // The CSV form and its columns.
+  HistoryCsvOptions options;
+  options.headerless = s.Bool("headerless", false);
+  options.time_unit = UnitKey(s, "time_units", Dimension::kTime, "a time column");
+  options.value_unit = UnitKey(s, "value_units", dimension, quantity_text);
+  options.value_dimension = dimension;
+  options.sort = s.Bool("sort", false);
+  if (options.headerless) {
+    for (std::string_view key : {"column", "time_column"}) {
+      if (s.Has(key)) s.Fail(key, "not used with headerless = true (the columns are x, y)");
+    }
+    if (!options.time_unit) s.FailMissing("time_units", "for headerless = true");
+    if (!options.value_unit) s.FailMissing("value_units", "for headerless = true");
+  } else {
+    options.value_column = s.RequiredString("column", "(or headerless = true)");
+    options.time_column = s.Has("time_column") ? s.RequiredString("time_column") : "time_s";
+  }
+  history.file = ResolveFile(s, "file", context.directory, "history CSV file");
+  options.context = " (history '" + history.label + "' of " + s.At("file") + ")";
+
+  // Sigma: in the value column's units, or "estimate". Checked before the CSV is read
+  // only for its form; converted once the unit is known.
+  if (!s.Has("sigma"))
+    s.FailMissing("sigma", "(a positive number in the column's units, or \"estimate\")");
+  const toml::node& sigma_node = *s.Node("sigma");
+  std::optional<double> sigma_in_file;
+  if (const auto* text = sigma_node.as_string()) {
+    if (text->get() != "estimate") {
+      s.Fail("sigma", "must be a positive number in the value column's units, or \"estimate\"");
+    }
+  } else {
+    sigma_in_file = AsNumber(sigma_node);
+    if (!sigma_in_file) {
+      s.Fail("sigma",
+             std::string("must be a positive number or \"estimate\", not ") + TypeName(sigma_node));
+    }
+    if (!std::isfinite(*sigma_in_file) || !(*sigma_in_file > 0)) {
+      s.Fail("sigma", "must be a positive finite number (a standard deviation) or \"estimate\"");
+    }
+  }
+
+  // Window, checked for its form before the data are read.
+  std::optional<std::pair<double, double>> window;
+  if (s.Has("window_s")) {
+    const toml::node& node = *s.Node("window_s");
+    const auto* array = node.as_array();
+    if (array == nullptr || array->size() != 2) {
+      s.Fail("window_s", "must be an array of 2 numbers [from, to] in seconds");
+    }
+    double bounds[2];
+    for (std::size_t i = 0; i < 2; ++i) {
+      const std::optional<double> value = AsNumber((*array)[i]);
+      if (!value)
+        s.FailElement("window_s", i, std::string("must be a number, not ") + TypeName((*array)[i]));
+      if (!std::isfinite(*value)) s.FailElement("window_s", i, "must be a finite number");
+      bounds[i] = *value;
+    }
+    if (!(bounds[0] < bounds[1])) s.Fail("window_s", "the lower bound must be below the upper");
+    window = std::make_pair(bounds[0], bounds[1]);
+  }
+
+  // Time shift.
+  enum class Shift { kFixed, kFree };
+  const Shift shift =
+      s.Enum<Shift>("time_shift", {{"fixed", Shift::kFixed}, {"free", Shift::kFree}}, "fixed",
+                    {.suggest = true});
+  history.fit_time_shift = shift == Shift::kFree;
+  history.time_shift_s = s.OptionalNumber("time_shift_s", TomlSection::Range::kFinite, 0.0);
+
+  // The data.
+  HistoryCsv csv = ReadHistoryCsv(history.file, options);
+  if (sigma_in_file) history.sigma = *sigma_in_file * csv.value_unit.to_si;
+  history.warnings = std::move(csv.warnings);
+  std::vector<unsigned> lines;
+  for (std::size_t i = 0; i < csv.time_s.size(); ++i) {
+    if (window && (csv.time_s[i] < window->first || csv.time_s[i] > window->second)) continue;
+    history.time_s.push_back(csv.time_s[i]);
+    history.value.push_back(csv.value[i]);
+    lines.push_back(csv.line[i]);
+  }
+  if (history.time_s.empty()) {
+    s.Fail("window_s", "leaves no samples: the data of " + history.file + " span " +
+                           FormatDouble(csv.time_s.front()) + " to " +
+                           FormatDouble(csv.time_s.back()) + " s");
+  }
+
+  // The simulation must cover the data (model time t - shift).
+  const double duration = context.spec->numerics.duration_s;
+  const double margin = history.fit_time_shift ? kFreeTimeShiftMargin_s : 0.0;
+  const std::string_view where = window ? "window_s" : "file";
+  const std::string shift_text =
+      history.time_shift_s != 0.0
+          ? " minus time_shift_s = " + FormatDouble(history.time_shift_s) + " s"
+          : "";
+  const std::string margin_text = history.fit_time_shift
+                                      ? " (with time_shift = \"free\" the data may reach " +
+                                            FormatDouble(kFreeTimeShiftMargin_s) + " s beyond)"
+                                      : "";
+  const double first = history.time_s.front() - history.time_shift_s;
+  const double last = history.time_s.back() - history.time_shift_s;
+  if (first < -margin) {
+    s.Fail(where, "the data start at " + FormatDouble(history.time_s.front()) + " s (" +
+                      history.file + ":" + std::to_string(lines.front()) + ")" + shift_text +
+                      ", before the simulation starts at t = 0" + margin_text);
+  }
+  if (last > duration + margin) {
+    s.Fail(where, "the data run to " + FormatDouble(history.time_s.back()) + " s (" + history.file +
+                      ":" + std::to_string(lines.back()) + ")" + shift_text +
+                      ", past the case's numerics.duration_s = " + FormatDouble(duration) + " s (" +
+                      context.spec->source_path +
+                      "); the simulation must cover the data: lengthen the case or set window_s" +
+                      margin_text);
+  }
+  return history;
+}
+
+}  // namespace
+
+const char* SiUnit(Quantity q) { return SiUnitName(DimensionOf(q)); }
+
+const char* QuantityName(Quantity q) {
+  for (const auto& [name, value] : kQuantities) {
+    if (value == q) return name.data();
+  }
+  return "?";
+}
+
+Experiment ReadExperimentFile(const std::string& path) {
+  Experiment experiment;
+  experiment.path = path;
+  experiment.text = ReadInputFile(path, "experiment file");
+  if (IsBlank(experiment.text)) throw InputError(path + ":1:1: empty experiment file");
+  const toml::table root = ParseToml(experiment.text, path);
+  RejectUnknownTables(path, root, {"experiment", "history", "numerics"});
+
+  // [experiment]
+  const TomlSection s =
+      OpenSection(path, root, "experiment", /*required=*/true,
+                  {"name", "case", "description", "provenance", "cable_group", "sphere_group"});
+  const std::filesystem::path directory = std::filesystem::path(path).parent_path();
+  const std::string stem = std::filesystem::path(path).stem().string();
+  experiment.name = s.String("name", stem.empty() ? path : stem);
+  if (experiment.name.empty()) s.Fail("name", "must not be empty");
+  experiment.description = s.String("description", "");
+  experiment.provenance = s.String("provenance", "");
+  for (auto [key, field] : {std::pair{"cable_group", &experiment.cable_group},
+                            std::pair{"sphere_group", &experiment.sphere_group}}) {
+    if (!s.Has(key)) continue;
+    *field = s.RequiredString(key);
+  }
+  experiment.case_path = ResolveFile(s, "case", directory, "case file");
+  try {
+    experiment.spec = ReadCaseFile(experiment.case_path);
+  } catch (const InputError& error) {
+    throw InputError(std::string(error.what()) + " (the case of " + s.At("case") + ")");
+  }
+
+  // [numerics]: the fit's own discretisation, overriding the case's (a fit evaluates the
+  // model dozens of times; an implicit scheme with large steps suits stiff cases).
+  {
+    const TomlSection n = OpenSection(path, root, "numerics", /*required=*/false, {"nodes", "integrator", "step_s"});
+    NumericsSpec& numerics = experiment.spec.numerics;
+    numerics.nodes = n.Integer("nodes", kMinNodes, kMaxNodes, numerics.nodes);
+    if (n.Has("integrator")) {
+      numerics.integrator = n.Enum<IntegratorKind>("integrator",
+                                                   {{"rk4", IntegratorKind::kRk4},
+                                                    {"bs3", IntegratorKind::kBs3},
+                                                    {"abm4", IntegratorKind::kAbm4},
+                                                    {"sdirk3", IntegratorKind::kSdirk3}},
+                                                   "rk4", {});
+    }
+    numerics.step_s = n.OptionalNumber("step_s", TomlSection::Range::kPositive, numerics.step_s);
+  }
+
+  // [[history]]
+  const toml::node* histories = root.get("history");
+  if (histories == nullptr) {
+    throw InputError(path +
+                     ":1:1: no [[history]]: an experiment needs at least one measured "
+                     "history");
+  }
+  const toml::array* array = histories->as_array();
+  if (array == nullptr || !array->is_array_of_tables() || array->empty()) {
+    throw InputError(Position(path, histories->source().begin) + ": history = " +
+                     Render(*histories) + ": must be an array of tables, [[history]]");
+  }
+  const Context context{path, directory, &experiment.spec};
+  std::map<std::string, std::string> labels;  // label -> where it was given
+  for (std::size_t i = 0; i < array->size(); ++i) {
+    const toml::table& table = *(*array)[i].as_table();
+    MeasuredHistory history = ReadHistory(context, table, i);
+    const TomlSection h(path, "history[" + std::to_string(i) + "]", &table, kHistoryKeys);
+    const std::string here = h.Has("label") ? h.At("label") : h.Here();
+    if (const auto it = labels.find(history.label); it != labels.end()) {
+      const std::string what = "duplicate label \"" + history.label + "\" (first at " + it->second +
+                               "); give each history a unique label";
+      if (h.Has("label")) h.Fail("label", what);
+      throw InputError(here + ": history[" + std::to_string(i) + "] has the default label " +
+                       "(its quantity): " + what);
+    }
+    labels.emplace(history.label, here);
+    experiment.histories.push_back(std::move(history));
+  }
+  return experiment;
+}
+
+}  // namespace cablefit

@@ -1,0 +1,68 @@
+// A tank experiment for identification: a case file (the cable system and the run) and
+// one or more measured histories, each a quantity sampled at times, in SI units, with
+// its measurement standard deviation and provenance (docs/experiment-format.md).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "src/case_spec.h"
+
+namespace cablefit {
+
+// What a history measures. Tensions are effective tensions at a cable end (at the water
+// surface, as in the Ward tests, effective and wall tension agree).
+enum class Quantity {
+  kTopTension,     // at the prescribed end s = lambda (winch, ship, or anchor pin)
+  kSphereTension,  // at the sphere end s = 0
+  kSphereX,        // sphere position, m
+  kSphereY,
+  kSphereVx,       // sphere velocity, m/s
+  kSphereVy,
+};
+
+// The SI unit of a quantity ("N", "m", "m/s").
+const char* SiUnit(Quantity q);
+// Its name in files and messages: "top_tension", "sphere_tension", "sphere_x", ...
+const char* QuantityName(Quantity q);
+
+// How far the data of a history with a free time shift may reach beyond the simulated
+// interval [0, numerics.duration_s] at the shift's start value (docs/experiment-format.md):
+// the fit moves them. With a fixed shift they must lie inside it.
+inline constexpr double kFreeTimeShiftMargin_s = 0.5;
+
+struct MeasuredHistory {
+  std::string file;        // the CSV file it was read from (as resolved)
+  std::string label;       // unique within the experiment; default: the quantity name
+  Quantity quantity = Quantity::kTopTension;
+  std::vector<double> time_s;  // strictly increasing after reading (and sorting, if asked)
+  std::vector<double> value;   // in SI units
+  // Measurement standard deviation in SI units; kNotGiven: estimate from the residuals.
+  double sigma = kNotGiven;
+  bool fit_time_shift = false;    // a free per-history time shift (digitized time origin)
+  double time_shift_s = 0.0;      // start (or fixed) value: model evaluated at t - shift
+  std::string provenance;
+  std::vector<std::string> warnings;  // e.g. "time steps backwards at line 17; sorted"
+};
+
+struct Experiment {
+  std::string name;
+  std::string description;  // [experiment] description, one line for people
+  std::string path;         // the experiment file
+  std::string text;         // its text, recorded in outputs
+  std::string case_path;    // resolved path of its case file
+  CaseSpec spec;            // the case it runs
+  std::vector<MeasuredHistory> histories;
+  std::string provenance;
+  // Sharing in joint fits (fit/fit.h): experiments with the same group share those
+  // coefficients. Empty: the cable group follows the cable's diameter and mass per
+  // length, the sphere group is the experiment's own.
+  std::string cable_group;
+  std::string sphere_group;
+};
+
+// Reads and validates an experiment file and everything it names. Throws InputError
+// naming the file, line (and column) and key or CSV line and column.
+Experiment ReadExperimentFile(const std::string& path);
+
+}  // namespace cablefit

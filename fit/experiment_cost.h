@@ -1,0 +1,55 @@
+// The Ceres cost of one experiment: residual_i = (model(t_i - shift_h) - y_i) / sigma_h for
+// every sample i of every history h, the model sampled from the simulator's dense output
+// (fit/model_sampler.h).
+//
+// Parameter blocks, all of size 1: the six coefficients EA, Cn, Ct, Cm, CD, CLm (in that
+// order; shared with other experiments by passing the same pointers), then one time shift
+// per history. Jacobians are exact: ceres::Jet<double, 6> through the simulation for the
+// coefficients, the dense output's time derivative for the shifts. Evaluate never throws:
+// a failed simulation (e.g. an unphysical trial step) returns false, which Ceres treats
+// as an unsuccessful step, and its message is kept for the report.
+#pragma once
+
+#include <ceres/ceres.h>
+
+#include <algorithm>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "fit/experiment.h"
+#include "fit/model_sampler.h"
+
+namespace cablefit {
+
+inline constexpr int kNumCoefficients = 6;
+inline constexpr const char* kCoefficientNames[kNumCoefficients] = {"EA", "Cn", "Ct", "Cm", "CD", "CLm"};
+
+class ExperimentCost final : public ceres::CostFunction {
+ public:
+  // sigma: per history, SI units (the measurement's, or the current estimate).
+  ExperimentCost(const Experiment& experiment, std::vector<double> sigma);
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+
+  int num_histories() const { return static_cast<int>(experiment_.histories.size()); }
+  // Index of the first residual of history h.
+  int offset(int h) const { return offsets_[h]; }
+  const Experiment& experiment() const { return experiment_; }
+  // The message of the last failed evaluation ("" if none).
+  std::string last_error() const;
+
+ private:
+  std::vector<SampleRequest> Requests(double const* const* parameters) const;
+  int HistoryOf(int residual) const {
+    return static_cast<int>(std::upper_bound(offsets_.begin(), offsets_.end(), residual) - offsets_.begin()) - 1;
+  }
+
+  Experiment experiment_;
+  std::vector<double> sigma_;
+  std::vector<int> offsets_;
+  mutable std::mutex error_mutex_;
+  mutable std::string last_error_;
+};
+
+}  // namespace cablefit

@@ -1,0 +1,417 @@
+// Problem assembly, solution, identifiability and covariance (see fit.h).
+#include "fit/fit.h"
+
+#include <ceres/ceres.h>
+
+#include <Eigen/Dense>
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <iomanip>
+#include <map>
+#include <memory>
+#include <sstream>
+
+#include "fit/experiment_cost.h"
+#include "src/error.h"
+
+namespace cablefit {
+namespace {
+
+std::string Num(double x, int precision = 6) {
+  std::ostringstream s;
+  s.precision(precision);
+  s << x;
+  return s.str();
+}
+
+// A typical magnitude for scaling Jacobian columns: the start value, or for a start of 0
+// (a drag coefficient assumed absent) the size of a small but real drag, 0.01.
+double TypicalScale(const std::string& coefficient, double start) {
+  if (std::fabs(start) > 0) return std::fabs(start);
+  return coefficient == "time_shift" ? 0.01 : 0.01;
+}
+
+struct Parameter {
+  std::string coefficient, group, unit;
+  std::vector<std::string> experiments;
+  double start = 0.0;
+  bool free = false;
+  ParameterBounds bounds;
+  std::string Name() const { return coefficient + " [" + group + "]"; }
+};
+
+std::string CableGroup(const Experiment& e) {
+  if (!e.cable_group.empty()) return e.cable_group;
+  return "cable d=" + Num(e.spec.cable.diameter_m * 1000, 4) + " mm, " +
+         Num(e.spec.cable.mass_per_length_kg_m * 1000, 4) + " g/m";
+}
+
+std::string SphereGroup(const Experiment& e) {
+  return e.sphere_group.empty() ? "sphere of " + e.name : e.sphere_group;
+}
+
+double CoefficientOf(const CaseSpec& spec, int k) {
+  const double values[kNumCoefficients] = {spec.cable.EA_N, spec.cable.Cn, spec.cable.Ct,
+                                           spec.cable.Cm,   spec.sphere.CD, spec.sphere.CLm};
+  return values[k];
+}
+
+// The parameters of a set of experiments and, per experiment, the indices of its blocks
+// (six coefficients, then one time shift per history).
+struct Layout {
+  std::vector<Parameter> parameters;
+  std::vector<std::vector<int>> blocks;
+  std::vector<std::string> warnings;
+};
+
+Layout MakeLayout(const std::vector<Experiment>& experiments, const FitSettings& settings) {
+  Layout layout;
+  std::map<std::pair<int, std::string>, int> index;
+  for (const Experiment& e : experiments) {
+    std::vector<int> blocks;
+    for (int k = 0; k < kNumCoefficients; ++k) {
+      const std::string group = k < 4 ? CableGroup(e) : SphereGroup(e);
+      const auto key = std::make_pair(k, group);
+      const double start = CoefficientOf(e.spec, k);
+      auto it = index.find(key);
+      if (it == index.end()) {
+        Parameter p;
+        p.coefficient = kCoefficientNames[k];
+        p.group = group;
+        p.unit = k == 0 ? "N" : "1";
+        p.start = start;
+        p.free = settings.free[k];
+        p.bounds = settings.bounds[k];
+        it = index.emplace(key, static_cast<int>(layout.parameters.size())).first;
+        layout.parameters.push_back(p);
+      } else if (layout.parameters[it->second].start != start) {
+        layout.warnings.push_back(std::string(kCoefficientNames[k]) + " [" + group + "]: the experiments' case files start it at " +
+                                  Num(layout.parameters[it->second].start) + " and " + Num(start) + "; using " +
+                                  Num(layout.parameters[it->second].start));
+      }
+      layout.parameters[it->second].experiments.push_back(e.name);
+      blocks.push_back(it->second);
+    }
+    for (const MeasuredHistory& h : e.histories) {
+      Parameter p;
+      p.coefficient = "time_shift";
+      p.group = e.name + "/" + h.label;
+      p.unit = "s";
+      p.start = h.time_shift_s;
+      p.free = h.fit_time_shift;
+      p.bounds = {h.time_shift_s - 0.5, h.time_shift_s + 0.5};
+      p.experiments = {e.name};
+      blocks.push_back(static_cast<int>(layout.parameters.size()));
+      layout.parameters.push_back(p);
+    }
+    layout.blocks.push_back(blocks);
+  }
+  // Bounds: physical defaults, then validation of what the user gave.
+  for (Parameter& p : layout.parameters) {
+    if (p.coefficient != "time_shift") {
+      if (!IsGiven(p.bounds.lower)) p.bounds.lower = p.coefficient == "EA" ? 1e-3 * p.start : 0.0;
+      if (!(p.bounds.lower >= 0.0))
+        throw InputError("bounds of " + p.Name() + ": lower bound " + Num(p.bounds.lower) + " is negative (unphysical)");
+    }
+    if (IsGiven(p.bounds.upper) && !(p.bounds.lower < p.bounds.upper))
+      throw InputError("bounds of " + p.Name() + ": lower " + Num(p.bounds.lower) + " is not below upper " + Num(p.bounds.upper));
+    if (p.free && (p.start < p.bounds.lower || (IsGiven(p.bounds.upper) && p.start > p.bounds.upper)))
+      throw InputError(p.Name() + ": start value " + Num(p.start) + " is outside its bounds [" + Num(p.bounds.lower) + ", " +
+                       (IsGiven(p.bounds.upper) ? Num(p.bounds.upper) : std::string("inf")) + "]");
+  }
+  bool any_free = false;
+  for (const Parameter& p : layout.parameters) any_free = any_free || p.free;
+  if (!any_free) throw InputError("fit: no free parameter (free them with --free, e.g. --free Cn,CD)");
+  return layout;
+}
+
+class ProgressPrinter : public ceres::IterationCallback {
+ public:
+  explicit ProgressPrinter(std::ostream* out) : out_(out) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    if (out_ != nullptr) {
+      *out_ << "  iteration " << std::setw(3) << s.iteration << "  cost " << std::setw(12) << std::setprecision(6)
+            << s.cost << "  |gradient| " << std::setw(10) << std::setprecision(3) << s.gradient_max_norm << "  |step| "
+            << std::setw(10) << s.step_norm << (s.step_is_successful ? "" : "  (rejected)") << '\n';
+      out_->flush();
+    }
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  std::ostream* out_;
+};
+
+// One least-squares problem over the layout's parameter values.
+struct Solved {
+  ceres::Solver::Summary summary;
+  std::vector<std::vector<double>> residuals;  // per experiment, in SI after * sigma
+};
+
+}  // namespace
+
+FitResult Fit(const std::vector<Experiment>& experiments, const FitSettings& settings) {
+  const auto start_time = std::chrono::steady_clock::now();
+  if (experiments.empty()) throw InputError("fit: no experiment given");
+  Layout layout = MakeLayout(experiments, settings);
+  FitResult result;
+  result.warnings = layout.warnings;
+  std::deque<double> values;  // stable addresses for Ceres
+  for (const Parameter& p : layout.parameters) values.push_back(p.start);
+
+  // Per-history sigma: given, or estimated (start from 1% of the data's range).
+  std::vector<std::vector<double>> sigma(experiments.size());
+  std::vector<std::vector<bool>> estimated(experiments.size());
+  bool any_estimated = false;
+  for (size_t e = 0; e < experiments.size(); ++e)
+    for (const MeasuredHistory& h : experiments[e].histories) {
+      const bool estimate = !IsGiven(h.sigma);
+      double s = h.sigma;
+      if (estimate) {
+        double lo = h.value.front(), hi = h.value.front();
+        for (double v : h.value) lo = std::min(lo, v), hi = std::max(hi, v);
+        s = std::max(0.01 * (hi - lo), 1e-12);
+      }
+      sigma[e].push_back(s);
+      estimated[e].push_back(estimate);
+      any_estimated = any_estimated || estimate;
+    }
+
+  auto build = [&](ceres::Problem* problem, std::vector<ExperimentCost*>* costs) {
+    for (size_t e = 0; e < experiments.size(); ++e) {
+      auto* cost = new ExperimentCost(experiments[e], sigma[e]);
+      costs->push_back(cost);
+      std::vector<double*> blocks;
+      for (int b : layout.blocks[e]) blocks.push_back(&values[b]);
+      problem->AddResidualBlock(cost, nullptr, blocks);
+    }
+    for (size_t i = 0; i < layout.parameters.size(); ++i) {
+      const Parameter& p = layout.parameters[i];
+      if (!problem->HasParameterBlock(&values[i])) continue;
+      if (!p.free) {
+        problem->SetParameterBlockConstant(&values[i]);
+        continue;
+      }
+      problem->SetParameterLowerBound(&values[i], 0, p.bounds.lower);
+      if (IsGiven(p.bounds.upper)) problem->SetParameterUpperBound(&values[i], 0, p.bounds.upper);
+    }
+  };
+
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::DENSE_QR;
+  options.max_num_iterations = settings.max_iterations;
+  options.num_threads = std::max(1, settings.threads);
+  // 1e-10: a noise-free fit recovers its coefficients to 1e-8, while a fit that ends on a
+  // bound (where Ceres's steps shrink geometrically) stops in ~30 iterations.
+  options.function_tolerance = 1e-10;
+  options.parameter_tolerance = 1e-10;
+  options.gradient_tolerance = 1e-16;
+  ProgressPrinter printer(settings.progress);
+  options.callbacks.push_back(&printer);
+
+  ceres::Solver::Summary summary;
+  const int passes = any_estimated ? 2 : 1;
+  std::unique_ptr<ceres::Problem> problem;
+  std::vector<ExperimentCost*> costs;
+  for (int pass = 0; pass < passes; ++pass) {
+    problem = std::make_unique<ceres::Problem>();
+    costs.clear();
+    build(problem.get(), &costs);
+    if (settings.progress != nullptr && passes > 1)
+      *settings.progress << (pass == 0 ? "pass 1: sigma from 1% of each history's range\n"
+                                       : "pass 2: sigma estimated from the pass-1 residuals\n");
+    ceres::Solve(options, problem.get(), &summary);
+    if (summary.initial_cost < 0 || !std::isfinite(summary.initial_cost)) {
+      // Not a single evaluation at the start values succeeded: nothing to report.
+      std::string reasons;
+      for (ExperimentCost* cost : costs)
+        if (!cost->last_error().empty()) reasons += "; " + cost->last_error();
+      throw NumericalError("fit: the model cannot be evaluated at the start values" + reasons);
+    }
+    if (pass == 0) result.initial_cost = summary.initial_cost;
+    result.iterations += static_cast<int>(summary.iterations.size()) - 1;
+    if (pass + 1 < passes) {
+      // s_h^2 = RSS_h / (n_h - p n_h / n): the free parameters' share of the dof.
+      int free_count = 0, total = 0;
+      for (const Parameter& p : layout.parameters) free_count += p.free;
+      for (const Experiment& e : experiments)
+        for (const MeasuredHistory& h : e.histories) total += static_cast<int>(h.time_s.size());
+      for (size_t e = 0; e < experiments.size(); ++e) {
+        std::vector<double*> blocks;
+        for (int b : layout.blocks[e]) blocks.push_back(&values[b]);
+        std::vector<double> r(costs[e]->num_residuals());
+        if (!costs[e]->Evaluate(blocks.data(), r.data(), nullptr)) continue;
+        for (size_t h = 0; h < experiments[e].histories.size(); ++h) {
+          if (!estimated[e][h]) continue;
+          const int n = static_cast<int>(experiments[e].histories[h].time_s.size());
+          double rss = 0;
+          for (int k = 0; k < n; ++k) rss += std::pow(r[costs[e]->offset(h) + k] * sigma[e][h], 2);
+          const double dof = std::max(1.0, n - free_count * static_cast<double>(n) / total);
+          sigma[e][h] = std::max(std::sqrt(rss / dof), 1e-12);
+        }
+      }
+    }
+  }
+  result.final_cost = summary.final_cost;
+  result.termination = summary.message;
+  result.converged = summary.termination_type == ceres::CONVERGENCE;
+  for (ExperimentCost* cost : costs)
+    if (!cost->last_error().empty()) result.warnings.push_back("a trial step failed: " + cost->last_error());
+  if (!result.converged)
+    result.warnings.push_back("the fit did not converge: " + summary.message);
+
+  // ---- Identifiability: scaled Jacobian of the free parameters at the optimum.
+  std::vector<int> free_index;
+  for (size_t i = 0; i < layout.parameters.size(); ++i)
+    if (layout.parameters[i].free && problem->HasParameterBlock(&values[i])) free_index.push_back(static_cast<int>(i));
+  std::vector<bool> identifiable(layout.parameters.size(), true);
+  std::vector<bool> at_bound(layout.parameters.size(), false);
+  {
+    ceres::Problem::EvaluateOptions eval;
+    for (int i : free_index) eval.parameter_blocks.push_back(&values[i]);
+    double cost = 0;
+    ceres::CRSMatrix crs;
+    problem->Evaluate(eval, &cost, nullptr, nullptr, &crs);
+    Eigen::MatrixXd jac = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+    for (int r = 0; r < crs.num_rows; ++r)
+      for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) jac(r, crs.cols[k]) = crs.values[k];
+    Eigen::VectorXd norms(free_index.size());
+    for (size_t j = 0; j < free_index.size(); ++j) {
+      const Parameter& p = layout.parameters[free_index[j]];
+      jac.col(j) *= TypicalScale(p.coefficient, p.start);
+      norms[j] = jac.col(j).norm();
+    }
+    const double largest = norms.size() ? norms.maxCoeff() : 0.0;
+    for (size_t j = 0; j < free_index.size(); ++j) {
+      const int i = free_index[j];
+      const Parameter& p = layout.parameters[i];
+      if (!(norms[j] > 1e-8 * largest)) {
+        identifiable[i] = false;
+        result.warnings.push_back(p.Name() + " is not identifiable: it has no effect on these data "
+                                  "(its Jacobian column is zero); it stays at " + Num(values[i]));
+        continue;
+      }
+      const double tol = 1e-9 * std::max(1.0, std::fabs(values[i]));
+      if (std::fabs(values[i] - p.bounds.lower) < tol || (IsGiven(p.bounds.upper) && std::fabs(values[i] - p.bounds.upper) < tol)) {
+        at_bound[i] = true;
+        result.warnings.push_back(p.Name() + " ended at its bound " + Num(values[i]) +
+                                  ": the data push it beyond; no standard error is given (a Gaussian interval "
+                                  "does not apply at an active bound)");
+      }
+    }
+    // Near-singular directions among the rest.
+    std::vector<int> kept;
+    for (size_t j = 0; j < free_index.size(); ++j)
+      if (identifiable[free_index[j]] && !at_bound[free_index[j]]) kept.push_back(static_cast<int>(j));
+    if (!kept.empty()) {
+      Eigen::MatrixXd jk(jac.rows(), kept.size());
+      for (size_t c = 0; c < kept.size(); ++c) jk.col(c) = jac.col(kept[c]) / norms[kept[c]];
+      Eigen::JacobiSVD<Eigen::MatrixXd> svd(jk, Eigen::ComputeThinV);
+      const Eigen::VectorXd s = svd.singularValues();
+      for (int m = static_cast<int>(s.size()) - 1; m >= 0 && s[m] < 1e-6 * s[0]; --m) {
+        std::string names;
+        for (size_t c = 0; c < kept.size(); ++c)
+          if (std::fabs(svd.matrixV()(c, m)) > 0.3) {
+            const int i = free_index[kept[c]];
+            identifiable[i] = false;
+            names += (names.empty() ? "" : ", ") + layout.parameters[i].Name();
+          }
+        result.warnings.push_back("not identifiable together: " + names + " (a combination of them leaves the "
+                                  "fit unchanged: scaled singular value " + Num(s[m] / s[0], 3) + "); they are fixed "
+                                  "at their fitted values for the uncertainty");
+      }
+    }
+  }
+
+  // ---- Covariance over the identifiable free parameters, the others held fixed.
+  std::vector<int> cov_index;
+  for (int i : free_index)
+    if (identifiable[i] && !at_bound[i]) cov_index.push_back(i);
+  std::vector<double> std_error(layout.parameters.size(), kNotGiven);
+  Eigen::MatrixXd covariance;
+  if (!cov_index.empty()) {
+    for (int i : free_index)
+      if (!identifiable[i] || at_bound[i]) problem->SetParameterBlockConstant(&values[i]);
+    ceres::Covariance::Options cov_options;
+    cov_options.algorithm_type = ceres::DENSE_SVD;
+    cov_options.num_threads = options.num_threads;
+    ceres::Covariance cov(cov_options);
+    std::vector<const double*> blocks;
+    for (int i : cov_index) blocks.push_back(&values[i]);
+    if (cov.Compute(blocks, problem.get())) {
+      covariance.resize(cov_index.size(), cov_index.size());
+      if (!cov.GetCovarianceMatrix(blocks, covariance.data())) covariance.resize(0, 0);
+    }
+    if (covariance.size() == 0) {
+      result.warnings.push_back("the covariance could not be computed (near-singular J^T J): no standard errors");
+    } else {
+      for (size_t a = 0; a < cov_index.size(); ++a) std_error[cov_index[a]] = std::sqrt(std::max(0.0, covariance(a, a)));
+      result.correlation.resize(cov_index.size(), cov_index.size());
+      for (size_t a = 0; a < cov_index.size(); ++a)
+        for (size_t b = 0; b < cov_index.size(); ++b)
+          result.correlation(a, b) = covariance(a, b) / std::sqrt(covariance(a, a) * covariance(b, b));
+      result.correlation_index = cov_index;
+      for (size_t a = 0; a < cov_index.size(); ++a)
+        for (size_t b = a + 1; b < cov_index.size(); ++b)
+          if (std::fabs(result.correlation(a, b)) > 0.95)
+            result.warnings.push_back("strongly correlated: " + layout.parameters[cov_index[a]].Name() + " and " +
+                                      layout.parameters[cov_index[b]].Name() + " (correlation " +
+                                      Num(result.correlation(a, b), 3) + "): the data constrain mainly a "
+                                      "combination of them; treat their individual intervals with care");
+    }
+  }
+
+  // ---- Results.
+  for (size_t i = 0; i < layout.parameters.size(); ++i) {
+    const Parameter& p = layout.parameters[i];
+    FittedParameter f;
+    f.name = p.Name();
+    f.coefficient = p.coefficient;
+    f.group = p.group;
+    f.experiments = p.experiments;
+    f.unit = p.unit;
+    f.free = p.free;
+    f.identifiable = !p.free || (identifiable[i] && !at_bound[i]);
+    f.start = p.start;
+    f.value = values[i];
+    f.lower = p.bounds.lower;
+    f.upper = p.bounds.upper;
+    f.std_error = std_error[i];
+    if (IsGiven(f.std_error)) {
+      f.ci95_low = f.value - 1.96 * f.std_error;
+      f.ci95_high = f.value + 1.96 * f.std_error;
+    }
+    result.parameters.push_back(f);
+  }
+  for (size_t e = 0; e < experiments.size(); ++e) {
+    Coefficients<double> c;
+    double* fields[kNumCoefficients] = {&c.EA, &c.Cn, &c.Ct, &c.Cm, &c.CD, &c.CLm};
+    for (int k = 0; k < kNumCoefficients; ++k) *fields[k] = values[layout.blocks[e][k]];
+    result.coefficients.push_back(c);
+    std::vector<double*> blocks;
+    for (int b : layout.blocks[e]) blocks.push_back(&values[b]);
+    std::vector<double> r(costs[e]->num_residuals());
+    const bool ok = costs[e]->Evaluate(blocks.data(), r.data(), nullptr);
+    for (size_t h = 0; h < experiments[e].histories.size(); ++h) {
+      const MeasuredHistory& history = experiments[e].histories[h];
+      HistoryFit hf;
+      hf.experiment = experiments[e].name;
+      hf.label = history.label;
+      hf.file = history.file;
+      hf.quantity = history.quantity;
+      hf.samples = static_cast<int>(history.time_s.size());
+      hf.sigma = sigma[e][h];
+      hf.sigma_estimated = estimated[e][h];
+      double ss = 0;
+      for (int k = 0; k < hf.samples; ++k) ss += std::pow(ok ? r[costs[e]->offset(h) + k] : NAN, 2);
+      hf.rms_normalised_residual = std::sqrt(ss / hf.samples);
+      hf.rms_residual = hf.rms_normalised_residual * hf.sigma;
+      result.histories.push_back(hf);
+    }
+  }
+  result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+  return result;
+}
+
+}  // namespace cablefit

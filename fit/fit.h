@@ -1,0 +1,86 @@
+// Identification of the coefficients EA, Cn, Ct, Cm, CD, CLm (and per-history time
+// shifts) from one or several experiments by weighted nonlinear least squares:
+//   minimise 1/2 sum_h sum_i ((model_h(t_i - shift_h; p) - y_hi) / sigma_h)^2
+// with Ceres (Levenberg–Marquardt, exact Jacobians, residual blocks evaluated in
+// parallel), then the uncertainty from ceres::Covariance, cov(p) = (J^T J)^-1 at the
+// optimum (sigma_h estimated from the residuals, s_h^2 = RSS_h / (n_h - p n_h / n),
+// where an experiment asks for it), with an identifiability check that names the
+// parameters the data cannot determine instead of reporting a confident wrong number.
+//
+// Sharing: the cable coefficients (EA, Cn, Ct, Cm) of experiments with the same cable
+// (diameter and mass per length) are one parameter; the sphere's (CD, CLm) are one per
+// experiment. Experiment files may name groups to share differently
+// (docs/experiment-format.md).
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "fit/experiment.h"
+#include "src/cable_system.h"
+
+namespace cablefit {
+
+struct ParameterBounds {
+  double lower = kNotGiven;
+  double upper = kNotGiven;
+};
+
+struct FitSettings {
+  // EA, Cn, Ct, Cm, CD free; CLm fixed (the five), in kCoefficientNames order.
+  std::array<bool, 6> free = {true, true, true, true, true, false};
+  std::array<ParameterBounds, 6> bounds;  // user bounds; defaults: >= 0 (EA > 0)
+  int max_iterations = 50;
+  int threads = 2;
+  std::ostream* progress = nullptr;  // per-iteration lines (cost, gradient norm, step)
+};
+
+struct FittedParameter {
+  std::string name;         // "EA [cable d=1.5 mm, 1.18 g/m]", "time_shift [exp/label]"
+  std::string coefficient;  // "EA" ... "CLm", or "time_shift"
+  std::string group;
+  std::vector<std::string> experiments;
+  std::string unit;  // "N", "1", "s"
+  bool free = false;
+  bool identifiable = true;
+  double start = 0.0, value = 0.0;
+  double std_error = kNotGiven;  // not given for fixed or unidentifiable parameters
+  double ci95_low = kNotGiven, ci95_high = kNotGiven;
+  double lower = kNotGiven, upper = kNotGiven;
+};
+
+struct HistoryFit {
+  std::string experiment, label, file;
+  Quantity quantity;
+  int samples = 0;
+  double sigma = 0.0;  // SI
+  bool sigma_estimated = false;
+  double rms_residual = 0.0;             // SI
+  double rms_normalised_residual = 0.0;  // in units of sigma
+};
+
+struct FitResult {
+  std::vector<FittedParameter> parameters;
+  // Correlations among the free identifiable parameters; correlation_index[i] is the
+  // index in `parameters` of row/column i.
+  Eigen::MatrixXd correlation;
+  std::vector<int> correlation_index;
+  double initial_cost = 0.0, final_cost = 0.0;
+  int iterations = 0;
+  std::string termination;
+  bool converged = false;
+  double wall_time_s = 0.0;
+  std::vector<HistoryFit> histories;
+  std::vector<std::string> warnings;
+  // Per experiment (in input order): the fitted coefficients.
+  std::vector<Coefficients<double>> coefficients;
+};
+
+// Throws InputError for an impossible request (no free parameter, bounds that exclude
+// the start, lower > upper), naming the parameter.
+FitResult Fit(const std::vector<Experiment>& experiments, const FitSettings& settings);
+
+}  // namespace cablefit

@@ -1,0 +1,139 @@
+// fit.json, fit.h5 and the printed summary of a fit (see fit_output.h).
+#include "fit/fit_output.h"
+
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <system_error>
+
+#include "fit/model_sampler.h"
+#include "src/atomic_file.h"
+#include "src/error.h"
+#include "src/result_writer.h"
+#include "src/simulation.h"
+#include "src/version.h"
+
+namespace cablefit {
+namespace {
+
+using nlohmann::json;
+
+json Number(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+
+}  // namespace
+
+std::string FitResultJson(const FitResult& r, const std::vector<Experiment>& experiments,
+                          const std::string& command_line) {
+  json doc;
+  doc["format"] = "cablefit-fit";
+  doc["format_version"] = 1;
+  doc["cablefit_version"] = kVersion;
+  doc["git_commit"] = kGitCommit;
+  doc["command_line"] = command_line;
+  doc["created_utc"] = UtcTimestamp();
+  json parameters = json::array();
+  for (const FittedParameter& p : r.parameters) {
+    parameters.push_back({{"name", p.name},
+                          {"coefficient", p.coefficient},
+                          {"group", p.group},
+                          {"experiments", p.experiments},
+                          {"unit", p.unit},
+                          {"free", p.free},
+                          {"identifiable", p.identifiable},
+                          {"start", p.start},
+                          {"value", p.value},
+                          {"std_error", Number(p.std_error)},
+                          {"ci95", {Number(p.ci95_low), Number(p.ci95_high)}},
+                          {"bounds", {Number(p.lower), Number(p.upper)}}});
+  }
+  doc["parameters"] = parameters;
+  json names = json::array();
+  for (int i : r.correlation_index) names.push_back(r.parameters[i].name);
+  json matrix = json::array();
+  for (int a = 0; a < r.correlation.rows(); ++a) {
+    json row = json::array();
+    for (int b = 0; b < r.correlation.cols(); ++b) row.push_back(Number(r.correlation(a, b)));
+    matrix.push_back(row);
+  }
+  doc["correlation"] = {{"parameters", names}, {"matrix", matrix}};
+  doc["solver"] = {{"initial_cost", r.initial_cost}, {"final_cost", r.final_cost},
+                   {"iterations", r.iterations},     {"termination", r.termination},
+                   {"converged", r.converged},       {"wall_time_s", r.wall_time_s}};
+  json exps = json::array();
+  for (const Experiment& e : experiments) {
+    json histories = json::array();
+    for (const HistoryFit& h : r.histories) {
+      if (h.experiment != e.name) continue;
+      histories.push_back({{"label", h.label},
+                           {"file", h.file},
+                           {"quantity", QuantityName(h.quantity)},
+                           {"unit", SiUnit(h.quantity)},
+                           {"samples", h.samples},
+                           {"sigma", h.sigma},
+                           {"sigma_estimated", h.sigma_estimated},
+                           {"rms_residual", Number(h.rms_residual)},
+                           {"rms_normalised_residual", Number(h.rms_normalised_residual)}});
+    }
+    exps.push_back({{"name", e.name}, {"path", e.path}, {"case_path", e.case_path}, {"histories", histories}});
+  }
+  doc["experiments"] = exps;
+  doc["warnings"] = r.warnings;
+  return doc.dump(2) + "\n";
+}
+
+void WriteFitOutputs(const std::string& dir, const FitResult& result, const std::vector<Experiment>& experiments,
+                     const std::string& command_line) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw IoError("cannot create output directory '" + dir + "': " + ec.message());
+  const std::string json_path = (std::filesystem::path(dir) / "fit.json").string();
+  const std::string h5_path = (std::filesystem::path(dir) / "fit.h5").string();
+  CheckOutputPath(json_path);
+  CheckOutputPath(h5_path);
+  std::vector<std::pair<std::string, SimulationResult>> results;
+  for (size_t e = 0; e < experiments.size(); ++e) {
+    SimulationResult sim = Simulate(WithCoefficients(experiments[e].spec, result.coefficients[e]));
+    results.emplace_back(experiments[e].name, std::move(sim));
+  }
+  WriteResultsHdf5(results, h5_path, command_line, {{"fit_json", "fit.json"}});
+  WriteFileAtomically(json_path, FitResultJson(result, experiments, command_line));
+}
+
+std::string FormatFitSummary(const FitResult& r) {
+  std::ostringstream out;
+  char line[512];
+  std::snprintf(line, sizeof line, "%-44s %12s %12s %12s %25s\n", "parameter", "start", "value", "std error",
+                "95% interval");
+  out << line;
+  for (const FittedParameter& p : r.parameters) {
+    if (!p.free && p.coefficient == "time_shift") continue;
+    std::string interval = "-";
+    if (IsGiven(p.std_error)) {
+      char buffer[64];
+      std::snprintf(buffer, sizeof buffer, "[%.5g, %.5g]", p.ci95_low, p.ci95_high);
+      interval = buffer;
+    }
+    const std::string status = !p.free ? " (fixed)" : (!p.identifiable ? " (not identifiable)" : "");
+    char se[32] = "-";
+    if (IsGiven(p.std_error)) std::snprintf(se, sizeof se, "%.4g", p.std_error);
+    std::snprintf(line, sizeof line, "%-44s %12.6g %12.6g %12s %25s%s\n", (p.name + " " + p.unit).c_str(), p.start,
+                  p.value, se, interval.c_str(), status.c_str());
+    out << line;
+  }
+  for (const HistoryFit& h : r.histories) {
+    std::snprintf(line, sizeof line, "  %s/%s: %d samples, RMS residual %.4g %s (%.3g sigma, sigma %.4g%s)\n",
+                  h.experiment.c_str(), h.label.c_str(), h.samples, h.rms_residual, SiUnit(h.quantity),
+                  h.rms_normalised_residual, h.sigma, h.sigma_estimated ? " estimated" : "");
+    out << line;
+  }
+  std::snprintf(line, sizeof line, "cost %.6g -> %.6g in %d iterations, %.2f s: %s\n", r.initial_cost, r.final_cost,
+                r.iterations, r.wall_time_s, r.termination.c_str());
+  out << line;
+  for (const std::string& w : r.warnings) out << "warning: " << w << '\n';
+  return out.str();
+}
+
+}  // namespace cablefit

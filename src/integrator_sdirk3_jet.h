@@ -1,0 +1,150 @@
+// Alexander's SDIRK3 (coefficients in src/integrator_sdirk3.h) on a system whose scalar
+// is a dual number (ceres::Jet: members .a and .v), so that forward sensitivities with
+// respect to the parameters seeded in the duals come out of the implicit scheme with
+// large, stiffness-free steps.
+//
+// Each stage K_i = f(t_i, z_i + h gamma K_i), z_i = y + h sum_{j<i} a_ij K_j, is solved
+// by simplified Newton on the dual-valued K with one real matrix M = I - h gamma J
+// (J = df/dy in double from the paired double system, refreshed every few steps):
+//   K <- K - M^-1 (K - f(t_i, z_i + h gamma K)),
+// M^-1 applied to the value and to every dual column. At convergence the residual is zero
+// in the duals too, which is the implicit-function theorem for the stage: the duals are
+// the exact sensitivities of the discrete scheme (model.md §4.3), while M, which only
+// steers the iteration, can be old. Fixed steps (step_s, default 1e-3 s) split between
+// breakpoints; stiffly accurate, so y_{n+1} = z_3 + h gamma K_3 and f_{n+1} = K_3 feed the
+// cubic Hermite dense output.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "src/error.h"
+#include "src/integrator_common.h"
+#include "src/integrator_sdirk3.h"
+#include "src/ode.h"
+
+namespace cablefit {
+
+// JetSystem: Scalar = a dual type with .a (double) and .v (Eigen vector of K duals);
+// DoubleSystem: the same equations on double, providing Jacobian(t, y, J).
+template <class JetSystem, class DoubleSystem, class Observer>
+IntegratorStats IntegrateSdirk3Jet(const JetSystem& system, const DoubleSystem& double_system, double t0,
+                                   double t1, VectorX<typename JetSystem::Scalar>* y,
+                                   const IntegratorOptions& options, Observer&& observer) {
+  using T = typename JetSystem::Scalar;
+  constexpr int K = decltype(T().v)::RowsAtCompileTime;
+  using internal::kSdirk3A21;
+  using internal::kSdirk3B1;
+  using internal::kSdirk3B2;
+  using internal::kSdirk3C2;
+  using internal::kSdirk3Gamma;
+  const Eigen::Index n = y->size();
+  const double h_max = IsGiven(options.step_s) ? options.step_s : internal::kSdirk3DefaultStep;
+  const int kJacobianEvery = 10;  // steps between refreshes of the iteration matrix
+  const int kMaxIterations = 12;
+
+  IntegratorStats stats;
+  VectorX<T> yn = *y, fn(n), ynew(n), fnew(n), z(n), stage(n), f(n);
+  VectorX<T> kstage[3] = {VectorX<T>(n), VectorX<T>(n), VectorX<T>(n)};
+  Eigen::MatrixXd jacobian, residual(n, K + 1), correction(n, K + 1);
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  VectorX<double> values(n);
+  double lu_step = -1.0;
+  int steps_since_jacobian = kJacobianEvery;
+
+  auto refresh = [&](double t, const VectorX<T>& at, double h) {
+    for (Eigen::Index i = 0; i < n; ++i) values[i] = at[i].a;
+    double_system.Jacobian(t, values.data(), &jacobian);
+    ++stats.jacobian_evaluations;
+    lu.compute(Eigen::MatrixXd::Identity(n, n) - h * kSdirk3Gamma * jacobian);
+    ++stats.lu_factorizations;
+    lu_step = h;
+    steps_since_jacobian = 0;
+  };
+  auto rhs = [&](double t, const VectorX<T>& at, VectorX<T>* out) {
+    system.Rhs(t, at.data(), out->data());
+    ++stats.rhs_evaluations;
+  };
+  // Solves stage i in place of kstage[i] (guess on entry). Returns false if Newton fails.
+  auto solve_stage = [&](double t, double h, int i) {
+    VectorX<T>& k = kstage[i];
+    double previous = INFINITY;
+    for (int iter = 0; iter < kMaxIterations; ++iter) {
+      stage = z + (h * kSdirk3Gamma) * k;
+      rhs(t, stage, &f);
+      ++stats.newton_iterations;
+      for (Eigen::Index r = 0; r < n; ++r) {
+        const T g = k[r] - f[r];
+        residual(r, 0) = g.a;
+        residual.row(r).tail(K) = g.v.transpose();
+      }
+      correction = lu.solve(residual);
+      double change = 0.0;
+      for (Eigen::Index r = 0; r < n; ++r) {
+        k[r].a -= correction(r, 0);
+        k[r].v -= correction.row(r).tail(K).transpose();
+        const double scale = options.atol + options.rtol * std::fabs(yn[r].a);
+        change = std::max(change, h * kSdirk3Gamma * correction.row(r).cwiseAbs().maxCoeff() / scale);
+      }
+      if (!std::isfinite(change)) return false;
+      // Converged when the last correction is 1% of the tolerances (values and duals), or
+      // when it has stopped shrinking below them (the round-off floor).
+      if (change < 1e-2 || (iter >= 2 && change < 1.0 && change >= 0.9 * previous)) return true;
+      previous = change;
+    }
+    return false;
+  };
+
+  internal::CheckState(system, t0, yn, 0.0, IntegratorKind::kSdirk3);
+  rhs(t0, yn, &fn);
+  double t = t0;
+  for (double b : internal::SegmentEnds(system.Breakpoints(), t0, t1)) {
+    const double a = t;
+    const long count = internal::EqualStepCount(b - a, h_max);
+    for (long s = 1; s <= count; ++s) {
+      if (stats.steps >= options.max_steps) internal::ThrowMaxSteps(options.max_steps, t, t0, t1, h_max, IntegratorKind::kSdirk3);
+      const double t_new = (s == count) ? b : a + (b - a) * (static_cast<double>(s) / count);
+      const double h = t_new - t;
+      bool ok = false;
+      for (int attempt = 0; attempt < 2 && !ok; ++attempt) {
+        if (attempt > 0 || steps_since_jacobian >= kJacobianEvery || std::fabs(h - lu_step) > 1e-10 * h)
+          refresh(t, yn, h);
+        ok = true;
+        kstage[0] = fn;
+        z = yn;
+        ok = ok && solve_stage(t + kSdirk3Gamma * h, h, 0);
+        if (ok) {
+          kstage[1] = kstage[0];
+          z = yn + (h * kSdirk3A21) * kstage[0];
+          ok = solve_stage(t + kSdirk3C2 * h, h, 1);
+        }
+        if (ok) {
+          kstage[2] = kstage[1];
+          z = yn + (h * kSdirk3B1) * kstage[0] + (h * kSdirk3B2) * kstage[1];
+          ok = solve_stage(t_new, h, 2);
+        }
+      }
+      if (!ok)
+        throw NumericalError("integration failed at t = " + std::to_string(t) + " s: the sdirk3 stage equations do not "
+                             "converge with a fresh Jacobian (step " + std::to_string(h) + " s); reduce numerics.step_s");
+      ynew = z + (h * kSdirk3Gamma) * kstage[2];
+      fnew = kstage[2];
+      internal::CheckState(system, t_new, ynew, h, IntegratorKind::kSdirk3);
+      ++stats.steps;
+      ++steps_since_jacobian;
+      stats.min_step_s = stats.steps == 1 ? h : std::min(stats.min_step_s, h);
+      stats.max_step_s = std::max(stats.max_step_s, h);
+      observer(DenseStep<T>{t, t_new, &yn, &fn, &ynew, &fnew});
+      std::swap(yn, ynew);
+      std::swap(fn, fnew);
+      t = t_new;
+    }
+  }
+  *y = yn;
+  return stats;
+}
+
+}  // namespace cablefit
