@@ -195,6 +195,7 @@ struct FitOptions {
   int max_iterations = 50;
   int threads = 2;
   bool quiet = false;
+  bool numeric_jacobian = false;  // hidden: central-difference Jacobians (bench/fit_bench.py)
 };
 
 CLI::App* AddFitCommand(CLI::App* app, FitOptions* options) {
@@ -212,6 +213,11 @@ CLI::App* AddFitCommand(CLI::App* app, FitOptions* options) {
   command->add_option("--threads", options->threads, "Threads evaluating the experiments (default 2)")
       ->check(CLI::Range(1, 64));
   command->add_flag("--quiet,-q", options->quiet, "No per-iteration progress");
+  // Hidden from --help (an empty group): Jacobians by central differences instead of the
+  // exact ones, for cross-checks and bench/fit_bench.py only (fit/numeric_experiment_cost.h).
+  command->add_flag("--numeric-jacobian", options->numeric_jacobian,
+                    "Central-difference Jacobians instead of exact ones (benchmark only)")
+      ->group("");
   command->footer(
       "Default: EA, Cn, Ct, Cm, CD free, CLm fixed, each from its case file's value, all >= 0.\n"
       "Exit codes: 0 converged, 1 usage, 2 input, 3 numerical (also: did not converge; the\n"
@@ -256,6 +262,7 @@ FitSettings MakeFitSettings(const FitOptions& options) {
   }
   settings.max_iterations = options.max_iterations;
   settings.threads = options.threads;
+  settings.numeric_jacobian = options.numeric_jacobian;
   settings.progress = options.quiet ? nullptr : &std::cout;
   return settings;
 }

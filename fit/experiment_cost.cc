@@ -7,8 +7,9 @@
 
 namespace cablefit {
 
-ExperimentCost::ExperimentCost(const Experiment& experiment, std::vector<double> sigma)
-    : experiment_(experiment), sigma_(std::move(sigma)) {
+ExperimentCost::ExperimentCost(const Experiment& experiment, std::vector<double> sigma, std::vector<double> scales)
+    : experiment_(experiment), sigma_(std::move(sigma)), scales_(std::move(scales)) {
+  if (scales_.empty()) scales_.assign(kNumCoefficients + experiment_.histories.size(), 1.0);
   int total = 0;
   for (const MeasuredHistory& h : experiment_.histories) {
     offsets_.push_back(total);
@@ -29,7 +30,7 @@ std::vector<SampleRequest> ExperimentCost::Requests(double const* const* paramet
   requests.reserve(num_residuals());
   for (size_t h = 0; h < experiment_.histories.size(); ++h) {
     const MeasuredHistory& history = experiment_.histories[h];
-    const double shift = parameters[kNumCoefficients + h][0];
+    const double shift = scales_[kNumCoefficients + h] * parameters[kNumCoefficients + h][0];
     for (double t : history.time_s) requests.push_back({history.quantity, t - shift});
   }
   return requests;
@@ -48,8 +49,8 @@ bool ExperimentCost::Evaluate(double const* const* parameters, double* residuals
     std::vector<std::array<double, kNumCoefficients>> derivatives;
     if (want_coefficients) {
       using Jet = ceres::Jet<double, kNumCoefficients>;
-      const Coefficients<Jet> c{Jet(parameters[0][0], 0), Jet(parameters[1][0], 1), Jet(parameters[2][0], 2),
-                                Jet(parameters[3][0], 3), Jet(parameters[4][0], 4), Jet(parameters[5][0], 5)};
+      auto p = [&](int k) { return scales_[k] * parameters[k][0]; };
+      const Coefficients<Jet> c{Jet(p(0), 0), Jet(p(1), 1), Jet(p(2), 2), Jet(p(3), 3), Jet(p(4), 4), Jet(p(5), 5)};
       const ModelSamples<Jet> samples = SampleModel(experiment_.spec, c, requests);
       derivatives.resize(requests.size());
       for (size_t i = 0; i < requests.size(); ++i) {
@@ -58,8 +59,8 @@ bool ExperimentCost::Evaluate(double const* const* parameters, double* residuals
       }
       rates = samples.time_derivative;
     } else {
-      const Coefficients<double> c{parameters[0][0], parameters[1][0], parameters[2][0],
-                                   parameters[3][0], parameters[4][0], parameters[5][0]};
+      auto p = [&](int k) { return scales_[k] * parameters[k][0]; };
+      const Coefficients<double> c{p(0), p(1), p(2), p(3), p(4), p(5)};
       const ModelSamples<double> samples = SampleModel(experiment_.spec, c, requests);
       values = samples.value;
       rates = samples.time_derivative;
@@ -77,7 +78,7 @@ bool ExperimentCost::Evaluate(double const* const* parameters, double* residuals
       const int m = num_residuals();
       for (int k = 0; k < kNumCoefficients; ++k) {
         if (jacobians[k] == nullptr) continue;
-        for (int i = 0; i < m; ++i) jacobians[k][i] = derivatives[i][k] / sigma_[HistoryOf(i)];
+        for (int i = 0; i < m; ++i) jacobians[k][i] = scales_[k] * derivatives[i][k] / sigma_[HistoryOf(i)];
       }
       for (size_t h = 0; h < experiment_.histories.size(); ++h) {
         double* column = jacobians[kNumCoefficients + h];
@@ -85,7 +86,8 @@ bool ExperimentCost::Evaluate(double const* const* parameters, double* residuals
         for (int i = 0; i < m; ++i) column[i] = 0.0;
         const int count = static_cast<int>(experiment_.histories[h].time_s.size());
         // d/dshift of model(t - shift) = -d model/dt.
-        for (int k = 0; k < count; ++k) column[offsets_[h] + k] = -rates[offsets_[h] + k] / sigma_[h];
+        for (int k = 0; k < count; ++k)
+          column[offsets_[h] + k] = -scales_[kNumCoefficients + h] * rates[offsets_[h] + k] / sigma_[h];
       }
     }
     return true;

@@ -4,7 +4,7 @@
 //
 // Parameter blocks, all of size 1: the six coefficients EA, Cn, Ct, Cm, CD, CLm (in that
 // order; shared with other experiments by passing the same pointers), then one time shift
-// per history. Jacobians are exact: ceres::Jet<double, 6> through the simulation for the
+// per history, each in units of its scale (p = scale u). Jacobians are exact: ceres::Jet<double, 6> through the simulation for the
 // coefficients, the dense output's time derivative for the shifts. Evaluate never throws:
 // a failed simulation (e.g. an unphysical trial step) returns false, which Ceres treats
 // as an unsuccessful step, and its message is kept for the report.
@@ -28,7 +28,10 @@ inline constexpr const char* kCoefficientNames[kNumCoefficients] = {"EA", "Cn", 
 class ExperimentCost final : public ceres::CostFunction {
  public:
   // sigma: per history, SI units (the measurement's, or the current estimate).
-  ExperimentCost(const Experiment& experiment, std::vector<double> sigma);
+  // scales: per parameter block (six coefficients, then the shifts), the factor between
+  // the solver's variable and the physical value, p = scale u, so that every variable the
+  // solver sees is of order 1 (empty: all 1).
+  ExperimentCost(const Experiment& experiment, std::vector<double> sigma, std::vector<double> scales = {});
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 
@@ -47,6 +50,7 @@ class ExperimentCost final : public ceres::CostFunction {
 
   Experiment experiment_;
   std::vector<double> sigma_;
+  std::vector<double> scales_;
   std::vector<int> offsets_;
   mutable std::mutex error_mutex_;
   mutable std::string last_error_;

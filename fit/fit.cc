@@ -13,7 +13,9 @@
 #include <sstream>
 
 #include "fit/experiment_cost.h"
+#include "fit/numeric_experiment_cost.h"
 #include "src/error.h"
+#include "src/simulation.h"
 
 namespace cablefit {
 namespace {
@@ -25,11 +27,10 @@ std::string Num(double x, int precision = 6) {
   return s.str();
 }
 
-// A typical magnitude for scaling Jacobian columns: the start value, or for a start of 0
-// (a drag coefficient assumed absent) the size of a small but real drag, 0.01.
-double TypicalScale(const std::string& coefficient, double start) {
-  if (std::fabs(start) > 0) return std::fabs(start);
-  return coefficient == "time_shift" ? 0.01 : 0.01;
+// The scale of a parameter: its start value, or for a start of 0 (a drag assumed absent,
+// a time shift) the size of a small but real one, 0.01 (drag) or 0.01 s (shift).
+double TypicalScale(const std::string& /*coefficient*/, double start) {
+  return std::fabs(start) > 0 ? std::fabs(start) : 0.01;
 }
 
 struct Parameter {
@@ -126,6 +127,36 @@ Layout MakeLayout(const std::vector<Experiment>& experiments, const FitSettings&
   return layout;
 }
 
+// Ceres's projected steps crawl when the optimum lies on a bound (steps shrink
+// geometrically while the gradient pushes outward), and in a joint fit every crawling
+// iteration costs a simulation of every experiment. This stops a solve as soon as some
+// free parameter has sat on its bound for two successful iterations; the caller then
+// holds those parameters there and solves for the rest (an active set).
+class BoundStallDetector : public ceres::IterationCallback {
+ public:
+  BoundStallDetector(std::vector<double*> values, std::vector<ParameterBounds> bounds)
+      : values_(std::move(values)), bounds_(std::move(bounds)), streak_(values_.size(), 0) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    if (!s.step_is_successful || s.iteration == 0) return ceres::SOLVER_CONTINUE;
+    for (size_t i = 0; i < values_.size(); ++i) {
+      streak_[i] = AtBound(i) ? streak_[i] + 1 : 0;
+      if (streak_[i] >= 2) stalled_ = true;
+    }
+    return stalled_ ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
+  }
+  bool AtBound(size_t i) const {
+    const double x = *values_[i], tol = 1e-9 * std::max(1.0, std::fabs(x));
+    return std::fabs(x - bounds_[i].lower) < tol || (IsGiven(bounds_[i].upper) && std::fabs(x - bounds_[i].upper) < tol);
+  }
+  bool stalled() const { return stalled_; }
+
+ private:
+  std::vector<double*> values_;
+  std::vector<ParameterBounds> bounds_;
+  std::vector<int> streak_;
+  bool stalled_ = false;
+};
+
 class ProgressPrinter : public ceres::IterationCallback {
  public:
   explicit ProgressPrinter(std::ostream* out) : out_(out) {}
@@ -143,22 +174,43 @@ class ProgressPrinter : public ceres::IterationCallback {
   std::ostream* out_;
 };
 
-// One least-squares problem over the layout's parameter values.
-struct Solved {
-  ceres::Solver::Summary summary;
-  std::vector<std::vector<double>> residuals;  // per experiment, in SI after * sigma
-};
+
+// With explicit schemes the default step follows omega_max, which depends on EA and on the
+// state, so the residuals would be only piecewise smooth in the coefficients and
+// disagree with the Jets, which hold the steps (the solver then crawls). Freeze each
+// experiment's steps: 0.7 of the smallest step of a run at the start values, leaving room
+// for EA to double before the explicit stability limit.
+std::vector<Experiment> WithFrozenSteps(std::vector<Experiment> experiments) {
+  for (Experiment& e : experiments) {
+    NumericsSpec& numerics = e.spec.numerics;
+    if (IsGiven(numerics.step_s) || numerics.integrator == IntegratorKind::kSdirk3) continue;
+    if (numerics.integrator == IntegratorKind::kBs3) continue;  // adaptive by design: see fit.h
+    const SimulationResult start = Simulate(e.spec);
+    numerics.step_s = 0.7 * start.stats.min_step_s;
+  }
+  return experiments;
+}
 
 }  // namespace
 
-FitResult Fit(const std::vector<Experiment>& experiments, const FitSettings& settings) {
+FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& settings) {
   const auto start_time = std::chrono::steady_clock::now();
-  if (experiments.empty()) throw InputError("fit: no experiment given");
+  if (experiments_in.empty()) throw InputError("fit: no experiment given");
+  const std::vector<Experiment> experiments = WithFrozenSteps(experiments_in);
   Layout layout = MakeLayout(experiments, settings);
   FitResult result;
   result.warnings = layout.warnings;
-  std::deque<double> values;  // stable addresses for Ceres
-  for (const Parameter& p : layout.parameters) values.push_back(p.start);
+  // The solver's variables are u = p / scale (scale: the start value, or 0.01 for a start
+  // of 0), so that all are of order 1 and the solver's step and parameter tolerances mean
+  // the same for EA (1000 N) as for Ct (0.01).
+  std::vector<double> scale;
+  std::deque<double> values;  // u; stable addresses for Ceres
+  for (const Parameter& p : layout.parameters) {
+    scale.push_back(TypicalScale(p.coefficient, p.start));
+    values.push_back(p.start / scale.back());
+  }
+  auto physical = [&](size_t i) { return scale[i] * values[i]; };
+  auto scaled_bound = [&](size_t i, double bound) { return IsGiven(bound) ? bound / scale[i] : bound; };
 
   // Per-history sigma: given, or estimated (start from 1% of the data's range).
   std::vector<std::vector<double>> sigma(experiments.size());
@@ -180,11 +232,13 @@ FitResult Fit(const std::vector<Experiment>& experiments, const FitSettings& set
 
   auto build = [&](ceres::Problem* problem, std::vector<ExperimentCost*>* costs) {
     for (size_t e = 0; e < experiments.size(); ++e) {
-      auto* cost = new ExperimentCost(experiments[e], sigma[e]);
-      costs->push_back(cost);
+      std::vector<double> block_scales;
+      for (int b : layout.blocks[e]) block_scales.push_back(scale[b]);
+      auto* cost = new ExperimentCost(experiments[e], sigma[e], block_scales);
+      costs->push_back(cost);  // with numeric Jacobians, owned by the wrapper (as long as the problem)
       std::vector<double*> blocks;
       for (int b : layout.blocks[e]) blocks.push_back(&values[b]);
-      problem->AddResidualBlock(cost, nullptr, blocks);
+      problem->AddResidualBlock(settings.numeric_jacobian ? MakeNumericExperimentCost(cost) : cost, nullptr, blocks);
     }
     for (size_t i = 0; i < layout.parameters.size(); ++i) {
       const Parameter& p = layout.parameters[i];
@@ -193,8 +247,8 @@ FitResult Fit(const std::vector<Experiment>& experiments, const FitSettings& set
         problem->SetParameterBlockConstant(&values[i]);
         continue;
       }
-      problem->SetParameterLowerBound(&values[i], 0, p.bounds.lower);
-      if (IsGiven(p.bounds.upper)) problem->SetParameterUpperBound(&values[i], 0, p.bounds.upper);
+      problem->SetParameterLowerBound(&values[i], 0, scaled_bound(i, p.bounds.lower));
+      if (IsGiven(p.bounds.upper)) problem->SetParameterUpperBound(&values[i], 0, scaled_bound(i, p.bounds.upper));
     }
   };
 
@@ -202,9 +256,11 @@ FitResult Fit(const std::vector<Experiment>& experiments, const FitSettings& set
   options.linear_solver_type = ceres::DENSE_QR;
   options.max_num_iterations = settings.max_iterations;
   options.num_threads = std::max(1, settings.threads);
-  // 1e-10: a noise-free fit recovers its coefficients to 1e-8, while a fit that ends on a
-  // bound (where Ceres's steps shrink geometrically) stops in ~30 iterations.
-  options.function_tolerance = 1e-10;
+  // Stop when a step changes the cost by less than 1e-8 of itself: near an optimum with
+  // cost C that is a parameter change of sqrt(2e-8 C) ~ 1e-3 standard errors, and below it
+  // the implicit scheme's Newton tolerance makes the cost noisy. A noise-free fit (C -> 0)
+  // keeps going until its coefficients are exact to ~1e-8.
+  options.function_tolerance = 1e-8;
   options.parameter_tolerance = 1e-10;
   options.gradient_tolerance = 1e-16;
   ProgressPrinter printer(settings.progress);
@@ -214,6 +270,7 @@ FitResult Fit(const std::vector<Experiment>& experiments, const FitSettings& set
   const int passes = any_estimated ? 2 : 1;
   std::unique_ptr<ceres::Problem> problem;
   std::vector<ExperimentCost*> costs;
+  std::vector<bool> held_at_bound(layout.parameters.size(), false);
   for (int pass = 0; pass < passes; ++pass) {
     problem = std::make_unique<ceres::Problem>();
     costs.clear();
@@ -221,7 +278,33 @@ FitResult Fit(const std::vector<Experiment>& experiments, const FitSettings& set
     if (settings.progress != nullptr && passes > 1)
       *settings.progress << (pass == 0 ? "pass 1: sigma from 1% of each history's range\n"
                                        : "pass 2: sigma estimated from the pass-1 residuals\n");
-    ceres::Solve(options, problem.get(), &summary);
+    std::vector<double*> free_values;
+    std::vector<ParameterBounds> free_bounds;
+    std::vector<int> free_ids;
+    for (size_t i = 0; i < layout.parameters.size(); ++i)
+      if (layout.parameters[i].free && problem->HasParameterBlock(&values[i])) {
+        free_values.push_back(&values[i]);
+        free_bounds.push_back({scaled_bound(i, layout.parameters[i].bounds.lower), scaled_bound(i, layout.parameters[i].bounds.upper)});
+        free_ids.push_back(static_cast<int>(i));
+      }
+    BoundStallDetector stall(free_values, free_bounds);
+    ceres::Solver::Options pass_options = options;
+    pass_options.callbacks.push_back(&stall);
+    ceres::Solve(pass_options, problem.get(), &summary);
+    if (stall.stalled()) {
+      // Hold the parameters on their bounds and finish the others.
+      for (size_t j = 0; j < free_values.size(); ++j)
+        if (stall.AtBound(j)) {
+          problem->SetParameterBlockConstant(free_values[j]);
+          held_at_bound[free_ids[j]] = true;
+        }
+      const double first_cost = summary.initial_cost;
+      const int first_iterations = static_cast<int>(summary.iterations.size()) - 1;
+      if (settings.progress != nullptr) *settings.progress << "holding parameters on their bounds; solving the rest\n";
+      ceres::Solve(options, problem.get(), &summary);
+      summary.initial_cost = first_cost;
+      result.iterations += first_iterations;
+    }
     if (summary.initial_cost < 0 || !std::isfinite(summary.initial_cost)) {
       // Not a single evaluation at the start values succeeded: nothing to report.
       std::string reasons;
@@ -267,6 +350,8 @@ FitResult Fit(const std::vector<Experiment>& experiments, const FitSettings& set
     if (layout.parameters[i].free && problem->HasParameterBlock(&values[i])) free_index.push_back(static_cast<int>(i));
   std::vector<bool> identifiable(layout.parameters.size(), true);
   std::vector<bool> at_bound(layout.parameters.size(), false);
+  for (size_t i = 0; i < held_at_bound.size(); ++i)
+    if (held_at_bound[i]) problem->SetParameterBlockVariable(&values[i]);
   {
     ceres::Problem::EvaluateOptions eval;
     for (int i : free_index) eval.parameter_blocks.push_back(&values[i]);
@@ -276,12 +361,9 @@ FitResult Fit(const std::vector<Experiment>& experiments, const FitSettings& set
     Eigen::MatrixXd jac = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
     for (int r = 0; r < crs.num_rows; ++r)
       for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) jac(r, crs.cols[k]) = crs.values[k];
+    // The columns are already with respect to the scaled variables.
     Eigen::VectorXd norms(free_index.size());
-    for (size_t j = 0; j < free_index.size(); ++j) {
-      const Parameter& p = layout.parameters[free_index[j]];
-      jac.col(j) *= TypicalScale(p.coefficient, p.start);
-      norms[j] = jac.col(j).norm();
-    }
+    for (size_t j = 0; j < free_index.size(); ++j) norms[j] = jac.col(j).norm();
     const double largest = norms.size() ? norms.maxCoeff() : 0.0;
     for (size_t j = 0; j < free_index.size(); ++j) {
       const int i = free_index[j];
@@ -289,13 +371,14 @@ FitResult Fit(const std::vector<Experiment>& experiments, const FitSettings& set
       if (!(norms[j] > 1e-8 * largest)) {
         identifiable[i] = false;
         result.warnings.push_back(p.Name() + " is not identifiable: it has no effect on these data "
-                                  "(its Jacobian column is zero); it stays at " + Num(values[i]));
+                                  "(its Jacobian column is zero); it stays at " + Num(physical(i)));
         continue;
       }
       const double tol = 1e-9 * std::max(1.0, std::fabs(values[i]));
-      if (std::fabs(values[i] - p.bounds.lower) < tol || (IsGiven(p.bounds.upper) && std::fabs(values[i] - p.bounds.upper) < tol)) {
+      const double lower = scaled_bound(i, p.bounds.lower), upper = scaled_bound(i, p.bounds.upper);
+      if (std::fabs(values[i] - lower) < tol || (IsGiven(upper) && std::fabs(values[i] - upper) < tol)) {
         at_bound[i] = true;
-        result.warnings.push_back(p.Name() + " ended at its bound " + Num(values[i]) +
+        result.warnings.push_back(p.Name() + " ended at its bound " + Num(physical(i)) +
                                   ": the data push it beyond; no standard error is given (a Gaussian interval "
                                   "does not apply at an active bound)");
       }
@@ -341,7 +424,12 @@ FitResult Fit(const std::vector<Experiment>& experiments, const FitSettings& set
     for (int i : cov_index) blocks.push_back(&values[i]);
     if (cov.Compute(blocks, problem.get())) {
       covariance.resize(cov_index.size(), cov_index.size());
-      if (!cov.GetCovarianceMatrix(blocks, covariance.data())) covariance.resize(0, 0);
+      if (!cov.GetCovarianceMatrix(blocks, covariance.data())) {
+        covariance.resize(0, 0);
+      } else {  // back to physical units: cov(p) = S cov(u) S
+        for (size_t a = 0; a < cov_index.size(); ++a)
+          for (size_t b = 0; b < cov_index.size(); ++b) covariance(a, b) *= scale[cov_index[a]] * scale[cov_index[b]];
+      }
     }
     if (covariance.size() == 0) {
       result.warnings.push_back("the covariance could not be computed (near-singular J^T J): no standard errors");
@@ -374,7 +462,7 @@ FitResult Fit(const std::vector<Experiment>& experiments, const FitSettings& set
     f.free = p.free;
     f.identifiable = !p.free || (identifiable[i] && !at_bound[i]);
     f.start = p.start;
-    f.value = values[i];
+    f.value = physical(i);
     f.lower = p.bounds.lower;
     f.upper = p.bounds.upper;
     f.std_error = std_error[i];
@@ -387,7 +475,7 @@ FitResult Fit(const std::vector<Experiment>& experiments, const FitSettings& set
   for (size_t e = 0; e < experiments.size(); ++e) {
     Coefficients<double> c;
     double* fields[kNumCoefficients] = {&c.EA, &c.Cn, &c.Ct, &c.Cm, &c.CD, &c.CLm};
-    for (int k = 0; k < kNumCoefficients; ++k) *fields[k] = values[layout.blocks[e][k]];
+    for (int k = 0; k < kNumCoefficients; ++k) *fields[k] = physical(layout.blocks[e][k]);
     result.coefficients.push_back(c);
     std::vector<double*> blocks;
     for (int b : layout.blocks[e]) blocks.push_back(&values[b]);

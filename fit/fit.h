@@ -36,6 +36,9 @@ struct FitSettings {
   int max_iterations = 50;
   int threads = 2;
   std::ostream* progress = nullptr;  // per-iteration lines (cost, gradient norm, step)
+  // Jacobians by central differences of the residuals instead of the exact Jets
+  // (fit/numeric_experiment_cost.h): for cross-checks and the benchmark only.
+  bool numeric_jacobian = false;
 };
 
 struct FittedParameter {

@@ -1,14 +1,20 @@
 #!/usr/bin/env bash
-# Installs the dependencies, builds cablefit (Release) and runs the main job: until the
-# fit and report commands land, that is simulating the four bundled experiments into out/.
+# Installs the dependencies, builds cablefit (Release) and runs the main job on the bundled
+# data: simulates the four experiments of the method paper into out/, and fits the three
+# synthetic reference sets jointly into out/fit/ (until the report command lands, that is
+# the whole job).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 jobs=$(nproc 2>/dev/null || echo 2)
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCABLEFIT_BUILD_TESTS=OFF
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCABLEFIT_BUILD_TESTS=OFF -DCABLEFIT_BUILD_BENCH=OFF
 cmake --build build -j"$jobs" --target cablefit
 mkdir -p out
-for case_file in data/cases/*.toml; do
+for case_file in data/cases/ward_rubber_payout.toml data/cases/ward_nylon_reelin.toml \
+                 data/cases/meggitt_rubber_anchor_last.toml data/cases/meggitt_nylon_buoy_relaxation.toml; do
   name=$(basename "$case_file" .toml)
   ./build/apps/cablefit simulate "$case_file" --out "out/$name.h5" --csv "out/$name.csv"
 done
+./build/apps/cablefit fit data/experiments/ward_rubber_payout_synthetic.toml \
+  data/experiments/ward_nylon_reelin_synthetic.toml \
+  data/experiments/meggitt_nylon_buoy_relaxation_synthetic.toml --out out/fit

@@ -12,13 +12,14 @@
 // the exact sensitivities of the discrete scheme (model.md §4.3), while M, which only
 // steers the iteration, can be old. Fixed steps (step_s, default 1e-3 s) split between
 // breakpoints; stiffly accurate, so y_{n+1} = z_3 + h gamma K_3 and f_{n+1} = K_3 feed the
-// cubic Hermite dense output.
+// cubic Hermite dense output. A step whose Newton fails is halved (down to 1/64).
 #pragma once
 
 #include <Eigen/Core>
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <string>
 
 #include "src/error.h"
@@ -98,6 +99,51 @@ IntegratorStats IntegrateSdirk3Jet(const JetSystem& system, const DoubleSystem& 
     return false;
   };
 
+  // One step from t to t_new; false if the stage equations do not converge even with a
+  // fresh iteration matrix.
+  auto try_step = [&](double t, double t_new) {
+    const double h = t_new - t;
+    for (int attempt = 0; attempt < 2; ++attempt) {
+      if (attempt > 0 || steps_since_jacobian >= kJacobianEvery || std::fabs(h - lu_step) > 1e-10 * h)
+        refresh(t, yn, h);
+      kstage[0] = fn;
+      z = yn;
+      if (!solve_stage(t + kSdirk3Gamma * h, h, 0)) continue;
+      kstage[1] = kstage[0];
+      z = yn + (h * kSdirk3A21) * kstage[0];
+      if (!solve_stage(t + kSdirk3C2 * h, h, 1)) continue;
+      kstage[2] = kstage[1];
+      z = yn + (h * kSdirk3B1) * kstage[0] + (h * kSdirk3B2) * kstage[1];
+      if (!solve_stage(t_new, h, 2)) continue;
+      return true;
+    }
+    return false;
+  };
+  // Advances to t_new, halving the step where Newton fails (violent transients such as an
+  // instant release), down to 1/64 of it.
+  std::function<void(double, double, int)> advance = [&](double t, double t_new, int depth) {
+    const double h = t_new - t;
+    if (!try_step(t, t_new)) {
+      if (depth >= 6)
+        throw NumericalError("integration failed at t = " + std::to_string(t) + " s: the sdirk3 stage equations do "
+                             "not converge even at step " + std::to_string(h) + " s; reduce numerics.step_s");
+      const double mid = t + 0.5 * h;
+      advance(t, mid, depth + 1);
+      advance(mid, t_new, depth + 1);
+      return;
+    }
+    ynew = z + (h * kSdirk3Gamma) * kstage[2];
+    fnew = kstage[2];
+    internal::CheckState(system, t_new, ynew, h, IntegratorKind::kSdirk3);
+    ++stats.steps;
+    ++steps_since_jacobian;
+    stats.min_step_s = stats.steps == 1 ? h : std::min(stats.min_step_s, h);
+    stats.max_step_s = std::max(stats.max_step_s, h);
+    observer(DenseStep<T>{t, t_new, &yn, &fn, &ynew, &fnew});
+    std::swap(yn, ynew);
+    std::swap(fn, fnew);
+  };
+
   internal::CheckState(system, t0, yn, 0.0, IntegratorKind::kSdirk3);
   rhs(t0, yn, &fn);
   double t = t0;
@@ -107,39 +153,7 @@ IntegratorStats IntegrateSdirk3Jet(const JetSystem& system, const DoubleSystem& 
     for (long s = 1; s <= count; ++s) {
       if (stats.steps >= options.max_steps) internal::ThrowMaxSteps(options.max_steps, t, t0, t1, h_max, IntegratorKind::kSdirk3);
       const double t_new = (s == count) ? b : a + (b - a) * (static_cast<double>(s) / count);
-      const double h = t_new - t;
-      bool ok = false;
-      for (int attempt = 0; attempt < 2 && !ok; ++attempt) {
-        if (attempt > 0 || steps_since_jacobian >= kJacobianEvery || std::fabs(h - lu_step) > 1e-10 * h)
-          refresh(t, yn, h);
-        ok = true;
-        kstage[0] = fn;
-        z = yn;
-        ok = ok && solve_stage(t + kSdirk3Gamma * h, h, 0);
-        if (ok) {
-          kstage[1] = kstage[0];
-          z = yn + (h * kSdirk3A21) * kstage[0];
-          ok = solve_stage(t + kSdirk3C2 * h, h, 1);
-        }
-        if (ok) {
-          kstage[2] = kstage[1];
-          z = yn + (h * kSdirk3B1) * kstage[0] + (h * kSdirk3B2) * kstage[1];
-          ok = solve_stage(t_new, h, 2);
-        }
-      }
-      if (!ok)
-        throw NumericalError("integration failed at t = " + std::to_string(t) + " s: the sdirk3 stage equations do not "
-                             "converge with a fresh Jacobian (step " + std::to_string(h) + " s); reduce numerics.step_s");
-      ynew = z + (h * kSdirk3Gamma) * kstage[2];
-      fnew = kstage[2];
-      internal::CheckState(system, t_new, ynew, h, IntegratorKind::kSdirk3);
-      ++stats.steps;
-      ++steps_since_jacobian;
-      stats.min_step_s = stats.steps == 1 ? h : std::min(stats.min_step_s, h);
-      stats.max_step_s = std::max(stats.max_step_s, h);
-      observer(DenseStep<T>{t, t_new, &yn, &fn, &ynew, &fnew});
-      std::swap(yn, ynew);
-      std::swap(fn, fnew);
+      advance(t, t_new, 0);
       t = t_new;
     }
   }

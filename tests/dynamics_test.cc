@@ -8,6 +8,7 @@
 // plus material bookkeeping during payout and the error raised by a diverging run.
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cmath>
 #include <numbers>
 
@@ -287,29 +288,78 @@ TEST(Bookkeeping, UnstretchedScheduleIsFollowedExactly) {
   }
 }
 
-TEST(Bookkeeping, StretchedRateIsPaidOutAtTheTopStretch) {
-  // winch.speed_reference = stretched: d lambda/dt = l_dot / e_top. The material paid out,
-  // int e_top d lambda, must equal int l_dot dt = the schedule's displacement (trapezoid
-  // over 0.001 s samples: O(dt^2) ~ 1e-7 of the 1.6 m paid out).
+// winch.speed_reference = stretched: the length is a state with d lambda/dt = l_dot / e_top.
+// Checked against the outputs: lambda(t) = lambda0 + int lambda_dot dt (trapezoid on
+// 1 ms samples: 1e-8 m; the samples themselves are the cubic Hermite dense output of
+// 7 ms RK4 steps, whose error h^4 |lambda''''|/384 reaches 1e-7 m just after the ramp's
+// end, where lambda'''' jumps: hold 3e-7 m), the recorded rate is the schedule over the top
+// stretch, and the material paid out measured at the winch, int e_top d lambda, is the
+// schedule's int l_dot dt (same trapezoid error).
+void CheckStretchedRate(double speed) {
   CaseSpec spec = VerificationCase(Material::kRubber, 1.52, 10);
   spec.winch.kind = WinchKind::kRamp;
-  spec.winch.speed_m_s = 0.61;
+  spec.winch.speed_m_s = speed;
   spec.winch.rise_time_s = 0.7;
   spec.winch.speed_reference = LengthReference::kStretched;
-  spec.numerics.duration_s = 3.0;
+  spec.numerics.duration_s = 2.5;
   spec.output.sample_interval_s = 0.001;
   const SimulationResult r = Simulate(spec);
-  double paid = 0.0;
   const int top = static_cast<int>(r.node_sigma.size()) - 1;
+  double lambda = r.unstretched_length_m[0], paid = 0.0;
+  EXPECT_NEAR(lambda, 1.52, 1e-12);
   for (size_t k = 1; k < r.time_s.size(); ++k) {
+    const double dt = r.time_s[k] - r.time_s[k - 1];
+    lambda += 0.5 * (r.payout_rate_m_s[k - 1] + r.payout_rate_m_s[k]) * dt;
+    EXPECT_NEAR(r.unstretched_length_m[k], lambda, 3e-7) << r.time_s[k];
     const double e0 = StretchForTension(r.node_tension_N(k - 1, top), 9.0, ConstitutiveLaw::kPaper);
     const double e1 = StretchForTension(r.node_tension_N(k, top), 9.0, ConstitutiveLaw::kPaper);
-    paid += 0.5 * (e0 * r.payout_rate_m_s[k - 1] + e1 * r.payout_rate_m_s[k]) * (r.time_s[k] - r.time_s[k - 1]);
+    const double t = r.time_s[k];
+    const double tau = std::min(t / 0.7, 1.0);
+    const double scheduled_rate = speed * (t < 0.7 ? 0.5 * (1 - std::cos(std::numbers::pi * tau)) : 1.0);
+    EXPECT_NEAR(r.payout_rate_m_s[k] * e1, scheduled_rate, 1e-9) << t;
+    paid += 0.5 * (e0 * r.payout_rate_m_s[k - 1] + e1 * r.payout_rate_m_s[k]) * dt;
   }
-  const double scheduled = 0.61 * (0.35 + 3.0 - 0.7);
-  EXPECT_NEAR(paid, scheduled, 1e-6);
-  // And unstretched material is less than that by the stretch (~1.9 for rubber).
-  EXPECT_LT(r.unstretched_length_m.back() - 1.52, scheduled / 1.5);
+  EXPECT_NEAR(paid, speed * (0.35 + 2.5 - 0.7), 1e-6);
+}
+
+TEST(Bookkeeping, StretchedRatePayoutAndReelIn) {
+  CheckStretchedRate(0.61);
+  CheckStretchedRate(-0.3);
+}
+
+TEST(Bookkeeping, ReelingInTheWholeCableIsAnError) {
+  // A stretched-rate reel-in that would take more than the cable: stopped with the time.
+  CaseSpec spec = VerificationCase(Material::kRubber, 1.52, 10);
+  spec.winch.kind = WinchKind::kRamp;
+  spec.winch.speed_m_s = -1.0;
+  spec.winch.rise_time_s = 0.2;
+  spec.winch.speed_reference = LengthReference::kStretched;
+  spec.numerics.duration_s = 5.0;
+  try {
+    Simulate(spec);
+    FAIL() << "expected NumericalError";
+  } catch (const NumericalError& e) {
+    EXPECT_NE(std::string(e.what()).find("reeled in all but"), std::string::npos) << e.what();
+  }
+}
+
+// Regression (review B1): reeling in shortens lambda and raises omega_max ~ 1/lambda; a
+// step cap estimated only now and then goes stale and RK4 goes unstable (bounded by law P,
+// so not caught as a blow-up). Default steps must agree with a small fixed step.
+TEST(StabilityCap, FollowsTheShorteningCable) {
+  CaseSpec spec = VerificationCase(Material::kRubber, 1.52, 10);
+  spec.winch.kind = WinchKind::kRamp;
+  spec.winch.speed_m_s = -0.5;
+  spec.winch.rise_time_s = 0.7;
+  spec.numerics.duration_s = 2.8;
+  const SimulationResult automatic = Simulate(spec);
+  spec.numerics.step_s = 2e-4;
+  const SimulationResult fine = Simulate(spec);
+  ASSERT_EQ(automatic.time_s.size(), fine.time_s.size());
+  double worst = 0.0;
+  for (size_t k = 0; k < fine.time_s.size(); ++k)
+    worst = std::max(worst, std::fabs(automatic.top_tension_N[k] - fine.top_tension_N[k]));
+  EXPECT_LT(worst, 1e-3);  // 0.02% of the 4.4 N: RK4's error at the cap (docs/performance.md)
 }
 
 // ---------------------------------------------------------------------------------------
@@ -322,9 +372,16 @@ TEST(Divergence, ExplicitStepAboveStabilityLimitStopsWithTimeAndNode) {
     Simulate(spec);
     FAIL() << "expected NumericalError";
   } catch (const NumericalError& e) {
+    // "integration diverged at t = T s: node J ...": T inside the run, J a node index.
     const std::string msg = e.what();
-    EXPECT_NE(msg.find("t = "), std::string::npos) << msg;
-    EXPECT_NE(msg.find("node"), std::string::npos) << msg;
+    const size_t at = msg.find("at t = ");
+    ASSERT_NE(at, std::string::npos) << msg;
+    const double t = std::stod(msg.substr(at + 7));
+    EXPECT_GT(t, 0.0) << msg;
+    EXPECT_LT(t, spec.numerics.duration_s) << msg;
+    const size_t node = msg.find("node ");
+    ASSERT_NE(node, std::string::npos) << msg;
+    EXPECT_TRUE(std::isdigit(static_cast<unsigned char>(msg[node + 5]))) << msg;
   }
 }
 

@@ -49,9 +49,12 @@ Experiment MakeExperiment(const std::string& name, CaseSpec spec) {
   return e;
 }
 
+// The data are simulated with the very discretisation the fit uses (a fixed step, as
+// Fit() itself would freeze one), so that the noise-free optimum is exact.
 CaseSpec RubberPayout() {
   CaseSpec spec = ReadCaseFile(DataPath("data/cases/ward_rubber_payout.toml"));
   spec.numerics.duration_s = 4.0;
+  spec.numerics.step_s = 4e-3;
   return spec;
 }
 
@@ -59,6 +62,7 @@ CaseSpec NylonBuoy() {
   CaseSpec spec = ReadCaseFile(DataPath("data/cases/meggitt_nylon_buoy_relaxation.toml"));
   spec.numerics.nodes = 8;  // a cheaper discretisation: the data come from the same one
   spec.numerics.duration_s = 3.0;
+  spec.numerics.step_s = 2e-4;
   return spec;
 }
 

@@ -11,6 +11,7 @@
 #include "src/cable_model.h"
 #include "src/initial_state.h"
 #include "src/integrate.h"
+#include "src/integrator_sdirk3_jet.h"
 #include "tests/test_support.h"
 
 namespace cablefit {
@@ -137,6 +138,54 @@ TEST(RhsJacobian, MatchesFiniteDifferences) {
     // column's scale covers both for the stiff axial entries (|J| up to ~1e8).
     const double scale = std::max(column.lpNorm<Eigen::Infinity>(), 1.0);
     for (int i = 0; i < size; ++i) EXPECT_NEAR(jac(i, k), column[i], 1e-6 * scale) << i << "," << k;
+  }
+}
+
+
+// SDIRK3 with Jets carried through its Newton iteration (src/integrator_sdirk3_jet.h):
+// the duals must be the sensitivities of the implicit scheme. Reference: central
+// differences of the double SDIRK3 at the same fixed steps, over a scan of difference
+// steps (both runs solve the stage equations only to 1% of rtol = 1e-6, so the
+// differences carry ~1e-8 noise over the step; at the best step they agree to 1e-4).
+TEST(JetThroughSdirk3, SensitivitiesMatchCentralDifferences) {
+  const CaseSpec spec = BuoyCase();
+  const CableSystem sys = MakeCableSystem(spec);
+  const Collocation col = MakeLglCollocation(spec.numerics.nodes);
+  const InitialState init = MakeInitialState(spec, sys, col);
+  IntegratorOptions options;
+  options.kind = IntegratorKind::kSdirk3;
+  options.step_s = 2e-3;
+  auto run_double = [&](const Coefficients<double>& c) {
+    CableModel<double> model(sys, c, col, init.lambda0);
+    VectorX<double> y = init.y;
+    Integrate(model, 0.0, kDuration, &y, options, [](const DenseStep<double>&) {});
+    return y;
+  };
+  Coefficients<double> c = sys.coefficients;
+  c.Ct = 0.01;
+  Coefficients<Jet6> cj{Jet6(c.EA, 0), Jet6(c.Cn, 1), Jet6(c.Ct, 2), Jet6(c.Cm, 3), Jet6(c.CD, 4), Jet6(c.CLm, 5)};
+  CableModel<Jet6> model(sys, cj, col, init.lambda0);
+  CableModel<double> value_model(sys, c, col, init.lambda0);
+  VectorX<Jet6> y(init.y.size());
+  for (int i = 0; i < y.size(); ++i) y[i] = Jet6(init.y[i]);
+  const IntegratorStats stats = IntegrateSdirk3Jet(model, value_model, 0.0, kDuration, &y, options, [](const DenseStep<Jet6>&) {});
+  EXPECT_EQ(stats.steps, std::lround(kDuration / options.step_s));
+  const VectorX<double> base = run_double(c);
+  for (int i = 0; i < y.size(); ++i) EXPECT_NEAR(y[i].a, base[i], 1e-7 * (1 + std::fabs(base[i])));
+  for (int k = 0; k < 6; ++k) {
+    double best = INFINITY;
+    for (double relative : {1e-2, 1e-3, 1e-4, 1e-5}) {
+      Coefficients<double> up = c, down = c;
+      const double h = relative * std::max(std::fabs(Component(c, k)), 1e-2);
+      Component(up, k) += h;
+      Component(down, k) -= h;
+      const VectorX<double> fd = (run_double(up) - run_double(down)) / (2 * h);
+      double scale = 1e-12, error = 0;
+      for (int i = 0; i < y.size(); ++i) scale = std::max(scale, std::fabs(fd[i]));
+      for (int i = 0; i < y.size(); ++i) error = std::max(error, std::fabs(y[i].v[k] - fd[i]));
+      best = std::min(best, error / scale);
+    }
+    EXPECT_LT(best, 1e-4) << "coefficient " << k;
   }
 }
 
