@@ -158,15 +158,14 @@ ModelSamples<T> SampleModel(const CaseSpec& spec_in, const Coefficients<T>& c,
       }
   };
   if (next < order.size()) {
-    if constexpr (kJet) {
+    if (options.kind == IntegratorKind::kSdirk3) {
       // The implicit scheme carries the Jets through its own Newton iteration (exact
-      // sensitivities with stiffness-free steps); the explicit ones step the Jets directly.
-      if (options.kind == IntegratorKind::kSdirk3) {
-        IntegrateSdirk3Jet(model, value_model, 0.0, spec.numerics.duration_s, &y, options, observer);
-        return out;
-      }
+      // sensitivities with stiffness-free steps), and runs the same iteration and grid on
+      // double for residual-only evaluations.
+      IntegrateSdirk3Jet(model, value_model, 0.0, spec.numerics.duration_s, &y, options, observer);
+    } else {
+      Integrate(model, 0.0, spec.numerics.duration_s, &y, options, observer);
     }
-    Integrate(model, 0.0, spec.numerics.duration_s, &y, options, observer);
   }
   return out;
 }

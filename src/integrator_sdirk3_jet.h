@@ -1,7 +1,9 @@
 // Alexander's SDIRK3 (coefficients in src/integrator_sdirk3.h) on a system whose scalar
-// is a dual number (ceres::Jet: members .a and .v), so that forward sensitivities with
-// respect to the parameters seeded in the duals come out of the implicit scheme with
-// large, stiffness-free steps.
+// is double or a dual number (ceres::Jet: members .a and .v), so that forward
+// sensitivities with respect to the parameters seeded in the duals come out of the
+// implicit scheme with large, stiffness-free steps. The double instantiation runs the
+// very same iteration and grid, so that residual-only and Jacobian evaluations of a fit
+// see the same discrete model.
 //
 // Each stage K_i = f(t_i, z_i + h gamma K_i), z_i = y + h sum_{j<i} a_ij K_j, is solved
 // by simplified Newton on the dual-valued K with one real matrix M = I - h gamma J
@@ -10,9 +12,12 @@
 // M^-1 applied to the value and to every dual column. At convergence the residual is zero
 // in the duals too, which is the implicit-function theorem for the stage: the duals are
 // the exact sensitivities of the discrete scheme (model.md §4.3), while M, which only
-// steers the iteration, can be old. Fixed steps (step_s, default 1e-3 s) split between
-// breakpoints; stiffly accurate, so y_{n+1} = z_3 + h gamma K_3 and f_{n+1} = K_3 feed the
-// cubic Hermite dense output. A step whose Newton fails is halved (down to 1/64).
+// steers the iteration, can be old. Steps: after t0 and after every breakpoint (an
+// impulsive release, the start of a ramp) a graded start h/16, h/8, h/4, h/2, then equal
+// steps of at most h = step_s (default 1e-3 s): a grid fixed by the case alone, so that
+// the residuals are smooth in the parameters. Stiffly accurate, so y_{n+1} = z_3 +
+// h gamma K_3 and f_{n+1} = K_3 feed the cubic Hermite dense output. A step whose Newton
+// fails is halved (down to 1/64).
 #pragma once
 
 #include <Eigen/Core>
@@ -21,6 +26,7 @@
 #include <cmath>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "src/error.h"
 #include "src/integrator_common.h"
@@ -29,14 +35,47 @@
 
 namespace cablefit {
 
-// JetSystem: Scalar = a dual type with .a (double) and .v (Eigen vector of K duals);
-// DoubleSystem: the same equations on double, providing Jacobian(t, y, J).
+namespace internal {
+
+template <typename T>
+struct DualParts {
+  static constexpr int kCount = decltype(T().v)::RowsAtCompileTime;
+  static double& Value(T& x) { return x.a; }
+  static double Value(const T& x) { return x.a; }
+};
+template <>
+struct DualParts<double> {
+  static constexpr int kCount = 0;
+  static double& Value(double& x) { return x; }
+  static double Value(const double& x) { return x; }
+};
+
+// The step lengths of one interval of length `length`: graded h/16 .. h/2, then equal
+// steps of at most h (all equal if the interval is too short for the grading).
+inline std::vector<double> GradedSteps(double length, double h) {
+  std::vector<double> steps;
+  double used = 0.0;
+  for (double f : {1.0 / 16, 1.0 / 8, 1.0 / 4, 1.0 / 2}) {
+    if (used + f * h + h > length) break;
+    steps.push_back(f * h);
+    used += f * h;
+  }
+  const long count = EqualStepCount(length - used, h);
+  for (long i = 0; i < count; ++i) steps.push_back((length - used) / count);
+  return steps;
+}
+
+}  // namespace internal
+
+// JetSystem: Scalar = double, or a dual type with .a (double) and .v (Eigen vector of
+// duals); DoubleSystem: the same equations on double, providing Jacobian(t, y, J).
 template <class JetSystem, class DoubleSystem, class Observer>
 IntegratorStats IntegrateSdirk3Jet(const JetSystem& system, const DoubleSystem& double_system, double t0,
                                    double t1, VectorX<typename JetSystem::Scalar>* y,
                                    const IntegratorOptions& options, Observer&& observer) {
   using T = typename JetSystem::Scalar;
-  constexpr int K = decltype(T().v)::RowsAtCompileTime;
+  using Parts = internal::DualParts<T>;
+  constexpr int K = Parts::kCount;
   using internal::kSdirk3A21;
   using internal::kSdirk3B1;
   using internal::kSdirk3B2;
@@ -57,7 +96,7 @@ IntegratorStats IntegrateSdirk3Jet(const JetSystem& system, const DoubleSystem& 
   int steps_since_jacobian = kJacobianEvery;
 
   auto refresh = [&](double t, const VectorX<T>& at, double h) {
-    for (Eigen::Index i = 0; i < n; ++i) values[i] = at[i].a;
+    for (Eigen::Index i = 0; i < n; ++i) values[i] = Parts::Value(at[i]);
     double_system.Jacobian(t, values.data(), &jacobian);
     ++stats.jacobian_evaluations;
     lu.compute(Eigen::MatrixXd::Identity(n, n) - h * kSdirk3Gamma * jacobian);
@@ -79,15 +118,15 @@ IntegratorStats IntegrateSdirk3Jet(const JetSystem& system, const DoubleSystem& 
       ++stats.newton_iterations;
       for (Eigen::Index r = 0; r < n; ++r) {
         const T g = k[r] - f[r];
-        residual(r, 0) = g.a;
-        residual.row(r).tail(K) = g.v.transpose();
+        residual(r, 0) = Parts::Value(g);
+        if constexpr (K > 0) residual.row(r).tail(K) = g.v.transpose();
       }
       correction = lu.solve(residual);
       double change = 0.0;
       for (Eigen::Index r = 0; r < n; ++r) {
-        k[r].a -= correction(r, 0);
-        k[r].v -= correction.row(r).tail(K).transpose();
-        const double scale = options.atol + options.rtol * std::fabs(yn[r].a);
+        Parts::Value(k[r]) -= correction(r, 0);
+        if constexpr (K > 0) k[r].v -= correction.row(r).tail(K).transpose();
+        const double scale = options.atol + options.rtol * std::fabs(Parts::Value(yn[r]));
         change = std::max(change, h * kSdirk3Gamma * correction.row(r).cwiseAbs().maxCoeff() / scale);
       }
       if (!std::isfinite(change)) return false;
@@ -148,11 +187,10 @@ IntegratorStats IntegrateSdirk3Jet(const JetSystem& system, const DoubleSystem& 
   rhs(t0, yn, &fn);
   double t = t0;
   for (double b : internal::SegmentEnds(system.Breakpoints(), t0, t1)) {
-    const double a = t;
-    const long count = internal::EqualStepCount(b - a, h_max);
-    for (long s = 1; s <= count; ++s) {
+    const std::vector<double> steps = internal::GradedSteps(b - t, h_max);
+    for (size_t s = 0; s < steps.size(); ++s) {
       if (stats.steps >= options.max_steps) internal::ThrowMaxSteps(options.max_steps, t, t0, t1, h_max, IntegratorKind::kSdirk3);
-      const double t_new = (s == count) ? b : a + (b - a) * (static_cast<double>(s) / count);
+      const double t_new = (s + 1 == steps.size()) ? b : t + steps[s];
       advance(t, t_new, 0);
       t = t_new;
     }
