@@ -574,5 +574,63 @@ TEST_F(CliTest, NumericsOverridesAreValidated) {
   EXPECT_EQ(RunCablefit("simulate " + ShellQuote(case_path) + " --step-s -1").exit_code, kExitUsage);
 }
 
+TEST_F(CliTest, FitWritesJsonAndHdf5) {
+  REQUIRE_BINARY();
+  const std::string experiment = CABLEFIT_SOURCE_DIR "/data/experiments/ward_rubber_payout_synthetic.toml";
+  const fs::path out = dir_ / "fit_out";
+  const CommandResult r = RunCablefit("fit " + ShellQuote(experiment) + " --out " + ShellQuote(out.string()));
+  ASSERT_EQ(r.exit_code, kExitOk) << r.out << r.err;
+  EXPECT_NE(r.out.find("iteration"), std::string::npos) << r.out;  // progress per iteration
+  std::ifstream in(out / "fit.json");
+  const json j = json::parse(in);
+  EXPECT_TRUE(j["solver"]["converged"].get<bool>());
+  bool saw_ea = false;
+  for (const json& p : j["parameters"]) {
+    if (p["coefficient"] == "EA") {
+      saw_ea = true;
+      EXPECT_GT(p["std_error"].get<double>(), 0.0);
+      EXPECT_LT(p["ci95"][0].get<double>(), p["value"].get<double>());
+    }
+    if (p["coefficient"] == "Cn") {
+      EXPECT_TRUE(p["std_error"].is_null());  // not identifiable in a vertical test
+    }
+  }
+  EXPECT_TRUE(saw_ea);
+  EXPECT_FALSE(j["warnings"].empty());
+  const CommandResult h5 = Run("/usr/bin/python3 -I -c " +
+                               ShellQuote("import h5py,sys; f=h5py.File(sys.argv[1]); g=f['ward_rubber_payout_synthetic']; "
+                                          "print(g['top/tension_N'].shape[0], f.attrs['format'])") +
+                               " " + ShellQuote((out / "fit.h5").string()));
+  EXPECT_EQ(h5.exit_code, 0) << h5.err;
+  EXPECT_NE(h5.out.find("cablefit-results"), std::string::npos) << h5.out;
+  EXPECT_TRUE(Temporaries().empty());
+}
+
+TEST_F(CliTest, FitArgumentErrors) {
+  REQUIRE_BINARY();
+  const std::string experiment = CABLEFIT_SOURCE_DIR "/data/experiments/ward_rubber_payout_synthetic.toml";
+  EXPECT_EQ(RunCablefit("fit " + ShellQuote(experiment) + " --free XX").exit_code, kExitUsage);
+  EXPECT_EQ(RunCablefit("fit " + ShellQuote(experiment) + " --free CD --fix CD").exit_code, kExitUsage);
+  EXPECT_EQ(RunCablefit("fit " + ShellQuote(experiment) + " --bound CD=abc:1").exit_code, kExitUsage);
+  const CommandResult inverted = RunCablefit("fit " + ShellQuote(experiment) + " --bound CD=0.8:0.2 --out x");
+  EXPECT_EQ(inverted.exit_code, kExitInput) << inverted.err;
+  EXPECT_NE(inverted.err.find("CD"), std::string::npos) << inverted.err;
+  const CommandResult missing = RunCablefit("fit no_such_experiment.toml --out x");
+  EXPECT_EQ(missing.exit_code, kExitInput) << missing.err;
+  EXPECT_NE(missing.err.find("no_such_experiment.toml"), std::string::npos) << missing.err;
+}
+
+TEST_F(CliTest, FitThatDoesNotConvergeExitsNumericalAndStillWrites) {
+  REQUIRE_BINARY();
+  const std::string experiment = CABLEFIT_SOURCE_DIR "/data/experiments/ward_nylon_reelin_synthetic.toml";
+  const fs::path out = dir_ / "fit_out";
+  const CommandResult r =
+      RunCablefit("fit " + ShellQuote(experiment) + " --max-iterations 1 --quiet --out " + ShellQuote(out.string()));
+  EXPECT_EQ(r.exit_code, kExitNumerical) << r.out << r.err;
+  EXPECT_NE(r.err.find("did not converge"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(out / "fit.json"));
+  EXPECT_TRUE(fs::exists(out / "fit.h5"));
+}
+
 }  // namespace
 }  // namespace cablefit
