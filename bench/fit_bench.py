@@ -96,14 +96,21 @@ def main():
         runs = [[path] for path in paths]
         if not a.no_joint and len(paths) > 1:
             runs.append(paths)
+        gave_up = set()  # experiments whose own fit was given up: their joint fit would be too
         for run in runs:
             names = [os.path.splitext(os.path.basename(path))[0] for path in run]
             label = names[0] if len(run) == 1 else f"all {len(run)} {kind} jointly"
             for numeric in (False, True):
                 jacobian = "numeric" if numeric else "exact"
+                skipped = [n for n in names if (n, numeric) in gave_up] if len(run) > 1 else []
+                if skipped:
+                    print(f"| {label} | {jacobian} | - | skipped: {', '.join(skipped)} alone gave up |||||||||")
+                    continue
                 elapsed, doc, note = run_fit(a.cablefit, run, numeric, a.timeout, a.threads)
                 if doc is None:
                     print(f"| {label} | {jacobian} | {elapsed:.1f} | {note} |||||||||")
+                    if note.startswith("gave up") and len(run) == 1:
+                        gave_up.add((names[0], numeric))
                 else:
                     s = doc["solver"]
                     cells = [label, jacobian, f"{elapsed:.2f}", f"{s['wall_time_s']:.2f}", str(s["iterations"]),
