@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 #include <chrono>
 #include <cmath>
+#include <algorithm>
 #include <deque>
 #include <iomanip>
 #include <map>
@@ -130,8 +131,9 @@ Layout MakeLayout(const std::vector<Experiment>& experiments, const FitSettings&
 // Ceres's projected steps crawl when the optimum lies on a bound (steps shrink
 // geometrically while the gradient pushes outward), and in a joint fit every crawling
 // iteration costs a simulation of every experiment. This stops a solve as soon as some
-// free parameter has sat on its bound for two successful iterations; the caller then
-// holds those parameters there and solves for the rest (an active set).
+// free parameter has been within 1e-4 of its scale from its bound for two successful
+// iterations; the caller then puts it on the bound, holds it there and solves for the
+// rest (an active set).
 class BoundStallDetector : public ceres::IterationCallback {
  public:
   BoundStallDetector(std::vector<double*> values, std::vector<ParameterBounds> bounds)
@@ -144,9 +146,13 @@ class BoundStallDetector : public ceres::IterationCallback {
     }
     return stalled_ ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
   }
-  bool AtBound(size_t i) const {
-    const double x = *values_[i], tol = 1e-9 * std::max(1.0, std::fabs(x));
-    return std::fabs(x - bounds_[i].lower) < tol || (IsGiven(bounds_[i].upper) && std::fabs(x - bounds_[i].upper) < tol);
+  bool AtBound(size_t i) const { return IsGiven(NearBound(i)); }
+  // The bound parameter i is within 1e-4 (in scaled units) of, or kNotGiven.
+  double NearBound(size_t i) const {
+    const double x = *values_[i], tol = 1e-4 * std::max(1.0, std::fabs(x));
+    if (std::fabs(x - bounds_[i].lower) < tol) return bounds_[i].lower;
+    if (IsGiven(bounds_[i].upper) && std::fabs(x - bounds_[i].upper) < tol) return bounds_[i].upper;
+    return kNotGiven;
   }
   bool stalled() const { return stalled_; }
 
@@ -287,24 +293,35 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
         free_bounds.push_back({scaled_bound(i, layout.parameters[i].bounds.lower), scaled_bound(i, layout.parameters[i].bounds.upper)});
         free_ids.push_back(static_cast<int>(i));
       }
-    BoundStallDetector stall(free_values, free_bounds);
-    ceres::Solver::Options pass_options = options;
-    pass_options.callbacks.push_back(&stall);
-    ceres::Solve(pass_options, problem.get(), &summary);
-    if (stall.stalled()) {
-      // Hold the parameters on their bounds and finish the others.
+    // Solve; while a parameter settles on its bound, hold it there and solve for the rest.
+    double first_cost = -1.0;
+    std::fill(held_at_bound.begin(), held_at_bound.end(), false);
+    for (int round = 0; round <= static_cast<int>(free_values.size()); ++round) {
+      std::vector<double*> watched;
+      std::vector<ParameterBounds> watched_bounds;
+      std::vector<int> watched_ids;
       for (size_t j = 0; j < free_values.size(); ++j)
-        if (stall.AtBound(j)) {
-          problem->SetParameterBlockConstant(free_values[j]);
-          held_at_bound[free_ids[j]] = true;
+        if (!held_at_bound[free_ids[j]]) {
+          watched.push_back(free_values[j]);
+          watched_bounds.push_back(free_bounds[j]);
+          watched_ids.push_back(free_ids[j]);
         }
-      const double first_cost = summary.initial_cost;
-      const int first_iterations = static_cast<int>(summary.iterations.size()) - 1;
+      BoundStallDetector stall(watched, watched_bounds);
+      ceres::Solver::Options pass_options = options;
+      pass_options.callbacks.push_back(&stall);
+      ceres::Solve(pass_options, problem.get(), &summary);
+      if (round == 0) first_cost = summary.initial_cost;
+      if (!stall.stalled()) break;
+      result.iterations += static_cast<int>(summary.iterations.size()) - 1;
+      for (size_t j = 0; j < watched.size(); ++j)
+        if (stall.AtBound(j)) {
+          *watched[j] = stall.NearBound(j);
+          problem->SetParameterBlockConstant(watched[j]);
+          held_at_bound[watched_ids[j]] = true;
+        }
       if (settings.progress != nullptr) *settings.progress << "holding parameters on their bounds; solving the rest\n";
-      ceres::Solve(options, problem.get(), &summary);
-      summary.initial_cost = first_cost;
-      result.iterations += first_iterations;
     }
+    summary.initial_cost = first_cost;
     if (summary.initial_cost < 0 || !std::isfinite(summary.initial_cost)) {
       // Not a single evaluation at the start values succeeded: nothing to report.
       std::string reasons;
@@ -440,6 +457,13 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
         for (size_t b = 0; b < cov_index.size(); ++b)
           result.correlation(a, b) = covariance(a, b) / std::sqrt(covariance(a, a) * covariance(b, b));
       result.correlation_index = cov_index;
+      for (size_t a = 0; a < cov_index.size(); ++a) {
+        const int i = cov_index[a];
+        if (layout.parameters[i].coefficient != "time_shift" && std_error[i] > std::fabs(physical(i)))
+          result.warnings.push_back(layout.parameters[i].Name() + " is weakly determined: its standard error " +
+                                    Num(std_error[i], 3) + " exceeds its value " + Num(physical(i), 4) +
+                                    " (the data barely see it; fix it or add data that excite it)");
+      }
       for (size_t a = 0; a < cov_index.size(); ++a)
         for (size_t b = a + 1; b < cov_index.size(); ++b)
           if (std::fabs(result.correlation(a, b)) > 0.95)

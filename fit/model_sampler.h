@@ -81,6 +81,11 @@ ModelSamples<T> SampleModel(const CaseSpec& spec_in, const Coefficients<T>& c,
   const Coefficients<double> values{ValuePart(c.EA), ValuePart(c.Cn), ValuePart(c.Ct),
                                     ValuePart(c.Cm), ValuePart(c.CD), ValuePart(c.CLm)};
   CaseSpec spec = WithCoefficients(spec_in, values);
+  // The smooth compression law's automatic delta scales with 1/EA: hold it at the case's
+  // value, a numerical regularisation that must not move with the fitted EA (the Jets
+  // hold it, and a moving delta made the residuals disagree with them in slack phases).
+  if (spec.model.compression == Compression::kSmooth && !IsGiven(spec.model.smooth_strain_scale))
+    spec.model.smooth_strain_scale = MakeCableSystem(spec_in).smooth_delta;
   double last = 0.0;
   for (const SampleRequest& r : requests) last = std::max(last, r.time_s);
   spec.numerics.duration_s = std::max(spec.numerics.duration_s, last);

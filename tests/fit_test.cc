@@ -241,6 +241,9 @@ TEST(Jacobian, RubberAnchorLast) {
   spec.numerics.nodes = 10;
   spec.numerics.duration_s = 1.5;
   CheckJacobian(spec, Quantity::kSphereVy, 5e-4);
+  // The fixed-end tension through the slack phase: the smooth law's automatic delta moves
+  // with EA unless held (fit/model_sampler.h), which showed here as a 2.4% EA mismatch.
+  CheckJacobian(spec, Quantity::kTopTension, 5e-4);
 }
 
 TEST(FitErrors, NoFreeParameterAndBadBounds) {
