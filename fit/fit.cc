@@ -21,13 +21,6 @@
 namespace cablefit {
 namespace {
 
-std::string Num(double x, int precision = 6) {
-  std::ostringstream s;
-  s.precision(precision);
-  s << x;
-  return s.str();
-}
-
 // The scale of a parameter: its start value, or for a start of 0 (a drag assumed absent,
 // a time shift) the size of a small but real one, 0.01 (drag) or 0.01 s (shift).
 double TypicalScale(const std::string& /*coefficient*/, double start) {
@@ -45,8 +38,8 @@ struct Parameter {
 
 std::string CableGroup(const Experiment& e) {
   if (!e.cable_group.empty()) return e.cable_group;
-  return "cable d=" + Num(e.spec.cable.diameter_m * 1000, 4) + " mm, " +
-         Num(e.spec.cable.mass_per_length_kg_m * 1000, 4) + " g/m";
+  return "cable d=" + FormatNumber(e.spec.cable.diameter_m * 1000, 4) + " mm, " +
+         FormatNumber(e.spec.cable.mass_per_length_kg_m * 1000, 4) + " g/m";
 }
 
 std::string SphereGroup(const Experiment& e) {
@@ -89,8 +82,8 @@ Layout MakeLayout(const std::vector<Experiment>& experiments, const FitSettings&
         layout.parameters.push_back(p);
       } else if (layout.parameters[it->second].start != start) {
         layout.warnings.push_back(std::string(kCoefficientNames[k]) + " [" + group + "]: the experiments' case files start it at " +
-                                  Num(layout.parameters[it->second].start) + " and " + Num(start) + "; using " +
-                                  Num(layout.parameters[it->second].start));
+                                  FormatNumber(layout.parameters[it->second].start) + " and " + FormatNumber(start) + "; using " +
+                                  FormatNumber(layout.parameters[it->second].start));
       }
       layout.parameters[it->second].experiments.push_back(e.name);
       blocks.push_back(it->second);
@@ -114,13 +107,13 @@ Layout MakeLayout(const std::vector<Experiment>& experiments, const FitSettings&
     if (p.coefficient != "time_shift") {
       if (!IsGiven(p.bounds.lower)) p.bounds.lower = p.coefficient == "EA" ? 1e-3 * p.start : 0.0;
       if (!(p.bounds.lower >= 0.0))
-        throw InputError("bounds of " + p.Name() + ": lower bound " + Num(p.bounds.lower) + " is negative (unphysical)");
+        throw InputError("bounds of " + p.Name() + ": lower bound " + FormatNumber(p.bounds.lower) + " is negative (unphysical)");
     }
     if (IsGiven(p.bounds.upper) && !(p.bounds.lower < p.bounds.upper))
-      throw InputError("bounds of " + p.Name() + ": lower " + Num(p.bounds.lower) + " is not below upper " + Num(p.bounds.upper));
+      throw InputError("bounds of " + p.Name() + ": lower " + FormatNumber(p.bounds.lower) + " is not below upper " + FormatNumber(p.bounds.upper));
     if (p.free && (p.start < p.bounds.lower || (IsGiven(p.bounds.upper) && p.start > p.bounds.upper)))
-      throw InputError(p.Name() + ": start value " + Num(p.start) + " is outside its bounds [" + Num(p.bounds.lower) + ", " +
-                       (IsGiven(p.bounds.upper) ? Num(p.bounds.upper) : std::string("inf")) + "]");
+      throw InputError(p.Name() + ": start value " + FormatNumber(p.start) + " is outside its bounds [" + FormatNumber(p.bounds.lower) + ", " +
+                       (IsGiven(p.bounds.upper) ? FormatNumber(p.bounds.upper) : std::string("inf")) + "]");
   }
   bool any_free = false;
   for (const Parameter& p : layout.parameters) any_free = any_free || p.free;
@@ -388,14 +381,14 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
       if (!(norms[j] > 1e-8 * largest)) {
         identifiable[i] = false;
         result.warnings.push_back(p.Name() + " is not identifiable: it has no effect on these data "
-                                  "(its Jacobian column is zero); it stays at " + Num(physical(i)));
+                                  "(its Jacobian column is zero); it stays at " + FormatNumber(physical(i)));
         continue;
       }
       const double tol = 1e-9 * std::max(1.0, std::fabs(values[i]));
       const double lower = scaled_bound(i, p.bounds.lower), upper = scaled_bound(i, p.bounds.upper);
       if (std::fabs(values[i] - lower) < tol || (IsGiven(upper) && std::fabs(values[i] - upper) < tol)) {
         at_bound[i] = true;
-        result.warnings.push_back(p.Name() + " ended at its bound " + Num(physical(i)) +
+        result.warnings.push_back(p.Name() + " ended at its bound " + FormatNumber(physical(i)) +
                                   ": the data push it beyond; no standard error is given (a Gaussian interval "
                                   "does not apply at an active bound)");
       }
@@ -418,7 +411,7 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
             names += (names.empty() ? "" : ", ") + layout.parameters[i].Name();
           }
         result.warnings.push_back("not identifiable together: " + names + " (a combination of them leaves the "
-                                  "fit unchanged: scaled singular value " + Num(s[m] / s[0], 3) + "); they are fixed "
+                                  "fit unchanged: scaled singular value " + FormatNumber(s[m] / s[0], 3) + "); they are fixed "
                                   "at their fitted values for the uncertainty");
       }
     }
@@ -461,7 +454,7 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
         const int i = cov_index[a];
         if (layout.parameters[i].coefficient != "time_shift" && std_error[i] > std::fabs(physical(i)))
           result.warnings.push_back(layout.parameters[i].Name() + " is weakly determined: its standard error " +
-                                    Num(std_error[i], 3) + " exceeds its value " + Num(physical(i), 4) +
+                                    FormatNumber(std_error[i], 3) + " exceeds its value " + FormatNumber(physical(i), 4) +
                                     " (the data barely see it; fix it or add data that excite it)");
       }
       for (size_t a = 0; a < cov_index.size(); ++a)
@@ -469,7 +462,7 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
           if (std::fabs(result.correlation(a, b)) > 0.95)
             result.warnings.push_back("strongly correlated: " + layout.parameters[cov_index[a]].Name() + " and " +
                                       layout.parameters[cov_index[b]].Name() + " (correlation " +
-                                      Num(result.correlation(a, b), 3) + "): the data constrain mainly a "
+                                      FormatNumber(result.correlation(a, b), 3) + "): the data constrain mainly a "
                                       "combination of them; treat their individual intervals with care");
     }
   }

@@ -10,16 +10,9 @@
 namespace cablefit {
 namespace {
 
-std::string Num(double x) {
-  std::ostringstream s;
-  s.precision(6);
-  s << x;
-  return s.str();
-}
-
 void RequirePositive(double x, const std::string& key) {
   if (!(x > 0.0) || !std::isfinite(x))
-    throw InputError(key + " = " + Num(x) + ": must be a positive finite number");
+    throw InputError(key + " = " + FormatNumber(x) + ": must be a positive finite number");
 }
 
 }  // namespace
@@ -40,7 +33,7 @@ CableSystem MakeCableSystem(const CaseSpec& spec) {
     const double fibre_area = s.m / spec.cable.saturated_fibre_density_kg_m3;
     if (fibre_area > s.a)
       throw InputError(where + "cable.saturated_fibre_density_kg_m3 = " +
-                       Num(spec.cable.saturated_fibre_density_kg_m3) +
+                       FormatNumber(spec.cable.saturated_fibre_density_kg_m3) +
                        ": the fibres would need more than the cable's cross-section");
     s.m += s.rho * (s.a - fibre_area);
   }
@@ -69,8 +62,8 @@ CableSystem MakeCableSystem(const CaseSpec& spec) {
   // Law P saturates: Te < EA. A static load at or above EA has no equilibrium.
   const double static_load = std::fabs(s.SphereWetWeight()) + std::max(0.0, s.CableWetWeight()) * lambda0;
   if (spec.model.law == ConstitutiveLaw::kPaper && static_load >= s.coefficients.EA)
-    throw InputError(where + "cable.EA_N = " + Num(s.coefficients.EA) +
-                     ": law P carries at most EA, but the static load is " + Num(static_load) + " N");
+    throw InputError(where + "cable.EA_N = " + FormatNumber(s.coefficients.EA) +
+                     ": law P carries at most EA, but the static load is " + FormatNumber(static_load) + " N");
 
   s.winch = WinchSchedule(spec.winch);
   s.top = TopMotion(spec.top);
@@ -85,9 +78,9 @@ CableSystem MakeCableSystem(const CaseSpec& spec) {
       const double t = duration * k / samples;
       const double lambda = lambda0 + s.winch.Displacement(t);
       if (lambda < 0.02 * lambda0)
-        throw InputError(where + "winch: the schedule reels in " + Num(-s.winch.Displacement(t)) +
-                         " m of cable by t = " + Num(t) + " s, but winch.initial_length_m = " +
-                         Num(lambda0) + " (less than 2% would remain)");
+        throw InputError(where + "winch: the schedule reels in " + FormatNumber(-s.winch.Displacement(t)) +
+                         " m of cable by t = " + FormatNumber(t) + " s, but winch.initial_length_m = " +
+                         FormatNumber(lambda0) + " (less than 2% would remain)");
     }
   }
   return s;

@@ -5,6 +5,7 @@
 // names the time, node and quantity. Broken internal invariants are not these: they abort.
 #pragma once
 
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -26,6 +27,14 @@ class IoError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+// A number as it appears in messages: 6 significant digits by default.
+inline std::string FormatNumber(double x, int precision = 6) {
+  std::ostringstream s;
+  s.precision(precision);
+  s << x;
+  return s.str();
+}
 
 // Process exit codes of the command line (docs/case-format.md lists them).
 inline constexpr int kExitOk = 0;

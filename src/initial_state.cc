@@ -14,13 +14,6 @@
 namespace cablefit {
 namespace {
 
-std::string Num(double x) {
-  std::ostringstream s;
-  s.precision(6);
-  s << x;
-  return s.str();
-}
-
 // A stretch to start Newton from: that of the sphere's wet weight, or 1 if the law cannot
 // carry it (the static check in MakeCableSystem has already rejected impossible loads).
 double GuessStretch(const CableSystem& sys) {
@@ -55,8 +48,8 @@ InitialState ShapeFor(const CaseSpec& spec, const CableSystem& sys, const Colloc
     if (IsGiven(init.tension_N)) {
       stretch = StretchForTension(init.tension_N, sys.coefficients.EA, sys.options.law);
       if (!std::isfinite(stretch))
-        throw InputError("initial.tension_N = " + Num(init.tension_N) + ": law P cannot carry EA = " +
-                         Num(sys.coefficients.EA) + " N or more");
+        throw InputError("initial.tension_N = " + FormatNumber(init.tension_N) + ": law P cannot carry EA = " +
+                         FormatNumber(sys.coefficients.EA) + " N or more");
     }
     out.y = StraightLineState(model, 0.0, {dx / distance, dy / distance}, stretch);
     return out;
@@ -72,8 +65,8 @@ InitialState ShapeFor(const CaseSpec& spec, const CableSystem& sys, const Colloc
   } else {  // held: the sphere's x fixed, on a straight line from the top
     const double reach = lambda0 * e_guess, dx = init.sphere_x_m - top[0];
     if (std::fabs(dx) >= reach)
-      throw InputError("initial.sphere_x_m = " + Num(init.sphere_x_m) + ": farther from the top (x = " +
-                       Num(top[0]) + ") than the cable reaches (" + Num(reach) + " m)");
+      throw InputError("initial.sphere_x_m = " + FormatNumber(init.sphere_x_m) + ": farther from the top (x = " +
+                       FormatNumber(top[0]) + ") than the cable reaches (" + FormatNumber(reach) + " m)");
     const double dy = (sinks ? -1.0 : 1.0) * std::sqrt(reach * reach - dx * dx);
     guess = StraightLineState(model, 0.0, {dx / reach, dy / reach}, e_guess);
   }
@@ -121,11 +114,11 @@ InitialState MakeInitialState(const CaseSpec& spec, const CableSystem& sys, cons
     const double v = sys.winch.Speed(0.0);
     const Vec2 u = sys.top.Velocity(0.0);
     if (v != 0.0)
-      throw InputError("initial.kind needs the cable at rest at t = 0, but the winch speed is " + Num(v) +
+      throw InputError("initial.kind needs the cable at rest at t = 0, but the winch speed is " + FormatNumber(v) +
                        " m/s then (start the schedule later, or use initial.kind = \"straight\")");
     if (u[0] != 0.0 || u[1] != 0.0)
-      throw InputError("initial.kind needs the top at rest at t = 0, but its velocity is (" + Num(u[0]) + ", " +
-                       Num(u[1]) + ") m/s then");
+      throw InputError("initial.kind needs the top at rest at t = 0, but its velocity is (" + FormatNumber(u[0]) + ", " +
+                       FormatNumber(u[1]) + ") m/s then");
   }
   const double length = spec.winch.initial_length_m;
   InitialState state;
@@ -144,13 +137,13 @@ InitialState MakeInitialState(const CaseSpec& spec, const CableSystem& sys, cons
       lambda0 *= length / stretched;
       if (iter == 59)
         throw NumericalError("could not match the stretched initial length winch.initial_length_m = " +
-                             Num(length) + " m (reached " + Num(stretched) + " m)");
+                             FormatNumber(length) + " m (reached " + FormatNumber(stretched) + " m)");
     }
   }
   for (int j = 0; j < col.n; ++j)
     if (state.y[2 * j + 1] > 1e-9) {
       state.warnings.push_back("the initial shape has node " + std::to_string(j) + " at y = " +
-                               Num(state.y[2 * j + 1]) + " m, above the water surface: the model assumes y <= 0");
+                               FormatNumber(state.y[2 * j + 1]) + " m, above the water surface: the model assumes y <= 0");
       break;
     }
   return state;

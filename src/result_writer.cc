@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "src/atomic_file.h"
+#include "src/integrator_common.h"
 #include "src/version.h"
 
 namespace cablefit {
@@ -215,20 +216,6 @@ class Hdf5Writer {
   std::string final_path_;
 };
 
-const char* IntegratorName(IntegratorKind kind) {
-  switch (kind) {
-    case IntegratorKind::kRk4:
-      return "rk4";
-    case IntegratorKind::kBs3:
-      return "bs3";
-    case IntegratorKind::kAbm4:
-      return "abm4";
-    case IntegratorKind::kSdirk3:
-      return "sdirk3";
-  }
-  return "unknown";
-}
-
 void WriteContents(const Hdf5Writer& w, hid_t file, const SimulationResult& r,
                    const std::string& command_line) {
   const size_t samples = r.time_s.size();
@@ -303,7 +290,7 @@ void WriteContents(const Hdf5Writer& w, hid_t file, const SimulationResult& r,
   {
     Handle integrator = w.CreateGroup(file, "integrator");
     const IntegratorStats& s = r.stats;
-    w.StringAttribute(integrator.get(), "name", IntegratorName(r.spec.numerics.integrator));
+    w.StringAttribute(integrator.get(), "name", internal::SchemeName(r.spec.numerics.integrator));
     w.IntegerAttribute(integrator.get(), "steps", s.steps);
     w.IntegerAttribute(integrator.get(), "rejected_steps", s.rejected_steps);
     w.IntegerAttribute(integrator.get(), "rhs_evaluations", s.rhs_evaluations);

@@ -16,13 +16,6 @@
 namespace cablefit {
 namespace {
 
-std::string Num(double x) {
-  std::ostringstream s;
-  s.precision(6);
-  s << x;
-  return s.str();
-}
-
 IntegratorOptions MakeIntegratorOptions(const NumericsSpec& numerics) {
   IntegratorOptions o;
   o.kind = numerics.integrator;
@@ -162,12 +155,12 @@ SimulationResult Simulate(const CaseSpec& spec) {
   sampler.Finish();
 
   if (result.max_node_y_m > 1e-9)
-    result.warnings.push_back("a node rose to y = " + Num(result.max_node_y_m) +
+    result.warnings.push_back("a node rose to y = " + FormatNumber(result.max_node_y_m) +
                               " m, above the water surface: the model assumes y <= 0 (model.md §8)");
   if (IsGiven(result.first_slack_time_s)) {
     const bool ill_posed = spec.model.compression == Compression::kAllow;
-    result.warnings.push_back("the cable went slack (a node with strain <= 0) from t = " + Num(result.first_slack_time_s) +
-                              " s (slack for " + Num(result.slack_time_s) + " s)" +
+    result.warnings.push_back("the cable went slack (a node with strain <= 0) from t = " + FormatNumber(result.first_slack_time_s) +
+                              " s (slack for " + FormatNumber(result.slack_time_s) + " s)" +
                               (ill_posed ? ": with compression = allow the transverse problem is ill-posed "
                                            "there (model.md §5)"
                                          : ""));
