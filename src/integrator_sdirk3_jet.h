@@ -85,6 +85,10 @@ IntegratorStats IntegrateSdirk3Jet(const JetSystem& system, const DoubleSystem& 
   const double h_max = IsGiven(options.step_s) ? options.step_s : internal::kSdirk3DefaultStep;
   const int kJacobianEvery = 10;  // steps between refreshes of the iteration matrix
   const int kMaxIterations = 12;
+  // Newton stops at a correction of 10% of the tolerances (values and duals), as Hairer &
+  // Wanner's kappa ~ 0.1: the buoy fit's values agree to all printed digits with 1%, at
+  // 12% less cost.
+  const double kConverged = 0.1;
 
   IntegratorStats stats;
   VectorX<T> yn = *y, fn(n), ynew(n), fnew(n), z(n), stage(n), f(n);
@@ -130,9 +134,9 @@ IntegratorStats IntegrateSdirk3Jet(const JetSystem& system, const DoubleSystem& 
         change = std::max(change, h * kSdirk3Gamma * correction.row(r).cwiseAbs().maxCoeff() / scale);
       }
       if (!std::isfinite(change)) return false;
-      // Converged when the last correction is 1% of the tolerances (values and duals), or
-      // when it has stopped shrinking below them (the round-off floor).
-      if (change < 1e-2 || (iter >= 2 && change < 1.0 && change >= 0.9 * previous)) return true;
+      // Converged when the last correction is below kConverged of the tolerances, or when
+      // it has stopped shrinking below them (the round-off floor).
+      if (change < kConverged || (iter >= 2 && change < 1.0 && change >= 0.9 * previous)) return true;
       previous = change;
     }
     return false;
