@@ -370,6 +370,38 @@ TEST(HistoryCsv, WebPlotDigitizerHeaderlessForm) {
   EXPECT_DOUBLE_EQ(converted.value[0], 0.987 * kLbf_N);
 }
 
+// [numerics] overrides the case's discretisation for the fit, validated like the case's.
+TEST(ExperimentNumerics, OverridesAndErrors) {
+  const auto dir = ScratchDir("numerics");
+  std::filesystem::copy_file(kSourceDir + "/tests/data/histories/webplotdigitizer_top_tension.csv", dir / "wpd.csv");
+  const std::string head = "[experiment]\nname = \"n\"\ncase = \"" + kSourceDir +
+                           "/data/cases/ward_rubber_payout.toml\"\n\n";
+  const std::string history = "[[history]]\nfile = \"wpd.csv\"\nquantity = \"top_tension\"\nheaderless = true\n"
+                              "time_units = \"s\"\nvalue_units = \"N\"\nsigma = 0.05\n";
+  WriteText(dir / "good.toml", head + "[numerics]\nnodes = 12\nintegrator = \"sdirk3\"\nstep_s = 0.002\n\n" + history);
+  const Experiment e = ReadExperimentFile((dir / "good.toml").string());
+  EXPECT_EQ(e.spec.numerics.nodes, 12);
+  EXPECT_EQ(e.spec.numerics.integrator, IntegratorKind::kSdirk3);
+  EXPECT_DOUBLE_EQ(e.spec.numerics.step_s, 0.002);
+  const std::pair<std::string, std::string> bad[] = {
+      {"[numerics]\nnodes = 2\n", "numerics.nodes = 2"},
+      {"[numerics]\nintegrator = \"euler\"\n", "numerics.integrator"},
+      {"[numerics]\nstep_s = -1.0\n", "numerics.step_s = -1"},
+      {"[numerics]\nnode = 10\n", "node"},
+  };
+  for (const auto& [table, expected] : bad) {
+    WriteText(dir / "bad.toml", head + table + "\n" + history);
+    try {
+      ReadExperimentFile((dir / "bad.toml").string());
+      ADD_FAILURE() << "no error for " << table;
+    } catch (const InputError& error) {
+      const std::string message = error.what();
+      EXPECT_NE(message.find("bad.toml:"), std::string::npos) << message;
+      EXPECT_NE(message.find(expected), std::string::npos) << message;
+    }
+  }
+}
+
 TEST(HistoryCsv, BackwardsTimeIsAnErrorUnlessSorted) {
   const auto dir = ScratchDir("backwards");
   const std::string csv =
