@@ -306,12 +306,29 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
       if (round == 0) first_cost = summary.initial_cost;
       if (!stall.stalled()) break;
       result.iterations += static_cast<int>(summary.iterations.size()) - 1;
-      for (size_t j = 0; j < watched.size(); ++j)
-        if (stall.AtBound(j)) {
-          *watched[j] = stall.NearBound(j);
+      // Hold only where the cost's gradient points out of the box (the data push the
+      // parameter beyond its bound); a parameter merely passing near a bound stays free.
+      std::vector<double> gradient;
+      ceres::Problem::EvaluateOptions gradient_options;
+      gradient_options.parameter_blocks.assign(watched.begin(), watched.end());
+      double ignored_cost = 0;
+      if (!problem->Evaluate(gradient_options, &ignored_cost, nullptr, &gradient, nullptr)) break;
+      bool held_any = false;
+      for (size_t j = 0; j < watched.size(); ++j) {
+        if (!stall.AtBound(j)) continue;
+        const double bound = stall.NearBound(j);
+        const bool at_lower = bound == watched_bounds[j].lower;
+        if ((at_lower && gradient[j] > 0) || (!at_lower && gradient[j] < 0)) {
+          *watched[j] = bound;
           problem->SetParameterBlockConstant(watched[j]);
           held_at_bound[watched_ids[j]] = true;
+          held_any = true;
         }
+      }
+      if (!held_any) {  // stalled near a bound the data do not push against: finish freely
+        ceres::Solve(options, problem.get(), &summary);
+        break;
+      }
       if (settings.progress != nullptr) *settings.progress << "holding parameters on their bounds; solving the rest\n";
     }
     summary.initial_cost = first_cost;
@@ -322,7 +339,8 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
         if (!cost->last_error().empty()) reasons += "; " + cost->last_error();
       throw NumericalError("fit: the model cannot be evaluated at the start values" + reasons);
     }
-    if (pass == 0) result.initial_cost = summary.initial_cost;
+    // The final pass's start: its cost is in the same sigma units as the final cost.
+    result.initial_cost = summary.initial_cost;
     result.iterations += static_cast<int>(summary.iterations.size()) - 1;
     if (pass + 1 < passes) {
       // s_h^2 = RSS_h / (n_h - p n_h / n): the free parameters' share of the dof.
@@ -334,7 +352,11 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
         std::vector<double*> blocks;
         for (int b : layout.blocks[e]) blocks.push_back(&values[b]);
         std::vector<double> r(costs[e]->num_residuals());
-        if (!costs[e]->Evaluate(blocks.data(), r.data(), nullptr)) continue;
+        if (!costs[e]->Evaluate(blocks.data(), r.data(), nullptr)) {
+          result.warnings.push_back(experiments[e].name + ": sigma could not be estimated (the model failed at the "
+                                    "pass-1 optimum: " + costs[e]->last_error() + "); it stays at 1% of each range");
+          continue;
+        }
         for (size_t h = 0; h < experiments[e].histories.size(); ++h) {
           if (!estimated[e][h]) continue;
           const int n = static_cast<int>(experiments[e].histories[h].time_s.size());
@@ -367,7 +389,12 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
     for (int i : free_index) eval.parameter_blocks.push_back(&values[i]);
     double cost = 0;
     ceres::CRSMatrix crs;
-    problem->Evaluate(eval, &cost, nullptr, nullptr, &crs);
+    if (!problem->Evaluate(eval, &cost, nullptr, nullptr, &crs)) {
+      std::string reasons;
+      for (ExperimentCost* c : costs)
+        if (!c->last_error().empty()) reasons += "; " + c->last_error();
+      throw NumericalError("fit: the Jacobian at the optimum could not be evaluated" + reasons);
+    }
     Eigen::MatrixXd jac = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
     for (int r = 0; r < crs.num_rows; ++r)
       for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) jac(r, crs.cols[k]) = crs.values[k];
@@ -444,11 +471,14 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
     if (covariance.size() == 0) {
       result.warnings.push_back("the covariance could not be computed (near-singular J^T J): no standard errors");
     } else {
-      for (size_t a = 0; a < cov_index.size(); ++a) std_error[cov_index[a]] = std::sqrt(std::max(0.0, covariance(a, a)));
+      for (size_t a = 0; a < cov_index.size(); ++a)
+        if (covariance(a, a) > 0 && std::isfinite(covariance(a, a))) std_error[cov_index[a]] = std::sqrt(covariance(a, a));
       result.correlation.resize(cov_index.size(), cov_index.size());
       for (size_t a = 0; a < cov_index.size(); ++a)
         for (size_t b = 0; b < cov_index.size(); ++b)
-          result.correlation(a, b) = covariance(a, b) / std::sqrt(covariance(a, a) * covariance(b, b));
+          result.correlation(a, b) = (covariance(a, a) > 0 && covariance(b, b) > 0)
+                                         ? covariance(a, b) / std::sqrt(covariance(a, a) * covariance(b, b))
+                                         : kNotGiven;
       result.correlation_index = cov_index;
       for (size_t a = 0; a < cov_index.size(); ++a) {
         const int i = cov_index[a];

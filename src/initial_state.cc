@@ -209,7 +209,11 @@ Eigen::MatrixXd InitialStateSensitivity(const CaseSpec& spec, const CableSystem&
   ad_model.Rhs(0.0, y.data(), f.data());
   Eigen::MatrixXd a_c(free.size(), 6);
   for (size_t i = 0; i < free.size(); ++i) a_c.row(i) = f[offset + free[i]].derivatives().transpose();
-  const Eigen::MatrixXd d_free = -a_y.fullPivLu().solve(a_c);
+  const Eigen::FullPivLU<Eigen::MatrixXd> lu(a_y);
+  if (!lu.isInvertible())
+    throw NumericalError("the static Jacobian is singular (a slack initial shape?): the initial state's "
+                         "sensitivity to the coefficients is undefined");
+  const Eigen::MatrixXd d_free = -lu.solve(a_c);
   for (size_t i = 0; i < free.size(); ++i) sensitivity.row(free[i]) = d_free.row(i);
   return sensitivity;
 }

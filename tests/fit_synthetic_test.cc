@@ -3,8 +3,7 @@
 // noise, the true coefficients in each meta.json). Every free coefficient the fit reports
 // as identifiable must lie within 3 reported standard errors of its truth (a 99.7%
 // statement each: with about ten checked here, 95% intervals would miss one by chance
-// almost every other data set; the rubber payout's CD is 1.8 standard errors off); the
-// ones it cannot see must be reported as such. One set alone and all three jointly (nylon's cable
+// almost every other data set); the ones it cannot see must be reported as such. One set alone and all three jointly (nylon's cable
 // coefficients shared between the reel-in and the buoy).
 #include <gtest/gtest.h>
 
@@ -56,9 +55,13 @@ TEST(SyntheticFit, RubberPayout) {
   EXPECT_TRUE(r.converged) << r.termination;
   int checked = 0;
   ExpectTruthsWithinThreeErrors(r, &checked);
-  EXPECT_GE(checked, 2);  // EA and CD; Cn and Cm act across the cable, Ct sits at 0
+  EXPECT_EQ(checked, 2);
   for (const FittedParameter& p : r.parameters) {
-    if (p.coefficient == "Cn" || p.coefficient == "Cm") {
+    if (p.coefficient == "EA" || p.coefficient == "CD") {
+      EXPECT_TRUE(p.identifiable) << p.name;
+    }
+    if (p.coefficient == "Cn" || p.coefficient == "Cm" || p.coefficient == "Ct") {
+      // Cn, Cm act across the cable (vertical test); Ct's truth 0 is on its bound.
       EXPECT_FALSE(p.identifiable) << p.name;
     }
   }

@@ -185,8 +185,13 @@ void CheckJacobian(CaseSpec spec, Quantity q, double step_s) {
   const Coefficients<double> c{spec.cable.EA_N, spec.cable.Cn, std::max(spec.cable.Ct, 0.01), spec.cable.Cm,
                                spec.sphere.CD, spec.sphere.CLm};
   e.histories.push_back(Simulated(spec, c, q, 40, 0.01, &rng, "h"));
-  ExperimentCost cost(e, {e.histories[0].sigma});
-  double params[7] = {c.EA * 1.02, c.Cn * 1.05, c.Ct * 1.1, c.Cm * 0.95, c.CD * 1.05, c.CLm * 0.9, 0.003};
+  // The solver's variables are scaled, p = scale u (fit/fit.cc): check the Jacobian in u
+  // with non-trivial scales, so that the scaling of values and columns is covered too.
+  const std::vector<double> scales = {c.EA, c.Cn, c.Ct, c.Cm, c.CD, c.CLm, 0.01};
+  ExperimentCost cost(e, {e.histories[0].sigma}, scales);
+  const double physical[7] = {c.EA * 1.02, c.Cn * 1.05, c.Ct * 1.1, c.Cm * 0.95, c.CD * 1.05, c.CLm * 0.9, 0.003};
+  double params[7];
+  for (int k = 0; k < 7; ++k) params[k] = physical[k] / scales[k];
   double* blocks[7];
   for (int k = 0; k < 7; ++k) blocks[k] = &params[k];
   const int m = cost.num_residuals();
