@@ -183,7 +183,9 @@ std::vector<Experiment> WithFrozenSteps(std::vector<Experiment> experiments) {
   for (Experiment& e : experiments) {
     NumericsSpec& numerics = e.spec.numerics;
     if (IsGiven(numerics.step_s) || numerics.integrator == IntegratorKind::kSdirk3) continue;
-    if (numerics.integrator == IntegratorKind::kBs3) continue;  // adaptive by design: see fit.h
+    // BS3 stays adaptive: its steps follow the error estimate, so its residuals are only
+    // piecewise smooth in the coefficients; prefer rk4 or sdirk3 in an experiment's [numerics].
+    if (numerics.integrator == IntegratorKind::kBs3) continue;
     const SimulationResult start = Simulate(e.spec);
     numerics.step_s = 0.7 * start.stats.min_step_s;
   }
