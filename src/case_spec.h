@@ -111,7 +111,7 @@ struct ModelOptions {
   // 1e-3 times the static strain scale (|Ws| + |w| lambda0)/EA, so that the law is exact
   // to exp(-1000) when taut and the rubber and nylon cases need no tuning (model.md §5).
   double smooth_strain_scale = kNotGiven;
-  double axial_damping_Ns = 0.0;  // Kelvin-Voigt: Te += c_v de/dt
+  double axial_damping_Ns = 0.0;  // Kelvin-Voigt c_v de/dt, added before compression handling
   bool rotation_term = true;      // added-mass rotation term (model.md §1.2)
   SphereNode sphere_node = SphereNode::kWeak;
 };

@@ -87,7 +87,7 @@ class OutputSampler {
     SimulationResult& r = *result_;
     auto wall = [&](int j) { return w.te[j] + sys.rho * sys.g * sys.a * w.py[j] / w.e[j]; };
     double stretched = 0.0, min_te = w.te[0];
-    bool slack = false;  // compressed (e < 1) or, with damping, pushing (Te < 0) anywhere
+    bool slack = false;  // some node compressed (e < 1) or pushing (Te < 0, compression = allow)
     for (int j = 0; j <= n; ++j) {
       stretched += model_.collocation().weight[j] * w.e[j];
       min_te = std::min(min_te, w.te[j]);

@@ -36,7 +36,8 @@ struct SimulationResult {
 
   // The initial state's effective tension at the top (the static tension for static starts).
   double initial_top_tension_N = 0.0;
-  // Total time during which some node had Te < 0 (slack or compressed), at sample resolution.
+  // Total time during which some node was slack (strain <= 0, or Te < 0 under compression =
+  // allow), at sample resolution.
   double slack_time_s = 0.0;
   double first_slack_time_s = kNotGiven;
   // Largest y of any node at any sample: the model assumes y <= 0.

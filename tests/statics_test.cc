@@ -146,7 +146,7 @@ TEST(StaticCatenary, SpectralConvergence) {
   EXPECT_LT(err[4] / err[3], 0.02);  // N = 8 vs 6
 }
 
-TEST(StaticPinned, AnchorLastSagAndSymmetryOfForces) {
+TEST(StaticPinned, AnchorLastSagAndFixedEndTension) {
   // Rubber anchor-last start: 1.8 m between (0, 0) and the sphere held at (1.5, 0); MoorDyn's
   // reference reports a sag of 0.44 m and a fixed-end tension of 0.0098 N (law L, no
   // thinning: agreement to a few per cent is what the model difference allows).
