@@ -1,6 +1,12 @@
-# cablefit_fit: parameter identification. Experiment files and measured histories
-# (experiment.cc, history_csv.cc); depends on the simulator library and Ceres.
-add_library(cablefit_fit history_csv.cc experiment.cc experiment_cost.cc fit.cc fit_output.cc
-  numeric_experiment_cost.cc)
+# cablefit_experiment: the readers of experiment files and measured histories
+# (experiment.cc, history_csv.cc) on their own, without Ceres, so that the fuzz build
+# (fuzz/, CABLEFIT_FUZZ) compiles only what it fuzzes.
+add_library(cablefit_experiment history_csv.cc experiment.cc)
+target_include_directories(cablefit_experiment PUBLIC ${CABLEFIT_SOURCE_DIR})
+target_link_libraries(cablefit_experiment PUBLIC cablefit_sim PRIVATE tomlplusplus::tomlplusplus)
+
+# cablefit_fit: parameter identification; depends on the readers, the simulator library
+# and Ceres.
+add_library(cablefit_fit experiment_cost.cc fit.cc fit_output.cc numeric_experiment_cost.cc)
 target_include_directories(cablefit_fit PUBLIC ${CABLEFIT_SOURCE_DIR})
-target_link_libraries(cablefit_fit PUBLIC cablefit_sim Ceres::ceres PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+target_link_libraries(cablefit_fit PUBLIC cablefit_experiment cablefit_sim Ceres::ceres PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)

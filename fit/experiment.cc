@@ -171,7 +171,15 @@ MeasuredHistory ReadHistory(const Context& context, const toml::table& table, st
 
   // The data.
   HistoryCsv csv = ReadHistoryCsv(history.file, options);
-  if (sigma_in_file) history.sigma = *sigma_in_file * csv.value_unit.to_si;
+  if (sigma_in_file) {
+    history.sigma = *sigma_in_file * csv.value_unit.to_si;
+    // 1e308 lbf overflows a double in newtons, 1e-323 mm underflows to 0 m.
+    if (!std::isfinite(history.sigma) || !(history.sigma > 0)) {
+      s.Fail("sigma", "is " + FormatDouble(history.sigma) + " " + SiUnit(history.quantity) +
+                          " once converted from " + csv.value_unit.spelling +
+                          ": out of the range of a double");
+    }
+  }
   history.warnings = std::move(csv.warnings);
   std::vector<unsigned> lines;
   for (std::size_t i = 0; i < csv.time_s.size(); ++i) {
@@ -228,9 +236,13 @@ const char* QuantityName(Quantity q) {
 }
 
 Experiment ReadExperimentFile(const std::string& path) {
+  return ParseExperimentText(ReadInputFile(path, "experiment file"), path);
+}
+
+Experiment ParseExperimentText(const std::string& text, const std::string& path) {
   Experiment experiment;
   experiment.path = path;
-  experiment.text = ReadInputFile(path, "experiment file");
+  experiment.text = text;
   if (IsBlank(experiment.text)) throw InputError(path + ":1:1: empty experiment file");
   const toml::table root = ParseToml(experiment.text, path);
   RejectUnknownTables(path, root, {"experiment", "history", "numerics"});
@@ -272,6 +284,11 @@ Experiment ReadExperimentFile(const std::string& path) {
                                                    "rk4", {});
     }
     numerics.step_s = n.OptionalNumber("step_s", TomlSection::Range::kPositive, numerics.step_s);
+    // As in the case file (docs/case-format.md): a step longer than the run is a mistake.
+    if (n.Has("step_s") && numerics.step_s > numerics.duration_s) {
+      n.Fail("step_s", "must not exceed the case's numerics.duration_s = " +
+                           FormatDouble(numerics.duration_s) + " s (" + experiment.case_path + ")");
+    }
   }
 
   // [[history]]

@@ -65,4 +65,10 @@ struct Experiment {
 // naming the file, line (and column) and key or CSV line and column.
 Experiment ReadExperimentFile(const std::string& path);
 
+// Same, from the text of an experiment file (the fuzz target fuzz/fuzz_experiment_file.cc
+// reads this way); `source_name` stands for the path in messages and Experiment::path,
+// and its directory anchors the relative paths of the case and CSV files, which are read
+// from disk. Throws InputError.
+Experiment ParseExperimentText(const std::string& text, const std::string& source_name);
+
 }  // namespace cablefit

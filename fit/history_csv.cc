@@ -11,6 +11,7 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <numeric>
 #include <system_error>
 #include <utility>
@@ -24,6 +25,7 @@
 #pragma GCC diagnostic pop
 
 #include "src/error.h"
+#include "src/input_limits.h"
 
 namespace cablefit {
 namespace {
@@ -104,16 +106,23 @@ bool AllNumbers(const std::vector<Cell>& cells) {
 
 class Reader {
  public:
-  Reader(const std::string& path, const HistoryCsvOptions& options)
-      : path_(path), options_(options) {}
+  // `text`: the file's contents if already in memory (ParseHistoryCsvText); else the file
+  // at `path` is read.
+  Reader(const std::string& path, const HistoryCsvOptions& options,
+         const std::string* text = nullptr)
+      : path_(path), options_(options), text_(text) {}
 
   HistoryCsv Read() {
-    CheckFile();
+    if (text_ == nullptr) CheckFile();
+    CheckUnits();
     result_.path = path_;
     try {
-      io::LineReader lines(path_);
-      while (char* raw = lines.next_line()) {
-        const unsigned line = lines.get_file_line();
+      const std::unique_ptr<io::LineReader> lines =
+          text_ ? std::make_unique<io::LineReader>(path_, text_->data(),
+                                                   text_->data() + text_->size())
+                : std::make_unique<io::LineReader>(path_);
+      while (char* raw = lines->next_line()) {
+        const unsigned line = lines->get_file_line();
         const std::string_view text(raw);
         if (IsSkipped(text)) continue;
         ++content_lines_;
@@ -123,6 +132,10 @@ class Reader {
           ReadRow(line, SplitCells(text));
         }
       }
+    } catch (const io::error::line_length_limit_exceeded& error) {
+      throw InputError(path_ + ":" + std::to_string(error.file_line) +
+                       ": line longer than 16777215 bytes, the most a CSV line may have" +
+                       options_.context);
     } catch (const io::error::base& error) {
       throw InputError(path_ + ": cannot read history CSV: " + error.what() + options_.context);
     }
@@ -157,6 +170,16 @@ class Reader {
     if (std::filesystem::is_directory(status)) {
       throw InputError(path_ + ": cannot read history CSV: it is a directory" + options_.context);
     }
+    if (const std::uintmax_t bytes = std::filesystem::file_size(path_, ec);
+        !ec && bytes > kMaxCsvFileBytes) {
+      throw InputError(path_ + ": cannot read history CSV: it has " + std::to_string(bytes) +
+                       " bytes, more than the " + std::to_string(kMaxCsvFileBytes >> 20) +
+                       " MiB a history may have (decimate it, or cut it to the time window)" +
+                       options_.context);
+    }
+  }
+
+  void CheckUnits() const {
     if (options_.headerless && (!options_.time_unit || !options_.value_unit)) {
       throw InputError(path_ + ": a headerless history CSV needs the units of both columns" +
                        options_.context);
@@ -172,7 +195,7 @@ class Reader {
     value_index_ = FindColumn(line, cells, options_.value_column, "value");
     if (time_index_ == value_index_) {
       Fail(line, cells[time_index_].column,
-           "column '" + cells[time_index_].text + "' is given as both time and value column");
+           "column '" + Excerpt(cells[time_index_].text) + "' is given as both time and value column");
     }
     result_.time_unit =
         ColumnUnit(line, cells[time_index_], options_.time_unit, "time_units", Dimension::kTime);
@@ -187,16 +210,24 @@ class Reader {
       if (cells[i].text != name) continue;
       if (found) {
         Fail(line, cells[i].column,
-             "column '" + name + "' appears twice (columns " + std::to_string(*found + 1) +
+             "column '" + Excerpt(name) + "' appears twice (columns " + std::to_string(*found + 1) +
                  " and " + std::to_string(i + 1) + ")");
       }
       found = i;
     }
     if (found) return *found;
+    constexpr std::size_t kListed = 12;  // a header of 10^5 columns must not flood the message
     std::string available;
-    for (const Cell& cell : cells) {
+    for (std::size_t i = 0; i < cells.size() && i < kListed; ++i) {
       if (!available.empty()) available += ", ";
-      available += "'" + cell.text + "'";
+      available += '\'';  // piecewise: GCC 12's -Wrestrict misfires on "'" + string
+      available += Excerpt(cells[i].text);
+      available += '\'';
+    }
+    if (cells.size() > kListed) {
+      available += ", ... (";
+      available += std::to_string(cells.size());
+      available += " columns)";
     }
     std::string hint;
     if (AllNumbers(cells)) {
@@ -205,7 +236,7 @@ class Reader {
           "headerless = true with time_units and value_units";
     }
     Fail(line, 1,
-         std::string("no ") + role + " column '" + name + "'; the columns are " + available + hint);
+         std::string("no ") + role + " column '" + Excerpt(name) + "'; the columns are " + available + hint);
   }
 
   // The unit of a named column: from its header, checked against or supplied by `given`.
@@ -215,7 +246,7 @@ class Reader {
     if (from_header && given &&
         (from_header->dimension != given->dimension || from_header->to_si != given->to_si)) {
       Fail(line, cell.column,
-           "column '" + cell.text + "' is in " + from_header->spelling + " but " + given_key +
+           "column '" + Excerpt(cell.text) + "' is in " + from_header->spelling + " but " + given_key +
                " = \"" + given->spelling + "\"; correct one of them");
     }
     if (!from_header && !given) {
@@ -224,14 +255,14 @@ class Reader {
           underscore == std::string::npos ? "" : cell.text.substr(underscore + 1);
       const std::string known = dimension ? UnitList(*dimension) : "see docs/experiment-format.md";
       Fail(line, cell.column,
-           "column '" + cell.text + "': " +
-               (suffix.empty() ? std::string("no unit suffix") : "unknown unit '" + suffix + "'") +
+           "column '" + Excerpt(cell.text) + "': " +
+               (suffix.empty() ? std::string("no unit suffix") : "unknown unit '" + Excerpt(suffix) + "'") +
                " (known: " + known + "); rename the column or give " + given_key);
     }
     const Unit unit = from_header ? *from_header : *given;
     if (dimension && unit.dimension != *dimension) {
       Fail(line, cell.column,
-           "column '" + cell.text + "': unit " + unit.spelling + " is a " +
+           "column '" + Excerpt(cell.text) + "': unit " + unit.spelling + " is a " +
                DimensionName(unit.dimension) + ", but this column must be a " +
                DimensionName(*dimension) + " (" + UnitList(*dimension) + ")");
     }
@@ -255,15 +286,15 @@ class Reader {
     const std::size_t vi = options_.headerless ? 1 : value_index_;
     const Unit& time_unit = options_.headerless ? *options_.time_unit : result_.time_unit;
     const Unit& value_unit = options_.headerless ? *options_.value_unit : result_.value_unit;
-    const double t = Number(line, cells[ti], ti) * time_unit.to_si;
-    const double v = Number(line, cells[vi], vi) * value_unit.to_si;
+    const double t = InSi(line, cells[ti], ti, time_unit);
+    const double v = InSi(line, cells[vi], vi, value_unit);
     if (!result_.time_s.empty() && !options_.sort) {
       const double previous = result_.time_s.back();
       if (t < previous) {
         Fail(line, cells[ti].column,
-             ColumnName(ti) + " = " + cells[ti].text + ": time steps backwards at line " +
-                 std::to_string(line) + ": " + cells[ti].text + " " + time_unit.spelling +
-                 " after " + previous_time_text_ + " " + time_unit.spelling + " at line " +
+             ColumnName(ti) + " = " + Excerpt(cells[ti].text) + ": time steps backwards at line " +
+                 std::to_string(line) + ": " + Excerpt(cells[ti].text) + " " + time_unit.spelling +
+                 " after " + Excerpt(previous_time_text_) + " " + time_unit.spelling + " at line " +
                  std::to_string(result_.line.back()) +
                  "; set sort = true in the experiment file to sort");
       }
@@ -271,8 +302,8 @@ class Reader {
     if (!result_.time_s.empty() && t < result_.time_s.back()) {
       if (backwards_count_++ == 0) {
         first_backwards_ = "time steps backwards at line " + std::to_string(line) + " (" +
-                           cells[ti].text + " " + time_unit.spelling + " after " +
-                           previous_time_text_ + " " + time_unit.spelling + ")";
+                           Excerpt(cells[ti].text) + " " + time_unit.spelling + " after " +
+                           Excerpt(previous_time_text_) + " " + time_unit.spelling + ")";
       }
     }
     previous_time_text_ = cells[ti].text;
@@ -285,7 +316,7 @@ class Reader {
 
   std::string ColumnName(std::size_t index) const {
     if (options_.headerless) return index == 0 ? "x (time)" : "y (value)";
-    return header_[index].text;
+    return Excerpt(header_[index].text);
   }
 
   double Number(unsigned line, const Cell& cell, std::size_t index) const {
@@ -295,9 +326,22 @@ class Reader {
       if (options_.headerless && result_.time_s.empty()) {
         hint = " (headerless = true: every line, the first too, must be two numbers)";
       }
-      Fail(line, cell.column, ColumnName(index) + " = \"" + cell.text + "\": " + problem + hint);
+      Fail(line, cell.column, ColumnName(index) + " = \"" + Excerpt(cell.text) + "\": " + problem + hint);
     }
     return x;
+  }
+
+  // The number of `cell` converted to SI: one that overflows there (1e308 lbf) is as
+  // unusable as inf.
+  double InSi(unsigned line, const Cell& cell, std::size_t index, const Unit& unit) const {
+    const double si = Number(line, cell, index) * unit.to_si;
+    if (!std::isfinite(si)) {
+      Fail(line, cell.column,
+           ColumnName(index) + " = " + Excerpt(cell.text) +
+               ": is out of the range of a double once converted from " + unit.spelling +
+               " to " + SiUnitName(unit.dimension));
+    }
+    return si;
   }
 
   // Sorts if asked, then rejects equal times.
@@ -322,9 +366,9 @@ class Reader {
         const std::size_t later = std::max(i, j);
         const std::size_t earlier = std::min(i, j);
         Fail(result_.line[later], time_column_[later],
-             ColumnName(options_.headerless ? 0 : time_index_) + " = " + time_text_[later] +
+             ColumnName(options_.headerless ? 0 : time_index_) + " = " + Excerpt(time_text_[later]) +
                  ": duplicate time: line " + std::to_string(result_.line[later]) + " and line " +
-                 std::to_string(result_.line[earlier]) + " are both at " + time_text_[earlier] +
+                 std::to_string(result_.line[earlier]) + " are both at " + Excerpt(time_text_[earlier]) +
                  " " + result_.time_unit.spelling);
       }
     }
@@ -342,6 +386,7 @@ class Reader {
 
   const std::string path_;
   const HistoryCsvOptions& options_;
+  const std::string* const text_;
   HistoryCsv result_;
   bool have_header_ = false;
   unsigned header_line_ = 0;
@@ -410,6 +455,11 @@ std::string UnitList(Dimension d) {
 
 HistoryCsv ReadHistoryCsv(const std::string& path, const HistoryCsvOptions& options) {
   return Reader(path, options).Read();
+}
+
+HistoryCsv ParseHistoryCsvText(const std::string& text, const std::string& source_name,
+                               const HistoryCsvOptions& options) {
+  return Reader(source_name, options, &text).Read();
 }
 
 }  // namespace cablefit

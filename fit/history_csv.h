@@ -80,4 +80,9 @@ struct HistoryCsv {
 // or unfitting unit, equal times, times stepping backwards (unless options.sort).
 HistoryCsv ReadHistoryCsv(const std::string& path, const HistoryCsvOptions& options);
 
+// Same, from the text of a CSV file held in memory (the fuzz target fuzz/fuzz_history_csv.cc
+// reads this way); `source_name` stands for the path in messages and HistoryCsv::path.
+HistoryCsv ParseHistoryCsvText(const std::string& text, const std::string& source_name,
+                               const HistoryCsvOptions& options);
+
 }  // namespace cablefit

@@ -19,6 +19,8 @@ packages=(
   nettle-dev            # SHA-256 of case and data files in report provenance
   chromium              # the report test opens index.html in headless Chromium
   python3-jsonschema    # the report test checks metrics.json against docs/metrics.schema.json
+  clang                 # scripts/fuzz.sh: the fuzz build (fuzz/) needs Clang for libFuzzer
+  libclang-rt-14-dev    # libFuzzer, ASan and UBSan runtimes (libclang_rt.fuzzer-x86_64.a)
 )
 
 missing=()

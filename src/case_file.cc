@@ -29,6 +29,8 @@
 #include <toml++/toml.h>
 
 #include "src/error.h"
+#include "src/input_limits.h"
+#include "src/sha256.h"
 #include "src/toml_section.h"
 
 namespace cablefit {
@@ -42,6 +44,7 @@ using Range = TomlSection::Range;
 struct Context {
   std::string file;                 // as given: used in every message
   std::filesystem::path directory;  // anchors relative CSV paths
+  std::vector<InputDigest>* inputs; // every CSV table read is added, with its digest
 };
 
 // ---------------------------------------------------------------------------------------
@@ -66,6 +69,11 @@ Table ReadCsvTable(const TomlSection& section, std::string_view key, const Conte
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) section.Fail(key, shown + " is a directory");
   if (!std::filesystem::exists(path, ec)) section.Fail(key, "no such file " + shown);
+  if (const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+      !ec && bytes > kMaxCsvFileBytes) {
+    section.Fail(key, shown + " has " + std::to_string(bytes) + " bytes, more than the " +
+                          std::to_string(kMaxCsvFileBytes >> 20) + " MiB a table may have");
+  }
 
   // Cells are read as text and converted with std::from_chars: the CSV library's own
   // float parser is not correctly rounded (it reads "0.35" one ulp off).
@@ -74,7 +82,7 @@ Table ReadCsvTable(const TomlSection& section, std::string_view key, const Conte
   auto fail_cell = [&](unsigned line, std::size_t c, const std::string& value,
                        const std::string& what) {
     throw InputError(shown + ":" + std::to_string(line) + ": " + std::string(column_names[c]) +
-                     " = " + value + ": " + what + origin);
+                     " = " + Excerpt(value) + ": " + what + origin);
   };
   Table table;
   table.columns.resize(kColumns - 1);
@@ -108,6 +116,7 @@ Table ReadCsvTable(const TomlSection& section, std::string_view key, const Conte
     section.Fail(key, shown + " has " + std::to_string(table.time_s.size()) +
                           " data rows; a table needs at least 2");
   }
+  if (context.inputs != nullptr) context.inputs->push_back({"table", shown, Sha256File(path.string())});
   return table;
 }
 
@@ -219,6 +228,11 @@ void ReadSphere(const Context& context, const toml::table& root, const WaterSpec
   sphere->diameter_m = s.RequiredNumber("diameter_m", Range::kPositive);
   const double radius = sphere->diameter_m / 2.0;
   const double displaced_kg = water.density_kg_m3 * 4.0 / 3.0 * kPi * radius * radius * radius;
+  if (!std::isfinite(displaced_kg)) {  // finite inputs whose product overflows: 1e200 m
+    s.Fail("diameter_m", "displaces " + FormatDouble(displaced_kg) + " kg of water (at " +
+                             FormatDouble(water.density_kg_m3) +
+                             " kg/m^3): out of the range of a double");
+  }
   const double g = water.gravity_m_s2;
   if (s.Has("mass_kg") && s.Has("weight_in_water_N")) {
     s.Fail("weight_in_water_N", "give either sphere.mass_kg or sphere.weight_in_water_N, not both");
@@ -236,6 +250,12 @@ void ReadSphere(const Context& context, const toml::table& root, const WaterSpec
     }
   } else {
     s.FailMissing("mass_kg", "(or sphere.weight_in_water_N)");
+  }
+  if (!std::isfinite(sphere->mass_kg) || !std::isfinite(sphere->weight_in_water_N)) {
+    s.Fail(s.Has("mass_kg") ? "mass_kg" : "weight_in_water_N",
+           "gives a mass in air of " + FormatDouble(sphere->mass_kg) +
+               " kg and a weight in water of " + FormatDouble(sphere->weight_in_water_N) +
+               " N (at g = " + FormatDouble(g) + " m/s^2): out of the range of a double");
   }
   sphere->CD = s.RequiredNumber("CD", Range::kNonNegative);
   sphere->CLm = s.RequiredNumber("CLm", Range::kNonNegative);
@@ -407,11 +427,12 @@ CaseSpec ParseCaseText(const std::string& text, const std::string& source_name) 
   const toml::table root = ParseToml(text, source_name);
   if (root.empty()) throw InputError(source_name + ":1:1: case file has no keys, only comments");
 
-  const Context context{source_name, std::filesystem::path(source_name).parent_path()};
+  CaseSpec spec;
+  spec.inputs.push_back({"case", source_name, Sha256Hex(text)});
+  const Context context{source_name, std::filesystem::path(source_name).parent_path(), &spec.inputs};
   RejectUnknownTables(context.file, root,
                       {"case", "cable", "sphere", "water", "winch", "top", "initial", "model",
                        "numerics", "output"});
-  CaseSpec spec;
   spec.source_path = source_name;
   spec.source_text = text;
   ReadCase(context, root, &spec);

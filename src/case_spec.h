@@ -130,11 +130,20 @@ struct OutputSpec {
   double sample_interval_s = 0.01;
 };
 
+// An input file as it was read, for provenance records: its role ("case", "table"), its
+// path as given and the SHA-256 of the bytes read.
+struct InputDigest {
+  std::string role;
+  std::string path;
+  std::string sha256;
+};
+
 struct CaseSpec {
   std::string name;         // [case] name
   std::string description;  // [case] description
   std::string source_path;  // the file it was read from ("" if built in code)
   std::string source_text;  // the file's text, recorded in outputs
+  std::vector<InputDigest> inputs;  // the case file, then its CSV tables (empty if built in code)
   CableSpec cable;
   SphereSpec sphere;
   WaterSpec water;

@@ -15,6 +15,7 @@
 #include <tuple>
 
 #include "src/error.h"
+#include "src/input_limits.h"
 
 namespace cablefit {
 namespace {
@@ -105,7 +106,12 @@ std::string Render(const toml::node& node) {
   if (const auto* v = node.as_integer()) return std::to_string(v->get());
   if (const auto* v = node.as_floating_point()) return FormatDouble(v->get());
   if (const auto* v = node.as_boolean()) return v->get() ? "true" : "false";
-  if (const auto* v = node.as_string()) return "\"" + v->get() + "\"";
+  if (const auto* v = node.as_string()) {
+    std::string quoted = "\"";  // piecewise: GCC 12's -Wrestrict misfires on "\"" + string
+    quoted += Excerpt(v->get());
+    quoted += '"';
+    return quoted;
+  }
   if (const auto* array = node.as_array()) {
     constexpr std::size_t kShown = 6;
     std::string text = "[";
@@ -169,6 +175,12 @@ std::string ReadInputFile(const std::string& path, std::string_view what) {
   const auto status = std::filesystem::status(path, ec);
   if (!std::filesystem::exists(status)) throw InputError(cannot + "no such file");
   if (std::filesystem::is_directory(status)) throw InputError(cannot + "it is a directory");
+  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+  if (!ec && bytes > kMaxTomlFileBytes) {
+    throw InputError(cannot + "it has " + std::to_string(bytes) + " bytes, more than the " +
+                     std::to_string(kMaxTomlFileBytes >> 20) + " MiB a " + std::string(what) +
+                     " may have (tables belong in CSV files)");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(cannot + std::strerror(errno));
   std::ostringstream text;
@@ -191,8 +203,8 @@ void RejectUnknownTables(const std::string& file, const toml::table& root,
   for (const auto& [key, node] : root) {
     if (std::find(tables.begin(), tables.end(), key.str()) != tables.end()) continue;
     const std::string what = node.is_table()
-                                 ? "unknown table [" + std::string(key.str()) + "]"
-                                 : "unknown top-level key '" + std::string(key.str()) + "'";
+                                 ? "unknown table [" + Excerpt(key.str()) + "]"
+                                 : "unknown top-level key '" + Excerpt(key.str()) + "'";
     throw InputError(Position(file, key.source().begin) + ": " + what +
                      Suggestion(key.str(), tables));
   }
@@ -379,8 +391,8 @@ void TomlSection::RejectUnknownKeys() const {
   }
   if (first == nullptr) return;
   const std::string key(first->key->str());
-  throw InputError(Position(file_, first->key->source().begin) + ": unknown key '" + key +
-                   "' in [" + name_ + "]" + Suggestion(key, known_));
+  throw InputError(Position(file_, first->key->source().begin) + ": unknown key '" +
+                   Excerpt(key) + "' in [" + name_ + "]" + Suggestion(key, known_));
 }
 
 double TomlSection::CheckedNumber(std::string_view key, const toml::node& node,

@@ -51,7 +51,8 @@ std::optional<double> AsNumber(const toml::node& node);
 bool IsBlank(const std::string& text);
 
 // The bytes of the file at `path`; `what` names it in messages ("case file"):
-//   "<path>: cannot read <what>: no such file". Throws InputError.
+//   "<path>: cannot read <what>: no such file". Throws InputError. Files over
+// kMaxTomlFileBytes (src/input_limits.h) are refused before reading.
 std::string ReadInputFile(const std::string& path, std::string_view what);
 
 // Parses `text`; a syntax error becomes

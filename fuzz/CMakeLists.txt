@@ -1,0 +1,14 @@
+# libFuzzer targets for the three input readers (docs/reliability.md, "Fuzzing"); built
+# only with -DCABLEFIT_FUZZ=ON (top-level CMakeLists.txt), which instruments all code with
+# -fsanitize=fuzzer-no-link,address,undefined. scripts/fuzz.sh configures, builds and runs
+# them. Each target finds the repository's data through CABLEFIT_SOURCE_DIR.
+function(cablefit_fuzzer name)
+  add_executable(${name} ${name}.cc)
+  target_link_libraries(${name} PRIVATE ${ARGN})
+  target_compile_definitions(${name} PRIVATE CABLEFIT_SOURCE_DIR="${CABLEFIT_SOURCE_DIR}")
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+endfunction()
+
+cablefit_fuzzer(fuzz_case_file cablefit_sim)
+cablefit_fuzzer(fuzz_experiment_file cablefit_experiment)
+cablefit_fuzzer(fuzz_history_csv cablefit_experiment)

@@ -1,0 +1,70 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (fuzz/, -DCABLEFIT_FUZZ=ON, Clang, ASan+UBSan) in build-fuzz/
+# and runs each for SECONDS (default 30) on a working copy of its seed corpus
+# (docs/reliability.md, "Fuzzing"):
+#   bash scripts/fuzz.sh [SECONDS] [TARGET...]     TARGET: case_file experiment_file history_csv
+# Working corpora grow in build-fuzz/corpus/NAME (the seeds in fuzz/corpus/NAME are only
+# read; CABLEFIT_FUZZ_FRESH=1 starts again from the seeds), findings go to
+# build-fuzz/artifacts/NAME/, libFuzzer's output to build-fuzz/logs/NAME.log. Prints one
+# summary per target; exits 1 if any target found a crash, sanitizer report, uncaught
+# exception, broken invariant, leak, timeout or out-of-memory. JOBS (default 1) sets the
+# build's parallelism.
+set -euo pipefail
+
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="$root/build-fuzz"
+seconds="${1:-30}"
+[[ $# -gt 0 ]] && shift
+targets=("$@")
+((${#targets[@]} == 0)) && targets=(case_file experiment_file history_csv)
+for t in "${targets[@]}"; do
+  [[ -d "$root/fuzz/corpus/$t" ]] || { echo "fuzz: unknown target '$t'" >&2; exit 2; }
+done
+[[ "$seconds" =~ ^[0-9]+$ ]] || { echo "fuzz: SECONDS must be a whole number, not '$seconds'" >&2; exit 2; }
+
+echo "fuzz: building ${targets[*]} in build-fuzz (clang, ASan+UBSan+libFuzzer)"
+mkdir -p "$build"
+CC=clang CXX=clang++ cmake -S "$root" -B "$build" -DCABLEFIT_FUZZ=ON \
+  -DCMAKE_BUILD_TYPE=RelWithDebInfo >"$build/configure.log" 2>&1 ||
+  { tail -n 30 "$build/configure.log"; exit 2; }
+cmake --build "$build" -j"${JOBS:-1}" --target "${targets[@]/#/fuzz_}" >"$build/build.log" 2>&1 ||
+  { tail -n 30 "$build/build.log"; exit 2; }
+
+failed=0
+for t in "${targets[@]}"; do
+  corpus="$build/corpus/$t"
+  artifacts="$build/artifacts/$t"
+  log="$build/logs/$t.log"
+  [[ "${CABLEFIT_FUZZ_FRESH:-0}" == 1 ]] && rm -rf "$corpus"
+  mkdir -p "$corpus" "$artifacts" "$build/logs" "$build/tmp/$t"
+  cp "$root/fuzz/corpus/$t/"* "$corpus/"
+  # Artifacts of earlier runs stay; only new ones count as this run's findings.
+  before="$(ls "$artifacts")"
+  status=0
+  start=$SECONDS
+  TMPDIR="$build/tmp/$t" "$build/fuzz/fuzz_$t" "$corpus" \
+    -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
+    -dict="$root/fuzz/$t.dict" -artifact_prefix="$artifacts/" -print_final_stats=1 \
+    >"$log" 2>&1 || status=$?
+  elapsed=$((SECONDS - start))
+  new="$(comm -13 <(echo "$before") <(ls "$artifacts") | grep -v '^slow-unit-' |
+    sed "s|^|$artifacts/|" || true)"
+  stat() { sed -n "s/^stat::$1: *//p" "$log" | tail -n 1; }
+  final="$(grep -E '^#[0-9]+[[:space:]]+(DONE|pulse|NEW|REDUCE|INITED)' "$log" | tail -n 1 || true)"
+  cov="$(sed -n 's/.* cov: \([0-9]*\).*/\1/p' <<<"$final")"
+  ft="$(sed -n 's/.* ft: \([0-9]*\).*/\1/p' <<<"$final")"
+  printf 'fuzz_%-16s %ss: %s execs (%s/s), cov %s, ft %s, corpus %s files, peak RSS %s MB: ' \
+    "$t" "$elapsed" "$(stat number_of_executed_units)" "$(stat average_exec_per_sec)" \
+    "${cov:-?}" "${ft:-?}" "$(ls "$corpus" | wc -l)" "$(stat peak_rss_mb)"
+  if [[ $status -eq 0 && -z "$new" ]]; then
+    echo "no findings"
+  else
+    failed=1
+    echo "FOUND (exit $status): ${new:-no artifact written}" | tr '\n' ' '
+    echo
+    echo "---- end of $log (reproduce: $build/fuzz/fuzz_$t ARTIFACT)"
+    grep -v -E '^#[0-9]+[[:space:]]|NEW_FUNC|^[[:space:]]+#[0-9]+ 0x' "$log" | tail -n 25
+    echo "----"
+  fi
+done
+exit $failed
