@@ -12,10 +12,31 @@ endif()
 option(CABLEFIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CABLEFIT_BUILD_TESTS "Build the GTest suite" ON)
 option(CABLEFIT_BUILD_BENCH "Build the benchmarks" ON)
+# libFuzzer targets for the three input readers (fuzz/, docs/reliability.md "Fuzzing"):
+# Clang only; everything is instrumented for coverage and built with ASan and UBSan; the
+# tests, benchmarks, reports and command line are left out. scripts/fuzz.sh drives it.
+option(CABLEFIT_FUZZ "Build the libFuzzer targets in fuzz/ (Clang; implies ASan+UBSan)" OFF)
 
 add_compile_options(-Wall -Wextra)
+if(CABLEFIT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "CABLEFIT_FUZZ needs Clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}: "
+                        "configure with CC=clang CXX=clang++ (scripts/fuzz.sh does)")
+  endif()
+  if(CABLEFIT_SANITIZE)
+    message(FATAL_ERROR "CABLEFIT_FUZZ already builds with ASan and UBSan; leave CABLEFIT_SANITIZE off")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+  # The sources silence GCC-only warnings (-Wstringop-truncation) that Clang does not know.
+  add_compile_options(-Wno-unknown-warning-option)
+endif()
 if(CABLEFIT_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # -O1 -g1, the usual level for ASan: half the build time of -O3 on the Jet-heavy
+  # sources, line numbers in reports (they come after, so they override the build type's).
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+                      -O1 -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -27,29 +48,33 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
 
-# Version and commit, recorded in every output file.
-execute_process(COMMAND git rev-parse --short=12 HEAD
-  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE CABLEFIT_GIT_COMMIT
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-execute_process(COMMAND git status --porcelain --untracked-files=no
-  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE CABLEFIT_GIT_DIRTY
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT CABLEFIT_GIT_COMMIT)
-  set(CABLEFIT_GIT_COMMIT "unknown")
-elseif(CABLEFIT_GIT_DIRTY)
-  set(CABLEFIT_GIT_COMMIT "${CABLEFIT_GIT_COMMIT}-dirty")
-endif()
-configure_file(src/version.h.in ${PROJECT_BINARY_DIR}/generated/src/version.h @ONLY)
+# Version and commit, recorded in every output file: generated now and refreshed at every
+# build (cmake/version.cmake), so a build tree reused across commits records the right one.
+set(CABLEFIT_VERSION_ARGS
+  -DVERSION_IN=${PROJECT_SOURCE_DIR}/src/version.h.in
+  -DVERSION_OUT=${PROJECT_BINARY_DIR}/generated/src/version.h
+  -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+  -DPROJECT_VERSION=${PROJECT_VERSION}
+  -DPROJECT_SOURCE_DIR=${PROJECT_SOURCE_DIR})
+execute_process(COMMAND ${CMAKE_COMMAND} ${CABLEFIT_VERSION_ARGS} -P ${PROJECT_SOURCE_DIR}/cmake/version.cmake)
+add_custom_target(cablefit_version
+  COMMAND ${CMAKE_COMMAND} ${CABLEFIT_VERSION_ARGS} -P ${PROJECT_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${PROJECT_BINARY_DIR}/generated/src/version.h
+  COMMENT "cablefit: version and git commit")
 
 set(CABLEFIT_SOURCE_DIR ${PROJECT_SOURCE_DIR})
 add_subdirectory(src)
 add_subdirectory(fit)
-add_subdirectory(reports)
-add_subdirectory(apps)
-if(CABLEFIT_BUILD_TESTS)
-  enable_testing()
-  add_subdirectory(tests)
-endif()
-if(CABLEFIT_BUILD_BENCH)
-  add_subdirectory(bench)
+if(CABLEFIT_FUZZ)
+  add_subdirectory(fuzz)  # the readers only: no reports, command line, tests or benchmarks
+else()
+  add_subdirectory(reports)
+  add_subdirectory(apps)
+  if(CABLEFIT_BUILD_TESTS)
+    enable_testing()
+    add_subdirectory(tests)
+  endif()
+  if(CABLEFIT_BUILD_BENCH)
+    add_subdirectory(bench)
+  endif()
 endif()

@@ -10,7 +10,11 @@
 //   kExitUsage (bad arguments, CLI11's messages), kExitInput (InputError),
 //   kExitNumerical (NumericalError), kExitIo (IoError and other system errors).
 #include <CLI/CLI.hpp>
+#include <signal.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <exception>
 #include <filesystem>
@@ -171,7 +175,13 @@ void RunSimulate(const SimulateOptions& options, const std::string& command_line
 
   CaseSpec spec = ReadCaseFile(options.case_path);
   ApplyNumericsOverrides(options, &spec);
-  const SimulationResult result = Simulate(spec);
+  const SimulationResult result = [&] {
+    try {
+      return Simulate(spec);
+    } catch (const NumericalError& e) {  // say which case diverged
+      throw NumericalError(options.case_path + ": " + e.what());
+    }
+  }();
 
   if (options.quiet) {
     for (const std::string& w : result.warnings) std::cerr << "cablefit: warning: " << w << '\n';
@@ -181,11 +191,49 @@ void RunSimulate(const SimulateOptions& options, const std::string& command_line
   WriteResultHdf5(result, out_path, command_line);
   if (!options.quiet) std::cout << "wrote " << out_path << '\n';
   if (!options.csv_path.empty()) {
-    WriteResultCsv(result, options.csv_path);
+    WriteResultCsv(result, options.csv_path, command_line);
     if (!options.quiet) std::cout << "wrote " << options.csv_path << '\n';
   }
 }
 
+
+// ---------------------------------------------------------------------------------------
+// Ctrl-C during a fit: the first SIGINT (or SIGTERM) asks the fit to stop after the
+// iteration under way and write the best parameters so far, marked as interrupted; the
+// handler then restores the default action, so a second Ctrl-C ends the process at once
+// (the outputs are written atomically, so that leaves no partial file either).
+
+std::atomic<bool> g_stop_requested{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "the SIGINT handler needs a lock-free flag");
+
+extern "C" void RequestStop(int) {
+  g_stop_requested.store(true);
+  constexpr char kMessage[] =
+      "\ncablefit: interrupted: stopping after this iteration (Ctrl-C again to abort)\n";
+  [[maybe_unused]] const ssize_t ignored = ::write(STDERR_FILENO, kMessage, sizeof(kMessage) - 1);
+}
+
+// Installs RequestStop for SIGINT and SIGTERM while it lives.
+class StopOnInterrupt {
+ public:
+  StopOnInterrupt() {
+    struct sigaction action {};
+    action.sa_handler = RequestStop;
+    sigemptyset(&action.sa_mask);
+    action.sa_flags = SA_RESETHAND;  // the second signal takes the default action
+    ::sigaction(SIGINT, &action, &previous_int_);
+    ::sigaction(SIGTERM, &action, &previous_term_);
+  }
+  ~StopOnInterrupt() {
+    ::sigaction(SIGINT, &previous_int_, nullptr);
+    ::sigaction(SIGTERM, &previous_term_, nullptr);
+  }
+  StopOnInterrupt(const StopOnInterrupt&) = delete;
+  StopOnInterrupt& operator=(const StopOnInterrupt&) = delete;
+
+ private:
+  struct sigaction previous_int_ {}, previous_term_ {};
+};
 
 // ---------------------------------------------------------------------------------------
 // cablefit fit
@@ -268,6 +316,7 @@ FitSettings MakeFitSettings(const FitOptions& options) {
   settings.threads = options.threads;
   settings.numeric_jacobian = options.numeric_jacobian;
   settings.progress = options.quiet ? nullptr : &std::cout;
+  settings.stop_requested = &g_stop_requested;
   return settings;
 }
 
@@ -284,10 +333,16 @@ int RunFit(const FitOptions& options, const std::string& command_line) {
     for (const MeasuredHistory& h : e.histories)
       for (const std::string& w : h.warnings) std::cerr << "cablefit: warning: " << e.name << "/" << h.label << ": " << w << '\n';
   if (!options.quiet) std::cout << "fitting " << experiments.size() << " experiment(s)\n";
+  const StopOnInterrupt stop_on_interrupt;
   const FitResult result = Fit(experiments, settings);
   std::cout << FormatFitSummary(result);
   WriteFitOutputs(options.out_dir, result, experiments, command_line);
   if (!options.quiet) std::cout << "wrote " << options.out_dir << "/fit.json and " << options.out_dir << "/fit.h5\n";
+  if (result.interrupted) {
+    std::cerr << "cablefit: error: the fit was interrupted after " << result.iterations
+              << " iterations; the best parameters so far are written, marked \"interrupted\": true\n";
+    return kExitInterrupted;
+  }
   if (!result.converged) {
     std::cerr << "cablefit: error: the fit did not converge: " << result.termination
               << " (the best parameters so far are written)\n";
@@ -302,7 +357,7 @@ int RunFit(const FitOptions& options, const std::string& command_line) {
 struct ReportOptions {
   std::vector<std::string> fit_dirs;
   std::string out_dir = "reports/out";
-  std::string handbook = "data/handbook.toml";
+  std::string handbook = std::string(kDataDir) + "/handbook.toml";
   bool quiet = false;
 };
 
@@ -311,7 +366,8 @@ CLI::App* AddReportCommand(CLI::App* app, ReportOptions* options) {
       "report", "Write a validation report (index.html, report.md, metrics.json) for one or more fit directories");
   command->add_option("FIT_DIR", options->fit_dirs, "Output directories of `cablefit fit` (with fit.json)")->required();
   command->add_option("--out,-o", options->out_dir, "Report directory (default reports/out)");
-  command->add_option("--handbook", options->handbook, "Handbook coefficients (default data/handbook.toml)");
+  command->add_option("--handbook", options->handbook, "Handbook coefficients (default: the bundled data/handbook.toml)")
+      ->capture_default_str();
   command->add_flag("--quiet,-q", options->quiet, "No progress lines");
   command->footer("Exit codes: 0 written, 1 usage, 2 input, 3 numerical, 4 output I/O.");
   return command;
@@ -331,10 +387,10 @@ void RunReport(const ReportOptions& options, const std::string& command_line,
 }
 
 struct ValidateOptions {
-  std::string experiments_dir = "data/experiments";
+  std::string experiments_dir = std::string(kDataDir) + "/experiments";
   std::vector<std::string> only;
   std::string out_dir = "reports/out";
-  std::string handbook = "data/handbook.toml";
+  std::string handbook = std::string(kDataDir) + "/handbook.toml";
   int threads = 2;
   bool quiet = false;
 };
@@ -343,10 +399,12 @@ CLI::App* AddValidateCommand(CLI::App* app, ValidateOptions* options) {
   CLI::App* command = app->add_subcommand(
       "validate", "Fit the bundled experiments one by one and jointly, and write the validation report");
   command->add_option("--experiments", options->experiments_dir,
-                      "Directory of experiment files (default data/experiments)");
+                      "Directory of experiment files (default: the bundled data/experiments)")
+      ->capture_default_str();
   command->add_option("--only", options->only, "Only these experiments (names), comma-separated")->delimiter(',');
   command->add_option("--out,-o", options->out_dir, "Report directory; fits go to its fits/ (default reports/out)");
-  command->add_option("--handbook", options->handbook, "Handbook coefficients (default data/handbook.toml)");
+  command->add_option("--handbook", options->handbook, "Handbook coefficients (default: the bundled data/handbook.toml)")
+      ->capture_default_str();
   command->add_option("--threads", options->threads, "Threads evaluating the experiments (default 2)")
       ->check(CLI::Range(1, 64));
   command->add_flag("--quiet,-q", options->quiet, "No progress lines");
@@ -379,12 +437,18 @@ int RunValidate(const ValidateOptions& options, const std::string& command_line)
 
   FitSettings settings;
   settings.threads = options.threads;
+  settings.stop_requested = &g_stop_requested;
+  const StopOnInterrupt stop_on_interrupt;
   const std::filesystem::path fits = std::filesystem::path(options.out_dir) / "fits";
   std::vector<std::string> fit_dirs, failures;
   bool all_converged = true;
   // A fit that fails (a model that cannot be evaluated at its start, say) is named at the
   // top of the report; the others are still fitted and reported.
   auto fit = [&](const std::vector<Experiment>& set, const std::string& name) {
+    if (g_stop_requested.load()) {  // interrupted: report what is done
+      failures.push_back("The fit " + name + " was not run: validate was interrupted.");
+      return;
+    }
     if (!options.quiet) std::cout << "validate: fitting " << name << '\n';
     auto failed = [&](const std::exception& e) {
       std::cerr << "cablefit: error: fit " << name << " failed: " << e.what() << '\n';
@@ -420,6 +484,10 @@ int RunValidate(const ValidateOptions& options, const std::string& command_line)
   report.handbook = options.handbook;
   report.quiet = options.quiet;
   RunReport(report, command_line, failures);
+  if (g_stop_requested.load()) {
+    std::cerr << "cablefit: error: validate was interrupted (the report covers the fits done)\n";
+    return kExitInterrupted;
+  }
   if (!all_converged) {
     std::cerr << "cablefit: error: some fits did not converge (see the report)\n";
     return kExitNumerical;
@@ -437,6 +505,10 @@ int Main(int argc, char** argv) {
       "cablefit");
   app.set_version_flag("--version", VersionString(), "Print the version and commit and exit");
   app.require_subcommand(1);
+  // CLI11's messages in the form of every other error (docs/bad-inputs.md).
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return "cablefit: error: " + std::string(e.what()) + "\nRun with --help for more information.\n";
+  });
   app.footer(
       "Examples:\n"
       "  cablefit simulate CASE [--out RESULT.h5] [--csv RESULT.csv] [--quiet]\n"
@@ -454,6 +526,14 @@ int Main(int argc, char** argv) {
   ValidateOptions validate_options;
   CLI::App* validate = AddValidateCommand(&app, &validate_options);
 
+  // CLI11 would say only "A subcommand is required" for `cablefit simlate case.toml`.
+  const std::vector<std::string> subcommands = {"simulate", "fit", "report", "validate"};
+  if (argc > 1 && argv[1][0] != '-' &&
+      std::find(subcommands.begin(), subcommands.end(), argv[1]) == subcommands.end()) {
+    std::cerr << "cablefit: error: unknown subcommand '" << Excerpt(argv[1])
+              << "' (one of simulate, fit, report, validate)\nRun with --help for more information.\n";
+    return kExitUsage;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -156,6 +156,20 @@ class BoundStallDetector : public ceres::IterationCallback {
   bool stalled_ = false;
 };
 
+// Ends the solve after the current iteration once a stop is requested. Ceres then keeps
+// the last accepted iterate, which with monotonic steps is the best point so far.
+class StopRequestWatcher : public ceres::IterationCallback {
+ public:
+  explicit StopRequestWatcher(const std::atomic<bool>* stop) : stop_(stop) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
+    return Requested() ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
+  }
+  bool Requested() const { return stop_ != nullptr && stop_->load(); }
+
+ private:
+  const std::atomic<bool>* stop_;
+};
+
 class ProgressPrinter : public ceres::IterationCallback {
  public:
   explicit ProgressPrinter(std::ostream* out) : out_(out) {}
@@ -276,6 +290,8 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
   options.update_state_every_iteration = true;
   ProgressPrinter printer(settings.progress);
   options.callbacks.push_back(&printer);
+  StopRequestWatcher stop(settings.stop_requested);
+  options.callbacks.push_back(&stop);
 
   ceres::Solver::Summary summary;
   const int passes = any_estimated ? 2 : 1;
@@ -321,7 +337,7 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
       if (pass + 1 < passes) pass_options.function_tolerance = std::max(options.function_tolerance, 1e-6);
       ceres::Solve(pass_options, problem.get(), &summary);
       if (round == 0) first_cost = summary.initial_cost;
-      if (!stall.stalled()) break;
+      if (stop.Requested() || !stall.stalled()) break;
       result.iterations += static_cast<int>(summary.iterations.size()) - 1;
       // Hold only where the cost's gradient points out of the box (the data push the
       // parameter beyond its bound); a parameter merely passing near a bound stays free.
@@ -361,6 +377,13 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
     // The final pass's start: its cost is in the same sigma units as the final cost.
     result.initial_cost = summary.initial_cost;
     result.iterations += static_cast<int>(summary.iterations.size()) - 1;
+    if (stop.Requested()) {
+      result.interrupted = true;
+      if (pass + 1 < passes)
+        result.warnings.push_back("interrupted in pass 1: the sigmas to be estimated from the residuals are "
+                                  "still 1% of each history's range");
+      break;
+    }
     if (pass + 1 < passes) {
       // s_h^2 = RSS_h / (n_h - p n_h / n): the free parameters' share of the dof.
       int free_count = 0, total = 0;
@@ -389,10 +412,16 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
   }
   result.final_cost = summary.final_cost;
   result.termination = summary.message;
-  result.converged = summary.termination_type == ceres::CONVERGENCE;
+  result.converged = summary.termination_type == ceres::CONVERGENCE && !result.interrupted;
+  if (result.interrupted) {
+    result.termination = "interrupted after " + std::to_string(result.iterations) +
+                         " iterations: the best parameters so far";
+    result.warnings.push_back("the fit was interrupted (SIGINT) after " + std::to_string(result.iterations) +
+                              " iterations: these are the best parameters so far, not an optimum");
+  }
   for (ExperimentCost* cost : costs)
     if (!cost->last_error().empty()) result.warnings.push_back("a trial step failed: " + cost->last_error());
-  if (!result.converged)
+  if (!result.converged && !result.interrupted)
     result.warnings.push_back("the fit did not converge: " + summary.message);
 
   // ---- Identifiability: scaled Jacobian of the free parameters at the optimum.

@@ -15,6 +15,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <atomic>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -36,6 +37,9 @@ struct FitSettings {
   int max_iterations = 50;
   int threads = 2;
   std::ostream* progress = nullptr;  // per-iteration lines (cost, gradient norm, step)
+  // When this becomes true (a SIGINT handler sets it) the fit stops after the iteration
+  // under way and returns the best parameters so far, with FitResult::interrupted set.
+  const std::atomic<bool>* stop_requested = nullptr;
   // Jacobians by central differences of the residuals instead of the exact Jets
   // (fit/numeric_experiment_cost.h): for cross-checks and the benchmark only.
   bool numeric_jacobian = false;
@@ -76,6 +80,7 @@ struct FitResult {
   int iterations = 0;
   std::string termination;
   bool converged = false;
+  bool interrupted = false;  // stopped by FitSettings::stop_requested (never converged)
   double wall_time_s = 0.0;
   std::vector<HistoryFit> histories;
   std::vector<std::string> warnings;

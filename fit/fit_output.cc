@@ -68,7 +68,8 @@ std::string FitResultJson(const FitResult& r, const std::vector<Experiment>& exp
   doc["correlation"] = {{"parameters", names}, {"matrix", matrix}};
   doc["solver"] = {{"initial_cost", r.initial_cost}, {"final_cost", r.final_cost},
                    {"iterations", r.iterations},     {"termination", r.termination},
-                   {"converged", r.converged},       {"wall_time_s", r.wall_time_s}};
+                   {"converged", r.converged},       {"interrupted", r.interrupted},
+                   {"wall_time_s", r.wall_time_s}};
   json exps = json::array();
   for (const Experiment& e : experiments) {
     json histories = json::array();
@@ -137,7 +138,22 @@ void WriteFitOutputs(const std::string& dir, const FitResult& result, const std:
     SimulationResult sim = Simulate(WithCoefficients(experiments[e].spec, result.coefficients[e]));
     results.emplace_back(experiments[e].name, std::move(sim));
   }
-  WriteResultsHdf5(results, h5_path, command_line, {{"fit_json", "fit.json"}});
+  // The experiment and data files' digests at the root (each group has its case's).
+  std::string inputs;
+  for (const Experiment& e : experiments) {
+    std::vector<std::string> paths = {e.path};
+    for (const MeasuredHistory& h : e.histories) paths.push_back(h.file);
+    for (const std::string& path : paths) {
+      std::string digest = "(unreadable)";
+      try {
+        digest = Sha256File(path);
+      } catch (const IoError&) {
+      }
+      const std::string line = digest + "  " + AbsolutePath(path) + "\n";
+      if (inputs.find(line) == std::string::npos) inputs += line;
+    }
+  }
+  WriteResultsHdf5(results, h5_path, command_line, {{"fit_json", "fit.json"}, {"input_sha256sum", inputs}});
   WriteFileAtomically(json_path, FitResultJson(result, experiments, command_line));
 }
 

@@ -14,6 +14,7 @@ add_library(cablefit_sim
   sha256.cc
 )
 target_include_directories(cablefit_sim PUBLIC ${CABLEFIT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
+add_dependencies(cablefit_sim cablefit_version)  # src/version.h, refreshed every build
 target_link_libraries(cablefit_sim
   PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus  # toml++: src/toml_section.h includes it
   PRIVATE Threads::Threads)

@@ -8,6 +8,7 @@
 
 #include <charconv>
 #include <ctime>
+#include <filesystem>
 #include <stdexcept>
 #include <string_view>
 #include <vector>
@@ -237,6 +238,7 @@ void WriteContents(const Hdf5Writer& w, hid_t file, const SimulationResult& r,
   w.DoubleAttribute(file, "first_slack_time_s", r.first_slack_time_s);
   w.DoubleAttribute(file, "max_node_y_m", r.max_node_y_m);
   w.StringArrayAttribute(file, "warnings", r.warnings);
+  w.StringArrayAttribute(file, "input_sha256sum", InputSha256Lines(r.spec));
 
   w.Series(file, "time_s", r.time_s, "s", "sample time");
 
@@ -392,9 +394,29 @@ void WriteResultsHdf5(const std::vector<std::pair<std::string, SimulationResult>
   });
 }
 
-void WriteResultCsv(const SimulationResult& r, const std::string& path) {
+std::vector<std::string> InputSha256Lines(const CaseSpec& spec) {
+  std::vector<std::string> lines;
+  for (const InputDigest& input : spec.inputs) {
+    std::error_code ec;
+    const std::filesystem::path absolute = std::filesystem::absolute(input.path, ec);
+    lines.push_back(input.sha256 + "  " + (ec ? input.path : absolute.lexically_normal().string()));
+  }
+  return lines;
+}
+
+void WriteResultCsv(const SimulationResult& r, const std::string& path,
+                    const std::string& command_line) {
   CheckResultShapes(r);
-  std::string text =
+  // Provenance as comment lines; a newline inside the command line must not end one.
+  auto comment = [](const std::string& line) {
+    std::string text = "# ";
+    for (char c : line) text += (c == '\n' || c == '\r') ? ' ' : c;
+    return text + "\n";
+  };
+  std::string text = comment(std::string("cablefit ") + kVersion + " (commit " + kGitCommit + ")");
+  if (!command_line.empty()) text += comment("command_line: " + command_line);
+  for (const std::string& line : InputSha256Lines(r.spec)) text += comment("sha256sum: " + line);
+  text +=
       "time_s,top_tension_N,top_wall_tension_N,sphere_tension_N,sphere_wall_tension_N,"
       "sphere_x_m,sphere_y_m,sphere_vx_m_s,sphere_vy_m_s,unstretched_length_m,"
       "payout_rate_m_s,stretched_length_m,min_tension_N\n";

@@ -18,7 +18,9 @@
 // Root attributes: format ("cablefit-result"), format_version (1), case_name,
 // case_description, case_path, case_text, cablefit_version, git_commit, command_line,
 // created_utc, wall_time_s, initial_top_tension_N, slack_time_s, first_slack_time_s
-// (NaN if never slack), max_node_y_m, warnings (1-D array of strings, possibly empty).
+// (NaN if never slack), max_node_y_m, warnings (1-D array of strings, possibly empty),
+// input_sha256sum (1-D array: one "<sha256>  <absolute path>" line per input file, the
+// case file first, then its CSV tables; `sha256sum -c` checks them).
 // Strings are variable-length UTF-8 (h5py: str).
 #pragma once
 
@@ -49,8 +51,15 @@ void WriteResultsHdf5(const std::vector<std::pair<std::string, SimulationResult>
 // time_s,top_tension_N,top_wall_tension_N,sphere_tension_N,sphere_wall_tension_N,
 // sphere_x_m,sphere_y_m,sphere_vx_m_s,sphere_vy_m_s,unstretched_length_m,
 // payout_rate_m_s,stretched_length_m,min_tension_N
-// with 17 significant digits (exact round trip). Errors as WriteResultHdf5.
-void WriteResultCsv(const SimulationResult& result, const std::string& path);
+// with 17 significant digits (exact round trip), after "# " comment lines that record
+// the provenance: the cablefit version and commit, the command line and one
+// "sha256sum: <sha256>  <path>" line per input file (readers such as pandas take
+// comment="#"; cablefit's own CSV readers skip them). Errors as WriteResultHdf5.
+void WriteResultCsv(const SimulationResult& result, const std::string& path,
+                    const std::string& command_line = "");
+
+// The spec's inputs as sha256sum lines "<sha256>  <absolute path>".
+std::vector<std::string> InputSha256Lines(const CaseSpec& spec);
 
 // The current UTC time as 2026-12-13T10:45:47Z, recorded in outputs.
 std::string UtcTimestamp();

@@ -1,4 +1,11 @@
-# One GTest binary per test file; cablefit_test(NAME [LIBS...]) adds tests/NAME.cc.
+# One GTest binary per test file; cablefit_test(NAME [LIBS...] [SLOW]) adds tests/NAME.cc.
+# Each test is labelled with its binary's name, SLOW ones (fits that take seconds in
+# Release, minutes under the sanitizers) with NAME_slow (`ctest -LE slow` leaves them out;
+# one label each, as gtest_discover_tests cannot pass a list). scripts/test.sh runs
+# everything in the Release build; the sanitizer build is configured with
+# CABLEFIT_SLOW_TESTS=OFF, which leaves the slow ones out of the build altogether (they
+# are also its slowest to compile).
+option(CABLEFIT_SLOW_TESTS "Build and run the slow tests (multi-second fits, the browser test)" ON)
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -8,10 +15,19 @@ set(CABLEFIT_TEST_DEFINES
   CABLEFIT_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
 function(cablefit_test name)
+  set(libraries ${ARGN})
+  set(label ${name})
+  if("SLOW" IN_LIST libraries)
+    if(NOT CABLEFIT_SLOW_TESTS)
+      return()
+    endif()
+    list(REMOVE_ITEM libraries SLOW)
+    set(label ${name}_slow)
+  endif()
   add_executable(${name} ${name}.cc)
-  target_link_libraries(${name} PRIVATE cablefit_sim GTest::gtest_main ${ARGN})
+  target_link_libraries(${name} PRIVATE cablefit_sim GTest::gtest_main ${libraries})
   target_compile_definitions(${name} PRIVATE ${CABLEFIT_TEST_DEFINES})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${name}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
 endfunction()
 
 cablefit_test(collocation_test)
@@ -25,15 +41,29 @@ cablefit_test(reference_data_test nlohmann_json::nlohmann_json)
 cablefit_test(cli_test nlohmann_json::nlohmann_json)
 add_dependencies(cli_test cablefit)
 cablefit_test(experiment_test cablefit_fit)
-cablefit_test(fit_test cablefit_fit)
+cablefit_test(fit_test cablefit_fit SLOW)
 cablefit_test(fit_numeric_test cablefit_fit)
-cablefit_test(fit_synthetic_test cablefit_fit nlohmann_json::nlohmann_json)
+cablefit_test(fit_synthetic_test cablefit_fit nlohmann_json::nlohmann_json SLOW)
 cablefit_test(metrics_test cablefit_metrics)
 cablefit_test(handbook_test cablefit_handbook)
 # The report end to end: validate one bundled experiment, check metrics.json against its
 # schema and open index.html in headless Chromium (tests/report_browser_check.py).
-add_test(NAME report_browser
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_browser_check.py
-    --cablefit $<TARGET_FILE:cablefit> --source ${CABLEFIT_SOURCE_DIR} --out ${PROJECT_BINARY_DIR}/report_browser_out)
-set_tests_properties(report_browser PROPERTIES LABELS report_browser TIMEOUT 600)
+if(CABLEFIT_SLOW_TESTS)
+  add_test(NAME report_browser
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_browser_check.py
+      --cablefit $<TARGET_FILE:cablefit> --source ${CABLEFIT_SOURCE_DIR} --out ${PROJECT_BINARY_DIR}/report_browser_out)
+  set_tests_properties(report_browser PROPERTIES LABELS report_browser_slow TIMEOUT 600)
+endif()
 cablefit_test(report_test cablefit_reports nlohmann_json::nlohmann_json)
+# docs/bad-inputs.md, entry by entry, against the cablefit binary.
+cablefit_test(bad_inputs_test nlohmann_json::nlohmann_json)
+add_dependencies(bad_inputs_test cablefit)
+# SIGKILL while simulate and fit write, SIGINT during a fit (tests/crash_safety_test.cc).
+cablefit_test(crash_safety_test nlohmann_json::nlohmann_json)
+add_dependencies(crash_safety_test cablefit)
+# Bit-identical outputs across runs and thread counts; input digests, command line and
+# version in every output (tests/provenance_test.cc, tests/h5_digest.py).
+cablefit_test(provenance_test nlohmann_json::nlohmann_json)
+add_dependencies(provenance_test cablefit)
+# The reader bugs found while fuzzing (fuzz/, docs/reliability.md), on their minimised inputs.
+cablefit_test(fuzz_regression_test cablefit_fit)

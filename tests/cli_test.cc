@@ -351,10 +351,16 @@ TEST_F(CliTest, InconsistentShapesAreRejectedBeforeWriting) {
 TEST_F(CliTest, CsvHeaderAndExactValues) {
   const SimulationResult r = MakeResult();
   const fs::path path = dir_ / "result.csv";
-  WriteResultCsv(r, path.string());
+  WriteResultCsv(r, path.string(), "cablefit simulate x.toml");
   EXPECT_TRUE(Temporaries().empty());
   std::istringstream in(ReadFile(path));
   std::string line;
+  // Provenance comments first: version and commit, command line (this result was made in
+  // code, so it has no input files to list).
+  ASSERT_TRUE(std::getline(in, line));
+  EXPECT_EQ(line, std::string("# cablefit ") + kVersion + " (commit " + kGitCommit + ")");
+  ASSERT_TRUE(std::getline(in, line));
+  EXPECT_EQ(line, "# command_line: cablefit simulate x.toml");
   ASSERT_TRUE(std::getline(in, line));
   EXPECT_EQ(line,
             "time_s,top_tension_N,top_wall_tension_N,sphere_tension_N,sphere_wall_tension_N,"

@@ -1,0 +1,132 @@
+// Reproducibility and provenance of the outputs (issue 5):
+//   * the same inputs give bit-identical HDF5 datasets (and attributes, but for the
+//     creation time, the wall time and the command line) across runs of `simulate`, and
+//     across thread counts of `fit` (fit.h5; fit.json's numbers are compared in
+//     cli_test's FitIsBitIdenticalAcrossThreadCounts);
+//   * every output names each input file with its SHA-256, the command line and the
+//     version and commit: simulate's HDF5 and CSV, fit.json and fit.h5. The digests are
+//     checked against Nettle's of the files (src/sha256.h), itself tested against the
+//     FIPS 180-4 vectors in report_test.
+#include <gtest/gtest.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "src/sha256.h"
+#include "src/version.h"
+#include "tests/subprocess.h"
+
+namespace cablefit {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using testing_support::ProcessResult;
+using testing_support::ReadWholeFile;
+using testing_support::RunProcess;
+
+const fs::path kSource = testing_support::SourceDir();
+const std::string kBinary = testing_support::CablefitBinary();
+constexpr double kLimit_s = 600.0;
+
+class ProvenanceTest : public testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(fs::exists(kBinary)) << kBinary << ": build the cablefit target first";
+  }
+  ProcessResult Cablefit(const std::vector<std::string>& args) {
+    return RunProcess(kBinary, args, dir_, kLimit_s);
+  }
+  json Digest(const fs::path& h5) {
+    const ProcessResult r = RunProcess(
+        "/usr/bin/python3", {"-I", (kSource / "tests/h5_digest.py").string(), h5.string()}, dir_, kLimit_s);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return r.exit_code == 0 ? json::parse(r.out) : json();
+  }
+  testing_support::ScratchDirectory scratch_{"cablefit_provenance"};
+  const fs::path dir_ = scratch_.path();
+};
+
+std::string Absolute(const fs::path& p) { return fs::absolute(p).lexically_normal().string(); }
+
+// A case with a CSV winch table, so that the table's digest is recorded too.
+void WriteTableCase(const fs::path& dir) {
+  std::string text = ReadWholeFile(kSource / "data/cases/ward_rubber_payout.toml");
+  const std::string ramp =
+      "kind = \"ramp\"\nspeed_m_s = 0.61\nstart_s = 0.0\nrise_time_s = 0.7\nshape = \"cosine\"\n";
+  ASSERT_NE(text.find(ramp), std::string::npos);
+  text.replace(text.find(ramp), ramp.size(), "kind = \"table\"\ntable_csv = \"winch.csv\"\n");
+  std::ofstream(dir / "case.toml") << text;
+  std::ofstream(dir / "winch.csv") << "time_s,speed_m_s\n0.0,0.0\n0.7,0.61\n5.0,0.61\n";
+}
+
+TEST_F(ProvenanceTest, SimulateIsBitIdenticalAcrossRuns) {
+  WriteTableCase(dir_);
+  ASSERT_EQ(Cablefit({"simulate", "case.toml", "--out", "a.h5", "--quiet"}).exit_code, 0);
+  ASSERT_EQ(Cablefit({"simulate", "case.toml", "--out", "b.h5", "--quiet"}).exit_code, 0);
+  const json a = Digest(dir_ / "a.h5"), b = Digest(dir_ / "b.h5");
+  ASSERT_TRUE(a.contains("nodes/tension_N")) << a.dump();
+  EXPECT_EQ(a, b) << "two runs of the same case differ";
+}
+
+TEST_F(ProvenanceTest, SimulateRecordsInputDigestsCommandLineAndVersion) {
+  WriteTableCase(dir_);
+  ASSERT_EQ(Cablefit({"simulate", "case.toml", "--out", "r.h5", "--csv", "r.csv", "--quiet"}).exit_code, 0);
+  const std::string case_line = Sha256File((dir_ / "case.toml").string()) + "  " + Absolute(dir_ / "case.toml");
+  const std::string table_line = Sha256File((dir_ / "winch.csv").string()) + "  " + Absolute(dir_ / "winch.csv");
+
+  const json h5 = Digest(dir_ / "r.h5");
+  const json& root = h5["/"]["attrs"];
+  EXPECT_EQ(root["input_sha256sum"], json::array({case_line, table_line}));
+  EXPECT_EQ(root["cablefit_version"], kVersion);
+  EXPECT_EQ(root["git_commit"], kGitCommit);
+
+  // The command line is volatile for the digest; read it from the CSV's comments.
+  const std::string csv = ReadWholeFile(dir_ / "r.csv");
+  EXPECT_EQ(csv.rfind(std::string("# cablefit ") + kVersion + " (commit " + kGitCommit + ")\n", 0), 0u) << csv.substr(0, 300);
+  EXPECT_NE(csv.find("# command_line: " + kBinary + " simulate case.toml --out r.h5 --csv r.csv --quiet\n"),
+            std::string::npos) << csv.substr(0, 400);
+  EXPECT_NE(csv.find("# sha256sum: " + case_line + "\n"), std::string::npos);
+  EXPECT_NE(csv.find("# sha256sum: " + table_line + "\n"), std::string::npos);
+  EXPECT_NE(csv.find("\ntime_s,top_tension_N,"), std::string::npos);
+}
+
+TEST_F(ProvenanceTest, FitIsBitIdenticalAcrossThreadCountsAndRecordsItsInputs) {
+  const fs::path experiment = kSource / "data/experiments/meggitt_nylon_buoy_relaxation_synthetic.toml";
+  for (const char* threads : {"1", "2"}) {
+    const ProcessResult r =
+        Cablefit({"fit", experiment.string(), "--quiet", "--threads", threads, "--out", std::string("t") + threads});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  const json one = Digest(dir_ / "t1/fit.h5"), two = Digest(dir_ / "t2/fit.h5");
+  ASSERT_FALSE(one.empty());
+  EXPECT_EQ(one, two) << "fit.h5 differs between 1 and 2 threads";
+
+  // fit.h5: the experiment and data files at the root, each case in its group.
+  const std::string inputs = one["/"]["attrs"]["input_sha256sum"].get<std::string>();
+  EXPECT_NE(inputs.find(Sha256File(experiment.string()) + "  " + Absolute(experiment)), std::string::npos) << inputs;
+  const json fit = json::parse(ReadWholeFile(dir_ / "t1/fit.json"));
+  EXPECT_EQ(fit["cablefit_version"], kVersion);
+  EXPECT_EQ(fit["git_commit"], kGitCommit);
+  EXPECT_NE(fit["command_line"].get<std::string>().find("--threads 1 --out t1"), std::string::npos);
+  int data_files = 0;
+  for (const json& f : fit["experiments"][0]["files"]) {
+    EXPECT_EQ(f["sha256"], Sha256File(f["path"].get<std::string>())) << f.dump();
+    data_files += f["role"] == "data";
+    if (f["role"] == "data") {
+      EXPECT_NE(inputs.find(f["sha256"].get<std::string>() + "  " + f["path"].get<std::string>()), std::string::npos);
+    }
+  }
+  EXPECT_GE(data_files, 1);
+  const json& group = one[fit["experiments"][0]["name"].get<std::string>()]["attrs"];
+  const std::string case_path = fit["experiments"][0]["case_path"].get<std::string>();
+  EXPECT_EQ(group["input_sha256sum"], json::array({Sha256File(case_path) + "  " + case_path}));
+}
+
+}  // namespace
+}  // namespace cablefit
