@@ -1,9 +1,31 @@
 #!/usr/bin/env bash
-# Installs the dependencies, builds cablefit (Release) and runs the whole test suite.
+# Installs the dependencies, builds cablefit and runs every test, in three stages
+# (docs/reliability.md):
+#   1. Release build in build/, the whole test suite;
+#   2. the library, command line and fast tests again under AddressSanitizer and
+#      UndefinedBehaviorSanitizer in build-asan/ (-O1; the slow fits and the browser test
+#      are left out there: CABLEFIT_SLOW_TESTS=OFF);
+#   3. each libFuzzer target for 30 s (scripts/fuzz.sh; clang, in build-fuzz/), so that a
+#      reader regression that crashes shows here.
+# Any failure stops it with a non-zero exit. ~15 minutes on a 2-core machine, builds included.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 jobs=$(nproc 2>/dev/null || echo 2)
+
+echo "== 1/3 Release build and the whole test suite"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$jobs"
 ctest --test-dir build --output-on-failure -j"$jobs"
+
+echo "== 2/3 AddressSanitizer + UndefinedBehaviorSanitizer build and the fast tests"
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCABLEFIT_SANITIZE=ON \
+  -DCABLEFIT_BUILD_BENCH=OFF -DCABLEFIT_SLOW_TESTS=OFF
+cmake --build build-asan -j"$jobs"
+# Leaks are reported too (LeakSanitizer is part of ASan); any report fails its test.
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1 \
+UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --test-dir build-asan --output-on-failure -j"$jobs"
+
+echo "== 3/3 fuzzing each input reader for 30 s"
+JOBS="$jobs" bash scripts/fuzz.sh 30
