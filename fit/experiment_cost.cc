@@ -80,30 +80,42 @@ void ExperimentCost::EvaluateWithDerivatives(double const* const* parameters, co
   values->assign(requests.size(), 0.0);
   derivatives->assign(requests.size(), {});
   const CaseSpec& spec = experiment_.spec;
-  if (directions.size() <= 3) {
-    DualPass<3>(spec, c, directions, requests, values, rates, derivatives);
-  } else if (!parallel_directions_) {
-    DualPass<kNumCoefficients>(spec, c, directions, requests, values, rates, derivatives);
-  } else {
-    // Two chunks on two threads: the second writes only its own derivative columns.
-    const std::vector<int> first(directions.begin(), directions.begin() + 3), second(directions.begin() + 3, directions.end());
-    std::future<void> other;
-    try {
-      other = std::async(std::launch::async, [&] { DualPass<3>(spec, c, second, requests, nullptr, nullptr, derivatives); });
-    } catch (const std::system_error&) {  // no thread to be had: the same numbers, in turn
-      DualPass<3>(spec, c, first, requests, values, rates, derivatives);
-      DualPass<3>(spec, c, second, requests, nullptr, nullptr, derivatives);
-      return;
+  // The cost of a pass grows with its Jet size K (each operation carries 1 + K numbers),
+  // so each pass gets the smallest K that holds its directions, and on two threads the
+  // directions are split evenly: 4 as 2 + 2 (Jet2 both) rather than 3 + 1, 3 as 2 + 1.
+  // Any split gives the same bits: a derivative direction never mixes with another.
+  auto pass = [&](const std::vector<int>& chunk, std::vector<double>* v, std::vector<double>* r) {
+    if (chunk.size() <= 2) {
+      DualPass<2>(spec, c, chunk, requests, v, r, derivatives);
+    } else if (chunk.size() == 3) {
+      DualPass<3>(spec, c, chunk, requests, v, r, derivatives);
+    } else {
+      DualPass<kNumCoefficients>(spec, c, chunk, requests, v, r, derivatives);
     }
-    std::exception_ptr failure;
-    try {
-      DualPass<3>(spec, c, first, requests, values, rates, derivatives);
-    } catch (...) {
-      failure = std::current_exception();
-    }
-    other.get();  // rethrows the other chunk's failure; waits for it in any case
-    if (failure) std::rethrow_exception(failure);
+  };
+  if (!parallel_directions_ || directions.size() <= 1) {
+    pass(directions, values, rates);
+    return;
   }
+  // Two chunks on two threads: the second writes only its own derivative columns.
+  const auto half = directions.begin() + static_cast<std::ptrdiff_t>((directions.size() + 1) / 2);
+  const std::vector<int> first(directions.begin(), half), second(half, directions.end());
+  std::future<void> other;
+  try {
+    other = std::async(std::launch::async, [&] { pass(second, nullptr, nullptr); });
+  } catch (const std::system_error&) {  // no thread to be had: the same numbers, in turn
+    pass(first, values, rates);
+    pass(second, nullptr, nullptr);
+    return;
+  }
+  std::exception_ptr failure;
+  try {
+    pass(first, values, rates);
+  } catch (...) {
+    failure = std::current_exception();
+  }
+  other.get();  // rethrows the other chunk's failure; waits for it in any case
+  if (failure) std::rethrow_exception(failure);
 }
 
 bool ExperimentCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
@@ -115,6 +127,7 @@ bool ExperimentCost::Evaluate(double const* const* parameters, double* residuals
       wanted[k] = jacobians != nullptr && jacobians[k] != nullptr;
       want_coefficients = want_coefficients || wanted[k];
     }
+
     std::vector<double> values(requests.size()), rates;
     std::vector<std::array<double, kNumCoefficients>> derivatives;
     if (want_coefficients) {

@@ -33,8 +33,8 @@ class ExperimentCost final : public ceres::CostFunction {
   // scales: per parameter block (six coefficients, then the shifts), the factor between
   // the solver's variable and the physical value, p = scale u, so that every variable the
   // solver sees is of order 1 (empty: all 1).
-  // parallel_directions: compute the coefficient derivatives in two chunks of at most
-  // three directions on two threads (for a fit with a thread to spare, e.g. one
+  // parallel_directions: compute the coefficient derivatives wanted in two chunks of
+  // (nearly) equal size on two threads (for a fit with a thread to spare, e.g. one
   // experiment on two threads). The chunks give the same Jacobian, bit for bit, as one
   // six-direction pass (src/integrator_sdirk3_jet.h says why), so results do not depend
   // on it.

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <random>
 
 #include "fit/experiment_cost.h"
@@ -140,6 +141,45 @@ TEST(Recovery, OnePercentNoiseWithinThreeStandardErrors) {
   }
 }
 
+// Honest uncertainties: over many noise draws, z = (value - truth) / std_error must be
+// standard normal, or the reported errors are too small (spread > 1) or too large
+// (spread < 1). 40 draws of the rubber payout with 1% Gaussian noise of known sigma, EA
+// and CD free (both identifiable, away from bounds). Reference: for n = 40 draws of
+// N(0, 1) the sample standard deviation lies in 1 +- 2.58 / sqrt(2 n) = [0.71, 1.29] and
+// the mean in +- 2.58 / sqrt(n) = +-0.41, each with 99% probability; errors reported 30%
+// wrong would fail. The seeds are fixed, so the outcome is too.
+TEST(Recovery, StandardErrorsAreCalibratedOverNoiseDraws) {
+  constexpr int kDraws = 40;
+  const CaseSpec spec = RubberPayout();
+  const Coefficients<double> truth{9.5, 1.35, 0.0, 1.0, 0.55, 0.5};
+  FitSettings settings;
+  settings.free = {true, false, false, false, true, false};  // EA, CD
+  std::vector<double> z[2];
+  for (int draw = 0; draw < kDraws; ++draw) {
+    std::mt19937 rng(1000 + draw);
+    Experiment e = MakeExperiment("payout", spec);
+    e.histories.push_back(Simulated(spec, truth, Quantity::kTopTension, 80, 0.01, &rng, "top"));
+    const FitResult r = Fit({e}, settings);
+    ASSERT_TRUE(r.converged) << "draw " << draw << ": " << r.termination;
+    const FittedParameter& ea = Find(r, "EA");
+    const FittedParameter& cd = Find(r, "CD");
+    ASSERT_TRUE(IsGiven(ea.std_error) && IsGiven(cd.std_error)) << "draw " << draw;
+    z[0].push_back((ea.value - truth.EA) / ea.std_error);
+    z[1].push_back((cd.value - truth.CD) / cd.std_error);
+  }
+  const char* names[] = {"EA", "CD"};
+  for (int k = 0; k < 2; ++k) {
+    double mean = 0, square = 0;
+    for (double v : z[k]) mean += v / kDraws;
+    for (double v : z[k]) square += (v - mean) * (v - mean) / (kDraws - 1);
+    const double spread = std::sqrt(square);
+    EXPECT_NEAR(mean, 0.0, 2.58 / std::sqrt(kDraws)) << names[k] << ": biased";
+    EXPECT_GT(spread, 1.0 - 2.58 / std::sqrt(2.0 * kDraws)) << names[k] << ": reported errors too large";
+    EXPECT_LT(spread, 1.0 + 2.58 / std::sqrt(2.0 * kDraws)) << names[k] << ": reported errors too small";
+    std::cout << names[k] << ": z mean " << mean << ", spread " << spread << " over " << kDraws << " draws\n";
+  }
+}
+
 TEST(Identifiability, VerticalTestCannotSeeNormalDragOrAddedMass) {
   std::mt19937 rng(4);
   CaseSpec spec = RubberPayout();
@@ -251,9 +291,9 @@ TEST(Jacobian, RubberAnchorLast) {
   CheckJacobian(spec, Quantity::kTopTension, 5e-4);
 }
 
-// The coefficient derivatives computed in chunks of directions (two threads of three, or
-// one pass of three for three requested coefficients) equal the six-direction pass bit
-// for bit, through SDIRK3's Newton iteration (which tests convergence on the values
+// The coefficient derivatives computed in chunks of directions (two threads splitting
+// them evenly, or one pass of the smallest Jet that holds them) equal the six-direction
+// pass bit for bit, through SDIRK3's Newton iteration (which tests convergence on the values
 // alone) as through RK4: so fits do not depend on the thread count. Reference: the
 // six-direction pass itself; tolerance: none (exact equality).
 TEST(Jacobian, ChunkedDirectionsAreBitIdentical) {
@@ -279,15 +319,20 @@ TEST(Jacobian, ChunkedDirectionsAreBitIdentical) {
       EXPECT_TRUE(cost.Evaluate(blocks, r->data(), jacobians)) << cost.last_error();
       return storage;
     };
-    std::vector<double> r6, r_parallel, r3;
+    std::vector<double> r6;
     const std::vector<double> all = evaluate(false, {0, 1, 2, 3, 4, 5}, &r6);
-    const std::vector<double> parallel = evaluate(true, {0, 1, 2, 3, 4, 5}, &r_parallel);
-    const std::vector<double> three = evaluate(false, {1, 3, 4}, &r3);
-    for (int i = 0; i < m; ++i) {
-      EXPECT_EQ(r6[i], r_parallel[i]) << i;
-      EXPECT_EQ(r6[i], r3[i]) << i;
-      for (int k = 0; k < 6; ++k) EXPECT_EQ(all[k * m + i], parallel[k * m + i]) << "column " << k << " row " << i;
-      for (int k : {1, 3, 4}) EXPECT_EQ(all[k * m + i], three[k * m + i]) << "column " << k << " row " << i;
+    // Every split the cost makes: one pass of Jet2/3/6, or two threads with 3+3, 3+2,
+    // 2+2, 2+1 directions.
+    const std::vector<std::pair<bool, std::vector<int>>> splits = {
+        {true, {0, 1, 2, 3, 4, 5}}, {true, {0, 1, 2, 4, 5}}, {true, {0, 2, 3, 4}}, {true, {1, 3, 4}},
+        {false, {1, 3, 4}},         {false, {0, 4}},          {false, {0, 1, 3, 4}}};
+    for (const auto& [parallel, wanted] : splits) {
+      std::vector<double> r;
+      const std::vector<double> some = evaluate(parallel, wanted, &r);
+      for (int i = 0; i < m; ++i) {
+        EXPECT_EQ(r6[i], r[i]) << i;
+        for (int k : wanted) EXPECT_EQ(all[k * m + i], some[k * m + i]) << "column " << k << " row " << i;
+      }
     }
     EXPECT_NE(all[4 * m + m / 2], 0.0) << "the CD column must not be trivially zero";
   }
