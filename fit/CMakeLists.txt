@@ -3,7 +3,7 @@
 # (fuzz/, CABLEFIT_FUZZ) compiles only what it fuzzes.
 add_library(cablefit_experiment history_csv.cc experiment.cc)
 target_include_directories(cablefit_experiment PUBLIC ${CABLEFIT_SOURCE_DIR})
-target_link_libraries(cablefit_experiment PUBLIC cablefit_sim PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(cablefit_experiment PUBLIC cablefit_case PRIVATE tomlplusplus::tomlplusplus)
 
 # cablefit_fit: parameter identification; depends on the readers, the simulator library
 # and Ceres.

@@ -9,6 +9,6 @@ function(cablefit_fuzzer name)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
 endfunction()
 
-cablefit_fuzzer(fuzz_case_file cablefit_sim)
+cablefit_fuzzer(fuzz_case_file cablefit_case)
 cablefit_fuzzer(fuzz_experiment_file cablefit_experiment)
 cablefit_fuzzer(fuzz_history_csv cablefit_experiment)

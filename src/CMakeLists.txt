@@ -1,27 +1,31 @@
+# Nettle for SHA-256 (src/sha256.h): provenance digests of every input file.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)
+
+# cablefit_case: the case-file reader on its own (TOML with line and column in every
+# message, its CSV tables, the inputs' SHA-256), so that the fuzz build (fuzz/,
+# CABLEFIT_FUZZ) compiles only what it fuzzes.
+add_library(cablefit_case case_file.cc toml_section.cc sha256.cc)
+target_include_directories(cablefit_case PUBLIC ${CABLEFIT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
+target_link_libraries(cablefit_case
+  PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus  # toml++: src/toml_section.h includes it
+  PRIVATE PkgConfig::NETTLE)
+
 # cablefit_sim: the forward simulator. Never links or includes Ceres.
 add_library(cablefit_sim
   collocation.cc
   schedules.cc
   cable_system.cc
-  case_file.cc
-  toml_section.cc
   simulation.cc
   statics.cc
   initial_state.cc
   result_writer.cc
   atomic_file.cc
   summary.cc
-  sha256.cc
 )
 target_include_directories(cablefit_sim PUBLIC ${CABLEFIT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 add_dependencies(cablefit_sim cablefit_version)  # src/version.h, refreshed every build
-target_link_libraries(cablefit_sim
-  PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus  # toml++: src/toml_section.h includes it
-  PRIVATE Threads::Threads)
-# Nettle for SHA-256 (src/sha256.h): provenance digests of every input file.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)
-target_link_libraries(cablefit_sim PRIVATE PkgConfig::NETTLE)
+target_link_libraries(cablefit_sim PUBLIC cablefit_case PRIVATE Threads::Threads)
 
 # HDF5: Debian's shared libhdf5 links libcurl (for its S3 driver) and with it ~30 TLS and
 # Kerberos libraries whose start-up costs 4.5 ms per process, a third of the nylon
