@@ -60,7 +60,8 @@ execute_process(COMMAND ${CMAKE_COMMAND} ${CABLEFIT_VERSION_ARGS} -P ${PROJECT_S
 add_custom_target(cablefit_version
   COMMAND ${CMAKE_COMMAND} ${CABLEFIT_VERSION_ARGS} -P ${PROJECT_SOURCE_DIR}/cmake/version.cmake
   BYPRODUCTS ${PROJECT_BINARY_DIR}/generated/src/version.h
-  COMMENT "cablefit: version and git commit")
+  COMMENT "cablefit: version and git commit"
+  VERBATIM)
 
 set(CABLEFIT_SOURCE_DIR ${PROJECT_SOURCE_DIR})
 add_subdirectory(src)

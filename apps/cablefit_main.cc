@@ -8,13 +8,16 @@
 // function that runs it (and throws); RunReportingErrors turns exceptions into one
 // "cablefit: error: ..." line on stderr and the exit codes of src/error.h:
 //   kExitUsage (bad arguments, CLI11's messages), kExitInput (InputError),
-//   kExitNumerical (NumericalError), kExitIo (IoError and other system errors).
+//   kExitNumerical (NumericalError), kExitIo (IoError and other system errors); fit and
+//   validate also 128 + signal (130 for Ctrl-C, 143 for SIGTERM: the best parameters so
+//   far are written).
 #include <CLI/CLI.hpp>
 #include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <cmath>
 #include <exception>
 #include <filesystem>
@@ -204,25 +207,30 @@ void RunSimulate(const SimulateOptions& options, const std::string& command_line
 // (the outputs are written atomically, so that leaves no partial file either).
 
 std::atomic<bool> g_stop_requested{false};
-static_assert(std::atomic<bool>::is_always_lock_free, "the SIGINT handler needs a lock-free flag");
+std::atomic<int> g_stop_signal{0};  // the signal that asked, for the exit code 128 + signal
+static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<int>::is_always_lock_free,
+              "the signal handler needs lock-free flags");
 
-extern "C" void RequestStop(int) {
+extern "C" void RequestStop(int signal_number) {
+  const int saved_errno = errno;  // write(2) may change it under the interrupted code
+  g_stop_signal.store(signal_number);
   g_stop_requested.store(true);
   constexpr char kMessage[] =
       "\ncablefit: interrupted: stopping after this iteration (Ctrl-C again to abort)\n";
   [[maybe_unused]] const ssize_t ignored = ::write(STDERR_FILENO, kMessage, sizeof(kMessage) - 1);
+  errno = saved_errno;
 }
 
-// Installs RequestStop for SIGINT and SIGTERM while it lives.
+// 128 + the signal (130 for SIGINT, 143 for SIGTERM), the shells' convention.
+int InterruptedExitCode() { return 128 + g_stop_signal.load(); }
+
+// Installs RequestStop for SIGINT and SIGTERM while it lives, except for a signal the
+// process was started with ignored (nohup, a background job): that one stays ignored.
 class StopOnInterrupt {
  public:
   StopOnInterrupt() {
-    struct sigaction action {};
-    action.sa_handler = RequestStop;
-    sigemptyset(&action.sa_mask);
-    action.sa_flags = SA_RESETHAND;  // the second signal takes the default action
-    ::sigaction(SIGINT, &action, &previous_int_);
-    ::sigaction(SIGTERM, &action, &previous_term_);
+    Install(SIGINT, &previous_int_);
+    Install(SIGTERM, &previous_term_);
   }
   ~StopOnInterrupt() {
     ::sigaction(SIGINT, &previous_int_, nullptr);
@@ -232,6 +240,18 @@ class StopOnInterrupt {
   StopOnInterrupt& operator=(const StopOnInterrupt&) = delete;
 
  private:
+  static void Install(int signal_number, struct sigaction* previous) {
+    ::sigaction(signal_number, nullptr, previous);
+    if (previous->sa_handler == SIG_IGN) return;
+    struct sigaction action {};
+    action.sa_handler = RequestStop;
+    sigemptyset(&action.sa_mask);
+    // The second signal takes the default action; a write to a full pipe is resumed, not
+    // failed with EINTR (which would leave std::cout bad and lose the summary).
+    action.sa_flags = SA_RESETHAND | SA_RESTART;
+    ::sigaction(signal_number, &action, nullptr);
+  }
+
   struct sigaction previous_int_ {}, previous_term_ {};
 };
 
@@ -273,7 +293,8 @@ CLI::App* AddFitCommand(CLI::App* app, FitOptions* options) {
   command->footer(
       "Default: EA, Cn, Ct, Cm, CD free, CLm fixed, each from its case file's value, all >= 0.\n"
       "Exit codes: 0 converged, 1 usage, 2 input, 3 numerical (also: did not converge; the\n"
-      "outputs are still written), 4 output I/O.");
+      "outputs are still written), 4 output I/O, 130 interrupted by Ctrl-C (143 by SIGTERM;\n"
+      "the best parameters so far are written, marked \"interrupted\": true).");
   return command;
 }
 
@@ -341,7 +362,7 @@ int RunFit(const FitOptions& options, const std::string& command_line) {
   if (result.interrupted) {
     std::cerr << "cablefit: error: the fit was interrupted after " << result.iterations
               << " iterations; the best parameters so far are written, marked \"interrupted\": true\n";
-    return kExitInterrupted;
+    return InterruptedExitCode();
   }
   if (!result.converged) {
     std::cerr << "cablefit: error: the fit did not converge: " << result.termination
@@ -411,7 +432,8 @@ CLI::App* AddValidateCommand(CLI::App* app, ValidateOptions* options) {
   command->footer(
       "Experiments are grouped by the last word of their names (synthetic, moordyn): each is\n"
       "fitted alone, and every group of two or more jointly. Exit codes: 0 all fits converged,\n"
-      "3 some did not (the report is still written and says so), 1/2/4 as for fit.");
+      "3 some did not (the report is still written and says so), 1/2/4 as for fit, 130\n"
+      "interrupted by Ctrl-C, 143 by SIGTERM (the report covers the fits done).");
   return command;
 }
 
@@ -486,7 +508,7 @@ int RunValidate(const ValidateOptions& options, const std::string& command_line)
   RunReport(report, command_line, failures);
   if (g_stop_requested.load()) {
     std::cerr << "cablefit: error: validate was interrupted (the report covers the fits done)\n";
-    return kExitInterrupted;
+    return InterruptedExitCode();
   }
   if (!all_converged) {
     std::cerr << "cablefit: error: some fits did not converge (see the report)\n";

@@ -337,7 +337,9 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
       if (pass + 1 < passes) pass_options.function_tolerance = std::max(options.function_tolerance, 1e-6);
       ceres::Solve(pass_options, problem.get(), &summary);
       if (round == 0) first_cost = summary.initial_cost;
-      if (stop.Requested() || !stall.stalled()) break;
+      // Stopped by a request (not by convergence that a late request merely followed).
+      const bool stopped = stop.Requested() && summary.termination_type == ceres::USER_SUCCESS;
+      if (stopped || !stall.stalled()) break;
       result.iterations += static_cast<int>(summary.iterations.size()) - 1;
       // Hold only where the cost's gradient points out of the box (the data push the
       // parameter beyond its bound); a parameter merely passing near a bound stays free.
@@ -377,7 +379,7 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
     // The final pass's start: its cost is in the same sigma units as the final cost.
     result.initial_cost = summary.initial_cost;
     result.iterations += static_cast<int>(summary.iterations.size()) - 1;
-    if (stop.Requested()) {
+    if (stop.Requested() && summary.termination_type == ceres::USER_SUCCESS) {
       result.interrupted = true;
       if (pass + 1 < passes)
         result.warnings.push_back("interrupted in pass 1: the sigmas to be estimated from the residuals are "

@@ -138,16 +138,18 @@ void WriteFitOutputs(const std::string& dir, const FitResult& result, const std:
     SimulationResult sim = Simulate(WithCoefficients(experiments[e].spec, result.coefficients[e]));
     results.emplace_back(experiments[e].name, std::move(sim));
   }
-  // The experiment and data files' digests at the root (each group has its case's).
+  // The experiment and data files' digests at the root, as sha256sum lines in one string
+  // (each group has its case's, as an array of lines).
   std::string inputs;
   for (const Experiment& e : experiments) {
     std::vector<std::string> paths = {e.path};
     for (const MeasuredHistory& h : e.histories) paths.push_back(h.file);
     for (const std::string& path : paths) {
-      std::string digest = "(unreadable)";
+      std::string digest;
       try {
         digest = Sha256File(path);
-      } catch (const IoError&) {
+      } catch (const IoError&) {  // gone since it was read: fit.json says so (sha256 null)
+        continue;
       }
       const std::string line = digest + "  " + AbsolutePath(path) + "\n";
       if (inputs.find(line) == std::string::npos) inputs += line;

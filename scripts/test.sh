@@ -7,7 +7,8 @@
 #      are left out there: CABLEFIT_SLOW_TESTS=OFF);
 #   3. each libFuzzer target for 30 s (scripts/fuzz.sh; clang, in build-fuzz/), so that a
 #      reader regression that crashes shows here.
-# Any failure stops it with a non-zero exit. ~15 minutes on a 2-core machine, builds included.
+# Any failure stops it with a non-zero exit. ~16 minutes on this 2-core machine with the
+# packages installed (docs/performance.md), builds included.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -22,9 +23,10 @@ echo "== 2/3 AddressSanitizer + UndefinedBehaviorSanitizer build and the fast te
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCABLEFIT_SANITIZE=ON \
   -DCABLEFIT_BUILD_BENCH=OFF -DCABLEFIT_SLOW_TESTS=OFF
 cmake --build build-asan -j"$jobs"
-# Leaks are reported too (LeakSanitizer is part of ASan); any report fails its test.
-ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1 \
-UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+# Leaks are reported too (LeakSanitizer is part of ASan); any report fails its test. Exit
+# code 99 for a report, so that it cannot pass for one of cablefit's own (1 is usage).
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1:exitcode=99 \
+UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:exitcode=99 \
   ctest --test-dir build-asan --output-on-failure -j"$jobs"
 
 echo "== 3/3 fuzzing each input reader for 30 s"

@@ -77,7 +77,7 @@ inline constexpr int kExitUsage = 1;
 inline constexpr int kExitInput = 2;
 inline constexpr int kExitNumerical = 3;
 inline constexpr int kExitIo = 4;
-inline constexpr int kExitInterrupted = 130;  // 128 + SIGINT, the shells' convention
+inline constexpr int kExitInterrupted = 130;  // 128 + SIGINT (SIGTERM gives 143), the shells' convention
 inline constexpr int kExitInternal = 70;  // EX_SOFTWARE of sysexits.h: a bug, please report
 
 }  // namespace cablefit

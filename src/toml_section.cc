@@ -183,10 +183,17 @@ std::string ReadInputFile(const std::string& path, std::string_view what) {
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(cannot + std::strerror(errno));
-  std::ostringstream text;
-  text << in.rdbuf();
+  // Read at most one byte past the limit: a device or a pipe (/dev/zero) has no size to
+  // check beforehand, and a file may grow after the check.
+  std::string text(kMaxTomlFileBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
   if (in.bad()) throw InputError(cannot + "read error");
-  return text.str();
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxTomlFileBytes) {
+    throw InputError(cannot + "it has more than the " + std::to_string(kMaxTomlFileBytes >> 20) +
+                     " MiB a " + std::string(what) + " may have (tables belong in CSV files)");
+  }
+  return text;
 }
 
 toml::table ParseToml(const std::string& text, const std::string& source_name) {

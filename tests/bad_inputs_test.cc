@@ -208,6 +208,7 @@ std::map<std::string, Preparation> Preparations() {
   p["B19"] = {[](W w) { w.Write("crlf.toml", WithCrlf(w.Read("case.toml"))); },
               {{"simulate", "case.toml", "--csv", "plain.csv", "--out", "plain.h5", "--quiet"}, "crlf.csv", "plain.csv"}};
   p["B20"] = {[](W w) { w.Sparse("huge.toml", 100u << 20); }};
+  p["B60"] = {[](W) {}};  // /dev/zero
   p["B21"] = {[](W w) {
     w.Edit("case.toml", "bad.toml", "law = \"P\"", "law = \"" + std::string(1'000'000, 'P') + "\"");
   }};
@@ -374,6 +375,9 @@ TEST_P(BadInputTest, MessageExitCodeAndNoOutput) {
     if (next < got.size()) ++next;
   }
   EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
+  // A sanitizer report (in the sanitizer build) must not pass for an expected failure.
+  EXPECT_EQ(r.err.find("Sanitizer"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("runtime error:"), std::string::npos) << r.err;
   if (e.exit_code == 0) {
     EXPECT_EQ(r.err.find("error:"), std::string::npos) << r.err;
   }

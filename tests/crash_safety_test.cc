@@ -68,20 +68,20 @@ class CrashSafetyTest : public testing::Test {
 };
 
 // Kills `args` with SIGKILL `delay_ms` after the temporary of `output` appears; returns
-// whether the kill landed while that temporary existed.
+// whether the kill landed before the rename.
 bool KillWhileWriting(const std::vector<std::string>& args, const fs::path& dir, const fs::path& output,
                       int delay_ms) {
   Process p(kBinary, args, dir);
   const fs::path temporary = output.string() + ".tmp." + std::to_string(p.pid());
-  bool hit = false;
   if (p.WaitUntil([&] { return fs::exists(temporary); }, kLimit_s)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
-    hit = fs::exists(temporary);
     p.Signal(SIGKILL);
   }
   const ProcessResult r = p.Wait(kLimit_s);
   EXPECT_FALSE(r.timed_out);
-  return hit;
+  // Decided once the process is dead: its temporary is still there only if the kill came
+  // before the rename (which removes that name).
+  return fs::exists(temporary);
 }
 
 TEST_F(CrashSafetyTest, SigkillDuringSimulateKeepsTheEarlierResult) {
@@ -115,26 +115,31 @@ TEST_F(CrashSafetyTest, SigkillDuringFitKeepsTheEarlierOutputs) {
   const std::string json_bytes = ReadWholeFile(dir_ / "fit/fit.json");
   const std::string h5_bytes = ReadWholeFile(dir_ / "fit/fit.h5");
 
-  int hits = 0;
-  for (const char* output : {"fit/fit.json", "fit/fit.h5"}) {
-    for (int delay_ms : {0, 1, 3}) {
-      hits += KillWhileWriting(args, dir_, dir_ / output, delay_ms);
-      const std::string json_now = ReadWholeFile(dir_ / "fit/fit.json");
-      if (json_now != json_bytes) {
-        EXPECT_TRUE(nlohmann::json::accept(json_now)) << "fit.json is incomplete";
-      }
-      const std::string h5_now = ReadWholeFile(dir_ / "fit/fit.h5");
-      if (h5_now != h5_bytes) {
-        // fit.h5 holds one group per experiment; h5py must at least open it.
-        const ProcessResult r = RunProcess("/usr/bin/python3",
-                                           {"-I", "-c", "import h5py,sys; h5py.File(sys.argv[1], 'r').visit(lambda n: None)",
-                                            (dir_ / "fit/fit.h5").string()},
-                                           dir_, kLimit_s);
-        EXPECT_EQ(r.exit_code, 0) << "fit.h5 is incomplete: " << r.err;
-      }
+  // Kills the fit inside the write of `output`; then each file is the earlier one or a
+  // complete new one. Returns whether the kill came before the rename.
+  auto kill_and_check = [&](const char* output, int delay_ms) {
+    const bool hit = KillWhileWriting(args, dir_, dir_ / output, delay_ms);
+    const std::string json_now = ReadWholeFile(dir_ / "fit/fit.json");
+    if (json_now != json_bytes) {
+      EXPECT_TRUE(nlohmann::json::accept(json_now)) << "fit.json is incomplete";
     }
-  }
-  EXPECT_GE(hits, 2) << "too few kills landed while the fit wrote its outputs";
+    if (ReadWholeFile(dir_ / "fit/fit.h5") != h5_bytes) {
+      // fit.h5 holds one group per experiment; h5py must at least open and walk it.
+      const ProcessResult r = RunProcess(
+          "/usr/bin/python3",
+          {"-I", "-c", "import h5py,sys; h5py.File(sys.argv[1], 'r').visit(lambda n: None)",
+           (dir_ / "fit/fit.h5").string()},
+          dir_, kLimit_s);
+      EXPECT_EQ(r.exit_code, 0) << "fit.h5 is incomplete: " << r.err;
+    }
+    return hit;
+  };
+  // fit.json's temporary lives for microseconds (its kills rarely land), fit.h5's for
+  // milliseconds: kill until two kills have landed inside fit.h5's write, at most 12 tries.
+  for (int attempt = 0; attempt < 3; ++attempt) kill_and_check("fit/fit.json", attempt);
+  int h5_hits = 0;
+  for (int attempt = 0; attempt < 12 && h5_hits < 2; ++attempt) h5_hits += kill_and_check("fit/fit.h5", attempt % 3);
+  EXPECT_GE(h5_hits, 2) << "too few kills landed while the fit wrote fit.h5";
 }
 
 // The anchor-last fit runs ~20 iterations of ~0.15 s: SIGINT after the second.
@@ -158,11 +163,13 @@ TEST_F(CrashSafetyTest, SigintStopsTheFitAndWritesTheBestSoFar) {
   const int iterations = j.at("solver").at("iterations").get<int>();
   EXPECT_GE(iterations, 2);
   EXPECT_LT(iterations, 15) << "the fit went on long after SIGINT";
-  // The best parameters so far: the cost fell from the start.
-  EXPECT_LT(j.at("solver").at("final_cost").get<double>(), j.at("solver").at("initial_cost").get<double>());
+  // The best parameters so far: no worse than the start (of the last pass: the stop may
+  // land at iteration 0 of pass 2).
+  EXPECT_LE(j.at("solver").at("final_cost").get<double>(), j.at("solver").at("initial_cost").get<double>());
   bool warned = false;
-  for (const auto& w : j.at("warnings")) warned = warned || w.get<std::string>().find("interrupted") != std::string::npos;
-  EXPECT_TRUE(warned);
+  for (const auto& w : j.at("warnings"))
+    warned = warned || w.get<std::string>().find("the fit was interrupted (SIGINT)") != std::string::npos;
+  EXPECT_TRUE(warned) << j.at("warnings").dump();
 }
 
 TEST_F(CrashSafetyTest, SecondSigintEndsAtOnceAndKeepsEarlierOutputs) {

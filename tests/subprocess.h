@@ -113,7 +113,9 @@ class Process {
     return predicate();
   }
   bool started() const { return pid_ > 0; }
-  void Signal(int sig) const { ::kill(pid_, sig); }
+  void Signal(int sig) const {
+    if (pid_ > 0) ::kill(pid_, sig);  // never kill(-1, ...): that is every process we own
+  }
   // The child's stderr so far (for tests that wait for a line before signalling).
   std::string StderrSoFar() const { return ReadWholeFile(err_path_); }
   std::string StdoutSoFar() const { return ReadWholeFile(out_path_); }
@@ -121,6 +123,7 @@ class Process {
   // Waits at most limit_s; kills the child (SIGKILL) if it is still running then.
   ProcessResult Wait(double limit_s) {
     ProcessResult r;
+    if (pid_ <= 0) return r;  // fork failed
     int status = 0;
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(limit_s);
     while (true) {
