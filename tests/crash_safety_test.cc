@@ -87,20 +87,27 @@ bool KillWhileWriting(const std::vector<std::string>& args, const fs::path& dir,
 TEST_F(CrashSafetyTest, SigkillDuringSimulateKeepsTheEarlierResult) {
   const ProcessResult earlier = Cablefit({"simulate", "case.toml", "--out", "result.h5", "--quiet"});
   ASSERT_EQ(earlier.exit_code, 0) << earlier.err;
-  const std::string earlier_bytes = ReadWholeFile(dir_ / "result.h5");
-  ASSERT_GT(earlier_bytes.size(), 1000000u);
+  ASSERT_GT(fs::file_size(dir_ / "result.h5"), 1000000u);
 
+  // Kill until four kills have landed inside the write (at most 16 tries). Each trial's
+  // "earlier result" is what the name held before it: a kill after the rename leaves a
+  // new complete file there for the next trial.
+  std::string before = ReadWholeFile(dir_ / "result.h5");
+  const int delays_ms[] = {0, 1, 2, 4, 8};
   int hits = 0;
-  for (int delay_ms : {0, 1, 2, 4, 8, 0, 1, 2}) {
+  for (int attempt = 0; attempt < 16 && hits < 4; ++attempt) {
+    const int delay_ms = delays_ms[attempt % 5];
     const bool hit = KillWhileWriting({"simulate", "case.toml", "--out", "result.h5", "--quiet"}, dir_,
                                       dir_ / "result.h5", delay_ms);
     hits += hit;
     const std::string now = ReadWholeFile(dir_ / "result.h5");
-    if (now != earlier_bytes) {
-      // Only possible if the kill came after the rename: then the new file is complete.
-      EXPECT_FALSE(hit) << "the final name changed while the temporary still existed";
+    if (hit) {
+      EXPECT_TRUE(now == before) << "delay " << delay_ms << " ms: the kill came before the rename, yet result.h5 changed";
+    } else if (now != before) {
+      // The kill came after the rename: the new file must be complete.
       EXPECT_TRUE(CompleteHdf5(dir_ / "result.h5", dir_)) << "delay " << delay_ms << " ms: result.h5 is incomplete";
     }
+    before = now;
   }
   // The test means something only if kills landed inside the write.
   EXPECT_GE(hits, 4) << "too few kills landed while result.h5 was being written";
