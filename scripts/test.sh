@@ -7,7 +7,7 @@
 #      are left out there: CABLEFIT_SLOW_TESTS=OFF);
 #   3. each libFuzzer target for 30 s (scripts/fuzz.sh; clang, in build-fuzz/), so that a
 #      reader regression that crashes shows here.
-# Any failure stops it with a non-zero exit. ~16 minutes on this 2-core machine with the
+# Any failure stops it with a non-zero exit. ~13 minutes on this 2-core machine with the
 # packages installed (docs/performance.md), builds included.
 set -euo pipefail
 cd "$(dirname "$0")/.."
