@@ -6,6 +6,7 @@
 #include <ctime>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <system_error>
 
@@ -30,10 +31,43 @@ std::string AbsolutePath(const std::string& path) {
   return ec ? path : absolute.lexically_normal().string();
 }
 
-}  // namespace
+// An input of an experiment as it was fitted, for provenance records.
+struct InputFile {
+  std::string role;  // "experiment", "case", "table", "data"
+  std::string path;  // absolute
+  std::optional<std::string> sha256;  // none for a file gone since it was read
+};
 
-std::string FitResultJson(const FitResult& r, const std::vector<Experiment>& experiments,
-                          const std::string& command_line) {
+// The experiment's input files, each once: the experiment file; the case file and its CSV
+// tables with the digests of the bytes the case reader parsed (CaseSpec::inputs); the
+// data files, read again for their digests.
+std::vector<InputFile> InputFiles(const Experiment& e) {
+  std::vector<InputFile> files;
+  auto add = [&](const std::string& role, const std::string& path, std::optional<std::string> sha256) {
+    const std::string absolute = AbsolutePath(path);
+    for (const InputFile& f : files)
+      if (f.path == absolute) return;
+    files.push_back({role, absolute, std::move(sha256)});
+  };
+  auto digest_of = [](const std::string& path) -> std::optional<std::string> {
+    try {
+      return Sha256File(path);
+    } catch (const IoError&) {  // moved during the fit: no digest, not a lost fit
+      return std::nullopt;
+    }
+  };
+  add("experiment", e.path, digest_of(e.path));
+  if (!e.spec.inputs.empty()) {
+    for (const InputDigest& input : e.spec.inputs) add(input.role, input.path, input.sha256);
+  } else if (!e.case_path.empty()) {  // a spec built in code
+    add("case", e.case_path, digest_of(e.case_path));
+  }
+  for (const MeasuredHistory& h : e.histories) add("data", h.file, digest_of(h.file));
+  return files;
+}
+
+std::string FitJson(const FitResult& r, const std::vector<Experiment>& experiments, const std::string& command_line,
+                    const std::vector<std::vector<InputFile>>& inputs) {
   json doc;
   doc["format"] = "cablefit-fit";
   doc["format_version"] = 1;
@@ -97,20 +131,8 @@ std::string FitResultJson(const FitResult& r, const std::vector<Experiment>& exp
     // The inputs as they were when fitted, by absolute path and digest: a report made
     // later, or elsewhere, finds them and can tell whether they changed since.
     json files = json::array();
-    auto add_file = [&](const char* role, const std::string& path) {
-      for (const json& f : files)
-        if (f["path"] == AbsolutePath(path)) return;
-      // A file gone since it was read (moved during the fit) has no digest, not a lost fit.
-      json digest = nullptr;
-      try {
-        digest = Sha256File(path);
-      } catch (const IoError&) {
-      }
-      files.push_back({{"role", role}, {"path", AbsolutePath(path)}, {"sha256", digest}});
-    };
-    add_file("experiment", e.path);
-    add_file("case", e.case_path);
-    for (const MeasuredHistory& h : e.histories) add_file("data", h.file);
+    for (const InputFile& f : inputs[index])
+      files.push_back({{"role", f.role}, {"path", f.path}, {"sha256", f.sha256 ? json(*f.sha256) : json(nullptr)}});
     exps.push_back({{"name", e.name},
                     {"path", AbsolutePath(e.path)},
                     {"case_path", AbsolutePath(e.case_path)},
@@ -122,6 +144,19 @@ std::string FitResultJson(const FitResult& r, const std::vector<Experiment>& exp
   doc["warnings"] = r.warnings;
   // Invalid UTF-8 (a label or path in another encoding) is replaced, not a failed write.
   return doc.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
+}
+
+std::vector<std::vector<InputFile>> InputFiles(const std::vector<Experiment>& experiments) {
+  std::vector<std::vector<InputFile>> inputs;
+  for (const Experiment& e : experiments) inputs.push_back(InputFiles(e));
+  return inputs;
+}
+
+}  // namespace
+
+std::string FitResultJson(const FitResult& r, const std::vector<Experiment>& experiments,
+                          const std::string& command_line) {
+  return FitJson(r, experiments, command_line, InputFiles(experiments));
 }
 
 void WriteFitOutputs(const std::string& dir, const FitResult& result, const std::vector<Experiment>& experiments,
@@ -138,25 +173,18 @@ void WriteFitOutputs(const std::string& dir, const FitResult& result, const std:
     SimulationResult sim = Simulate(WithCoefficients(experiments[e].spec, result.coefficients[e]));
     results.emplace_back(experiments[e].name, std::move(sim));
   }
-  // The experiment and data files' digests at the root, as sha256sum lines in one string
-  // (each group has its case's, as an array of lines).
-  std::string inputs;
-  for (const Experiment& e : experiments) {
-    std::vector<std::string> paths = {e.path};
-    for (const MeasuredHistory& h : e.histories) paths.push_back(h.file);
-    for (const std::string& path : paths) {
-      std::string digest;
-      try {
-        digest = Sha256File(path);
-      } catch (const IoError&) {  // gone since it was read: fit.json says so (sha256 null)
-        continue;
-      }
-      const std::string line = digest + "  " + AbsolutePath(path) + "\n";
-      if (inputs.find(line) == std::string::npos) inputs += line;
+  // Every input's digest at the root, as sha256sum lines in one string (each group also
+  // has its case's, as an array of lines); computed once for fit.h5 and fit.json.
+  const std::vector<std::vector<InputFile>> inputs = InputFiles(experiments);
+  std::string lines;
+  for (const std::vector<InputFile>& files : inputs)
+    for (const InputFile& f : files) {
+      if (!f.sha256) continue;  // gone since it was read: fit.json says so (sha256 null)
+      const std::string line = *f.sha256 + "  " + f.path + "\n";
+      if (lines.find(line) == std::string::npos) lines += line;
     }
-  }
-  WriteResultsHdf5(results, h5_path, command_line, {{"fit_json", "fit.json"}, {"input_sha256sum", inputs}});
-  WriteFileAtomically(json_path, FitResultJson(result, experiments, command_line));
+  WriteResultsHdf5(results, h5_path, command_line, {{"fit_json", "fit.json"}, {"input_sha256sum", lines}});
+  WriteFileAtomically(json_path, FitJson(result, experiments, command_line, inputs));
 }
 
 std::string FormatFitSummary(const FitResult& r) {

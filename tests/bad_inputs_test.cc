@@ -21,7 +21,6 @@
 #include <fstream>
 #include <functional>
 #include <map>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -67,22 +66,23 @@ std::vector<std::string> SplitWords(const std::string& line) {
 std::vector<Entry> ReadCatalogue(const fs::path& path) {
   std::ifstream in(path);
   std::vector<Entry> entries;
-  const std::regex heading(R"(^### (B[0-9]+) (.*)$)");
-  const std::regex exit_line(R"(^\[exit ([0-9]+)\]$)");
   enum { kOutside, kWantBlock, kInBlock } state = kOutside;
-  std::smatch m;
+  // Plain string matching rather than std::regex: GCC 12 warns inside <regex> at -O1
+  // under the sanitizers (-Wmaybe-uninitialized), and the format is simple.
+  const std::string heading = "### B", exit_open = "[exit ", command = "$ cablefit";
   for (std::string line; std::getline(in, line);) {
-    if (std::regex_match(line, m, heading)) {
-      entries.push_back({m[1], m[2], {}, {}, -1});
+    if (line.rfind(heading, 0) == 0 && line.find(' ', 4) != std::string::npos) {
+      const std::size_t space = line.find(' ', 4);
+      entries.push_back({line.substr(4, space - 4), line.substr(space + 1), {}, {}, -1});
       state = kWantBlock;
     } else if (state == kWantBlock && line == "```console") {
       state = kInBlock;
     } else if (state == kInBlock) {
       Entry& e = entries.back();
-      if (line.rfind("$ cablefit", 0) == 0 && e.args.empty()) {
-        e.args = SplitWords(line.substr(std::string("$ cablefit").size()));
-      } else if (std::regex_match(line, m, exit_line)) {
-        e.exit_code = std::stoi(m[1]);
+      if (line.rfind(command, 0) == 0 && e.args.empty()) {
+        e.args = SplitWords(line.substr(command.size()));
+      } else if (line.rfind(exit_open, 0) == 0 && line.back() == ']') {
+        e.exit_code = std::stoi(line.substr(exit_open.size()));
       } else if (line == "```") {
         state = kOutside;
       } else {
@@ -217,6 +217,12 @@ std::map<std::string, Preparation> Preparations() {
            "kind = \"ramp\"\nspeed_m_s = 0.61\nstart_s = 0.0\nrise_time_s = 0.7\nshape = \"cosine\"\n",
            "kind = \"table\"\ntable_csv = \"winch.csv\"\n");
     w.Write("winch.csv", "time_s,speed_m_s\n0.0,0.0\n0.5,0.3\n0.4,0.61\n5.0,0.61\n");
+  }};
+  p["B61"] = {[](W w) {
+    w.Edit("case.toml", "bad.toml",
+           "kind = \"ramp\"\nspeed_m_s = 0.61\nstart_s = 0.0\nrise_time_s = 0.7\nshape = \"cosine\"\n",
+           "kind = \"table\"\ntable_csv = \"winch.csv\"\n");
+    w.Sparse("winch.csv", 100u << 20);
   }};
   // ---- numerical failure
   p["B23"] = {[](W w) { w.Copy("data/cases/ward_nylon_reelin.toml", "reelin.toml"); }};

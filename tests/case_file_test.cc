@@ -546,5 +546,18 @@ TEST(CaseFileErrors, SyntaxErrorFromFileNamesPath) {
   ExpectFileError(path, line_marker);
 }
 
+// Values from an input as messages show them (src/error.h): short ones as written, control
+// characters escaped, long ones cut at 60 bytes with their length, never inside a UTF-8
+// character. Reference: the rules in Excerpt's comment, by hand.
+TEST(Excerpt, ShortensEscapesAndCutsAtACharacterBoundary) {
+  EXPECT_EQ(Excerpt("EA_N"), "EA_N");
+  EXPECT_EQ(Excerpt("a\nb\tc\r\x01"), "a\\nb\\tc\\r\\x01");
+  EXPECT_EQ(Excerpt(std::string(100, 'x')), std::string(60, 'x') + "... (100 bytes)");
+  EXPECT_EQ(Excerpt(std::string(60, 'x')), std::string(60, 'x'));
+  // U+00E9 is two bytes; the 60-byte cut would fall between them, so it falls before.
+  const std::string accented = std::string(59, 'x') + "\xC3\xA9" + std::string(10, 'y');
+  EXPECT_EQ(Excerpt(accented), std::string(59, 'x') + "... (71 bytes)");
+}
+
 }  // namespace
 }  // namespace cablefit
