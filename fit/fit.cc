@@ -8,6 +8,7 @@
 #include <cmath>
 #include <algorithm>
 #include <deque>
+#include <functional>
 #include <iomanip>
 #include <map>
 #include <memory>
@@ -121,38 +122,47 @@ Layout MakeLayout(const std::vector<Experiment>& experiments, const FitSettings&
   return layout;
 }
 
-// Ceres's projected steps crawl when the optimum lies on a bound (steps shrink
-// geometrically while the gradient pushes outward), and in a joint fit every crawling
-// iteration costs a simulation of every experiment. This stops a solve as soon as some
-// free parameter has been within 1e-4 of its scale from its bound for two successful
-// iterations; the caller then puts it on the bound, holds it there and solves for the
-// rest (an active set).
+// Ceres keeps a bounded parameter in its box by clamping each trust-region step. When the
+// Gauss-Newton step pushes a parameter through its bound, the clamped step is not the one
+// the model predicted: it is rejected, the radius shrinks and the next step is clamped
+// again (the anchor-last's Cm and Ct lost 3 to 5 rejected steps each this way, and crept
+// along their bound for a dozen more). This stops a solve after the first successful step
+// that leaves a watched parameter on its bound (within 1e-4 in scaled units) with the
+// cost's gradient pushing it out of the box; the caller then holds it there and solves
+// for the rest: an active set, released again at the end where the gradient points back
+// into the box. A parameter on its bound that the gradient pulls inward stays free.
 class BoundStallDetector : public ceres::IterationCallback {
  public:
-  BoundStallDetector(std::vector<double*> values, std::vector<ParameterBounds> bounds)
-      : values_(std::move(values)), bounds_(std::move(bounds)), streak_(values_.size(), 0) {}
+  // gradient(i): d cost / d values[i] at the current values (NaN if unavailable).
+  BoundStallDetector(std::vector<double*> values, std::vector<ParameterBounds> bounds,
+                     std::function<double(size_t)> gradient)
+      : values_(std::move(values)), bounds_(std::move(bounds)), gradient_(std::move(gradient)),
+        pushed_out_(values_.size(), false) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
     if (!s.step_is_successful || s.iteration == 0) return ceres::SOLVER_CONTINUE;
     for (size_t i = 0; i < values_.size(); ++i) {
-      streak_[i] = AtBound(i) ? streak_[i] + 1 : 0;
-      if (streak_[i] >= 2) stalled_ = true;
+      const int side = Side(*values_[i], bounds_[i]);
+      if (side != 0 && side * gradient_(i) > 0) pushed_out_[i] = stalled_ = true;
     }
     return stalled_ ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
   }
-  bool AtBound(size_t i) const { return IsGiven(NearBound(i)); }
-  // The bound parameter i is within 1e-4 (in scaled units) of, or kNotGiven.
-  double NearBound(size_t i) const {
-    const double x = *values_[i], tol = 1e-4 * std::max(1.0, std::fabs(x));
-    if (std::fabs(x - bounds_[i].lower) < tol) return bounds_[i].lower;
-    if (IsGiven(bounds_[i].upper) && std::fabs(x - bounds_[i].upper) < tol) return bounds_[i].upper;
-    return kNotGiven;
-  }
+  // Whether the solve stopped with parameter i on its bound, pushed outward.
+  bool PushedOut(size_t i) const { return pushed_out_[i]; }
   bool stalled() const { return stalled_; }
+  // +1 if x is on (within 1e-4 of) its lower bound, -1 on its upper, 0 inside: the
+  // gradient pushes it out of the box where Side * gradient > 0.
+  static int Side(double x, const ParameterBounds& bounds) {
+    const double tol = 1e-4 * std::max(1.0, std::fabs(x));
+    if (std::fabs(x - bounds.lower) < tol) return 1;
+    if (IsGiven(bounds.upper) && std::fabs(x - bounds.upper) < tol) return -1;
+    return 0;
+  }
 
  private:
   std::vector<double*> values_;
   std::vector<ParameterBounds> bounds_;
-  std::vector<int> streak_;
+  std::function<double(size_t)> gradient_;
+  std::vector<bool> pushed_out_;
   bool stalled_ = false;
 };
 
@@ -314,59 +324,120 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
         free_bounds.push_back({scaled_bound(i, layout.parameters[i].bounds.lower), scaled_bound(i, layout.parameters[i].bounds.upper)});
         free_ids.push_back(static_cast<int>(i));
       }
-    // Solve; while a parameter settles on its bound, hold it there and solve for the rest.
-    double first_cost = -1.0;
+    // Solve with an active set: a parameter on its bound whose gradient points out of the
+    // box is held there and the rest are solved for. The set is chosen at the start, grows
+    // when a step leaves a parameter on its bound (BoundStallDetector), and at the end of
+    // the final pass loses every held parameter whose gradient points back into the box
+    // (then the rest are solved again), so that the result meets the bound-constrained
+    // optimality conditions.
     std::fill(held_at_bound.begin(), held_at_bound.end(), false);
-    for (int round = 0; round <= static_cast<int>(free_values.size()); ++round) {
+    auto bound_side = [&](size_t j) { return BoundStallDetector::Side(*free_values[j], free_bounds[j]); };
+    auto hold = [&](size_t j) {
+      *free_values[j] = bound_side(j) > 0 ? free_bounds[j].lower : free_bounds[j].upper;
+      problem->SetParameterBlockConstant(free_values[j]);
+      held_at_bound[free_ids[j]] = true;
+    };
+    // The gradient with respect to the parameters `which` (indices into free_values), the
+    // held ones among them made variable for the evaluation; false if the model failed.
+    auto gradient_of = [&](const std::vector<size_t>& which, std::vector<double>* gradient) {
+      for (size_t j : which)
+        if (held_at_bound[free_ids[j]]) problem->SetParameterBlockVariable(free_values[j]);
+      ceres::Problem::EvaluateOptions gradient_options;
+      for (size_t j : which) gradient_options.parameter_blocks.push_back(free_values[j]);
+      double ignored_cost = 0;
+      const bool ok = problem->Evaluate(gradient_options, &ignored_cost, nullptr, gradient, nullptr);
+      for (size_t j : which)
+        if (held_at_bound[free_ids[j]]) problem->SetParameterBlockConstant(free_values[j]);
+      return ok;
+    };
+    // The same for one parameter from inside a solve, where Problem::Evaluate may not be
+    // called: from the costs themselves, whose last derivative evaluation (Ceres's, at the
+    // point just accepted) answers it without a simulation.
+    auto gradient_in_solve = [&](size_t j) {
+      const int i = free_ids[j];
+      double g = 0;
+      for (size_t e = 0; e < experiments.size(); ++e) {
+        const std::vector<int>& ids = layout.blocks[e];
+        const auto at = std::find(ids.begin(), ids.end(), i);
+        if (at == ids.end()) continue;
+        std::vector<double*> blocks;
+        for (int b : ids) blocks.push_back(&values[b]);
+        std::vector<double> r(costs[e]->num_residuals()), column(r.size());
+        std::vector<double*> jacobians(ids.size(), nullptr);
+        jacobians[at - ids.begin()] = column.data();
+        if (!costs[e]->Evaluate(blocks.data(), r.data(), jacobians.data())) return kNotGiven;
+        for (size_t k = 0; k < r.size(); ++k) g += r[k] * column[k];
+      }
+      return g;
+    };
+    {  // The start: hold what sits on a bound with the gradient pushing outward.
+      std::vector<size_t> all;
+      for (size_t j = 0; j < free_values.size(); ++j) all.push_back(j);
+      std::vector<double> gradient;
+      bool held_any = false;
+      if (gradient_of(all, &gradient))
+        for (size_t j = 0; j < free_values.size(); ++j)
+          if (bound_side(j) * gradient[j] > 0) hold(j), held_any = true;
+      if (held_any && settings.progress != nullptr)
+        *settings.progress << "holding parameters on their bounds; solving the rest\n";
+    }
+    double first_cost = -1.0;
+    // Every round holds or releases at least one parameter; the limit guards against a
+    // cycle of the two (never seen).
+    const int max_rounds = 2 * static_cast<int>(free_values.size()) + 2;
+    for (int round = 0; round < max_rounds; ++round) {
       std::vector<double*> watched;
       std::vector<ParameterBounds> watched_bounds;
-      std::vector<int> watched_ids;
+      std::vector<size_t> watched_ids;
       for (size_t j = 0; j < free_values.size(); ++j)
         if (!held_at_bound[free_ids[j]]) {
           watched.push_back(free_values[j]);
           watched_bounds.push_back(free_bounds[j]);
-          watched_ids.push_back(free_ids[j]);
+          watched_ids.push_back(j);
         }
-      BoundStallDetector stall(watched, watched_bounds);
+      BoundStallDetector stall(watched, watched_bounds, [&](size_t w) { return gradient_in_solve(watched_ids[w]); });
       ceres::Solver::Options pass_options = options;
       pass_options.callbacks.push_back(&stall);
       // A pass that only prepares the sigma estimate stops at a relative cost change of
-      // 1e-6 per iteration instead of 1e-8: large-residual problems (the anchor-last) creep
-      // there for a dozen iterations while the RSS moves by ~1e-5 of itself, which moves
-      // the sigmas by far less than their own spread (1/sqrt(2 n), 2% for n = 1000).
-      if (pass + 1 < passes) pass_options.function_tolerance = std::max(options.function_tolerance, 1e-6);
+      // 1e-5 per iteration instead of 1e-8. That is the floor of what it can resolve: the
+      // anchor-last's cost is not smooth below ~5e-6 of itself (steps along well-determined
+      // directions are rejected at that size), where a tighter tolerance only collects
+      // rejected steps and creeps. It moves the sigmas by far less than their own spread
+      // (1/sqrt(2 n), 4% for n = 300), and the final values by < 0.05 standard errors
+      // against 1e-6 (docs/performance.md).
+      if (pass + 1 < passes) pass_options.function_tolerance = std::max(options.function_tolerance, 1e-5);
       ceres::Solve(pass_options, problem.get(), &summary);
       if (round == 0) first_cost = summary.initial_cost;
       // Stopped by a request (not by convergence that a late request merely followed).
       const bool stopped = stop.Requested() && summary.termination_type == ceres::USER_SUCCESS;
-      if (stopped || !stall.stalled()) break;
-      result.iterations += static_cast<int>(summary.iterations.size()) - 1;
-      // Hold only where the cost's gradient points out of the box (the data push the
-      // parameter beyond its bound); a parameter merely passing near a bound stays free.
+      if (stopped) break;
+      if (stall.stalled()) {
+        result.iterations += static_cast<int>(summary.iterations.size()) - 1;
+        for (size_t w = 0; w < watched.size(); ++w)
+          if (stall.PushedOut(w)) hold(watched_ids[w]);
+        if (settings.progress != nullptr) *settings.progress << "holding parameters on their bounds; solving the rest\n";
+        continue;
+      }
+      // Converged: in the final pass, release held parameters the data now pull inward.
+      // The gradient is taken over all free parameters, so that the identifiability check
+      // below, which wants the same derivatives at the same point, finds them cached.
+      const bool any_held = std::find(held_at_bound.begin(), held_at_bound.end(), true) != held_at_bound.end();
+      if (pass + 1 < passes || summary.termination_type != ceres::CONVERGENCE || !any_held) break;
+      std::vector<size_t> all;
+      for (size_t j = 0; j < free_values.size(); ++j) all.push_back(j);
       std::vector<double> gradient;
-      ceres::Problem::EvaluateOptions gradient_options;
-      gradient_options.parameter_blocks.assign(watched.begin(), watched.end());
-      double ignored_cost = 0;
-      if (!problem->Evaluate(gradient_options, &ignored_cost, nullptr, &gradient, nullptr)) break;
-      bool held_any = false;
-      for (size_t j = 0; j < watched.size(); ++j) {
-        if (!stall.AtBound(j)) continue;
-        const double bound = stall.NearBound(j);
-        const bool at_lower = bound == watched_bounds[j].lower;
-        if ((at_lower && gradient[j] > 0) || (!at_lower && gradient[j] < 0)) {
-          *watched[j] = bound;
-          problem->SetParameterBlockConstant(watched[j]);
-          held_at_bound[watched_ids[j]] = true;
-          held_any = true;
+      if (!gradient_of(all, &gradient)) break;
+      bool released_any = false;
+      for (size_t j = 0; j < free_values.size(); ++j)
+        if (held_at_bound[free_ids[j]] && bound_side(j) * gradient[j] < 0) {
+          problem->SetParameterBlockVariable(free_values[j]);
+          held_at_bound[free_ids[j]] = false;
+          released_any = true;
         }
-      }
-      if (!held_any) {  // stalled near a bound the data do not push against: finish freely
-        ceres::Solver::Options free_options = options;
-        free_options.function_tolerance = pass_options.function_tolerance;
-        ceres::Solve(free_options, problem.get(), &summary);
-        break;
-      }
-      if (settings.progress != nullptr) *settings.progress << "holding parameters on their bounds; solving the rest\n";
+      if (!released_any) break;
+      result.iterations += static_cast<int>(summary.iterations.size()) - 1;
+      if (settings.progress != nullptr)
+        *settings.progress << "releasing parameters the data pull off their bounds; solving again\n";
     }
     summary.initial_cost = first_cost;
     if (summary.initial_cost < 0 || !std::isfinite(summary.initial_cost)) {

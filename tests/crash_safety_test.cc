@@ -149,7 +149,7 @@ TEST_F(CrashSafetyTest, SigkillDuringFitKeepsTheEarlierOutputs) {
   EXPECT_GE(h5_hits, 2) << "too few kills landed while the fit wrote fit.h5";
 }
 
-// The anchor-last fit runs ~20 iterations of ~0.15 s: SIGINT after the second.
+// The anchor-last fit runs 6 iterations of ~0.2 s: SIGINT after the second.
 TEST_F(CrashSafetyTest, SigintStopsTheFitAndWritesTheBestSoFar) {
   const std::string experiment = (kSource / "data/experiments/meggitt_rubber_anchor_last_moordyn.toml").string();
   Process p(kBinary, {"fit", experiment, "--out", "fit"}, dir_);

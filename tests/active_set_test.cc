@@ -1,0 +1,125 @@
+// The fit's active set for bounded parameters (fit/fit.cc): a parameter on its bound that
+// the data push outward is held there, one that the data pull back inward is released,
+// and the result meets the bound-constrained optimality conditions (KKT): for a parameter
+// held at its lower bound the cost's gradient is positive, and no Gauss-Newton step on the
+// others can still lower the cost. Data simulated by the model itself (the rubber payout,
+// N = 10, a fixed step: the noise-free optimum is exact), so each test knows its answer.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <random>
+#include <sstream>
+
+#include "fit/experiment_cost.h"
+#include "fit/fit.h"
+#include "fit/model_sampler.h"
+#include "src/case_file.h"
+#include "tests/test_support.h"
+
+namespace cablefit {
+namespace {
+
+CaseSpec RubberPayout() {
+  CaseSpec spec = ReadCaseFile(testing::DataPath("data/cases/ward_rubber_payout.toml"));
+  spec.numerics.duration_s = 4.0;
+  spec.numerics.step_s = 4e-3;
+  return spec;
+}
+
+// The top tension at 120 times, simulated with `truth`, plus Gaussian noise of
+// `noise_N` (sigma = noise_N, or 0.05 N without noise).
+Experiment PayoutExperiment(const Coefficients<double>& truth, double noise_N, std::mt19937* rng) {
+  Experiment e;
+  e.name = "payout";
+  e.spec = RubberPayout();
+  MeasuredHistory h;
+  h.label = "top";
+  h.quantity = Quantity::kTopTension;
+  h.file = "(simulated)";
+  for (int k = 1; k <= 120; ++k) h.time_s.push_back(e.spec.numerics.duration_s * k / 120);
+  std::vector<SampleRequest> requests;
+  for (double t : h.time_s) requests.push_back({h.quantity, t});
+  h.value = SampleModel(e.spec, truth, requests).value;
+  std::normal_distribution<double> noise(0.0, noise_N > 0 ? noise_N : 1.0);
+  if (noise_N > 0)
+    for (double& v : h.value) v += noise(*rng);
+  h.sigma = noise_N > 0 ? noise_N : 0.05;
+  e.histories.push_back(h);
+  return e;
+}
+
+const FittedParameter& Find(const FitResult& r, const std::string& coefficient) {
+  for (const FittedParameter& p : r.parameters)
+    if (p.coefficient == coefficient) return p;
+  throw std::runtime_error("no parameter " + coefficient);
+}
+
+// Starting on its bound with the gradient pushing outward (Ct = 0 while EA starts 26% low
+// and CD 27% high), Ct is held while EA and CD settle; there the data pull Ct back into the
+// box (its truth is 0.01), so it must be released and the truth recovered exactly.
+TEST(ActiveSet, ReleasesAParameterTheDataPullOffItsBound) {
+  std::mt19937 rng(1);
+  Experiment e = PayoutExperiment({9.5, 1.35, 0.01, 1.0, 0.55, 0.5}, 0.0, &rng);
+  e.spec.cable.EA_N = 7.0;
+  e.spec.cable.Ct = 0.0;
+  e.spec.sphere.CD = 0.7;
+  FitSettings settings;
+  settings.free = {true, false, true, false, true, false};
+  std::ostringstream progress;
+  settings.progress = &progress;
+  const FitResult r = Fit({e}, settings);
+  const std::string log = progress.str();
+  // The hold comes before the first iteration (chosen at the start), the release after.
+  const size_t hold = log.find("holding parameters on their bounds");
+  ASSERT_NE(hold, std::string::npos) << log;
+  EXPECT_LT(hold, log.find("iteration")) << log;
+  EXPECT_NE(log.find("releasing parameters the data pull off their bounds", hold), std::string::npos) << log;
+  EXPECT_TRUE(r.converged) << r.termination;
+  // Noise-free: the optimum is the truth; 1e-6 is the recovery tolerance of the issue.
+  EXPECT_NEAR(Find(r, "EA").value / 9.5, 1.0, 1e-6);
+  EXPECT_NEAR(Find(r, "Ct").value / 0.01, 1.0, 1e-6);
+  EXPECT_NEAR(Find(r, "CD").value / 0.55, 1.0, 1e-6);
+  EXPECT_TRUE(Find(r, "Ct").identifiable);
+}
+
+// Ct's truth is 0: a noise draw that ends with Ct on its bound must end there at a KKT
+// point. Checked independently of the fit's own bookkeeping, with a fresh cost at the
+// fitted values: the gradient in Ct is positive (the data push Ct below 0), and the
+// Gauss-Newton decrement of the interior parameters, g' (J'J)^-1 g / 2, is below 1e-6 of
+// the cost (the solver stops at relative cost changes of 1e-8, and a decrement a hundred
+// times that is still no step worth taking). Measured: 1e-9 at the fit's optimum; the
+// same fit stopped after one iteration shows 6e-6, with Ct still held against a gradient
+// that pulls it up.
+TEST(ActiveSet, ParameterOnItsBoundMeetsTheOptimalityConditions) {
+  std::mt19937 rng(5);
+  for (int attempt = 0; attempt < 8; ++attempt) {
+    Experiment e = PayoutExperiment({9.0, 1.35, 0.0, 1.0, 0.5, 0.5}, 0.02, &rng);
+    FitSettings settings;
+    settings.free = {true, false, true, false, true, false};
+    const FitResult r = Fit({e}, settings);
+    if (Find(r, "Ct").value > 1e-12) continue;  // this draw wanted Ct > 0: draw again
+    ASSERT_TRUE(r.converged) << r.termination;
+    ExperimentCost cost(e, {e.histories[0].sigma});
+    const Coefficients<double>& c = r.coefficients[0];
+    double p[7] = {c.EA, c.Cn, c.Ct, c.Cm, c.CD, c.CLm, 0.0};
+    const double* blocks[7] = {&p[0], &p[1], &p[2], &p[3], &p[4], &p[5], &p[6]};
+    const int m = cost.num_residuals();
+    std::vector<double> residuals(m), d_ea(m), d_ct(m), d_cd(m);
+    double* jacobians[7] = {d_ea.data(), nullptr, d_ct.data(), nullptr, d_cd.data(), nullptr, nullptr};
+    ASSERT_TRUE(cost.Evaluate(blocks, residuals.data(), jacobians)) << cost.last_error();
+    const Eigen::Map<Eigen::VectorXd> res(residuals.data(), m);
+    EXPECT_GT(Eigen::Map<Eigen::VectorXd>(d_ct.data(), m).dot(res), 0.0) << "Ct is held although the data pull it up";
+    Eigen::MatrixXd j(m, 2);
+    j.col(0) = Eigen::Map<Eigen::VectorXd>(d_ea.data(), m);
+    j.col(1) = Eigen::Map<Eigen::VectorXd>(d_cd.data(), m);
+    const Eigen::Vector2d g = j.transpose() * res;
+    const double decrement = 0.5 * g.dot((j.transpose() * j).ldlt().solve(g));
+    const double cost_value = 0.5 * res.squaredNorm();
+    EXPECT_LT(decrement, 1e-6 * cost_value) << "EA and CD are not at their optimum with Ct held";
+    return;
+  }
+  FAIL() << "no noise draw put Ct at its bound";
+}
+
+}  // namespace
+}  // namespace cablefit
