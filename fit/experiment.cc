@@ -86,7 +86,25 @@ const std::initializer_list<std::pair<std::string_view, Quantity>> kQuantities =
 
 const std::vector<std::string_view> kHistoryKeys = {
     "label",       "file",     "quantity", "column", "time_column", "headerless",   "time_units",
-    "value_units", "window_s", "sigma",    "sort",   "time_shift",  "time_shift_s", "provenance"};
+    "value_units", "window_s", "sigma",    "sort",   "time_shift",  "time_shift_s", "time_shift_range_s",
+    "provenance"};
+
+// An array of two finite numbers, the first below the second (window_s,
+// time_shift_range_s); `form` describes it in the message, e.g. "[from, to] in seconds".
+std::pair<double, double> IncreasingPair(const TomlSection& s, std::string_view key, const std::string& form) {
+  const toml::node& node = *s.Node(key);
+  const auto* array = node.as_array();
+  if (array == nullptr || array->size() != 2) s.Fail(key, "must be an array of 2 numbers " + form);
+  double bounds[2];
+  for (std::size_t i = 0; i < 2; ++i) {
+    const std::optional<double> value = AsNumber((*array)[i]);
+    if (!value) s.FailElement(key, i, std::string("must be a number, not ") + TypeName((*array)[i]));
+    if (!std::isfinite(*value)) s.FailElement(key, i, "must be a finite number");
+    bounds[i] = *value;
+  }
+  if (!(bounds[0] < bounds[1])) s.Fail(key, "the lower bound must be below the upper");
+  return {bounds[0], bounds[1]};
+}
 
 MeasuredHistory ReadHistory(const Context& context, const toml::table& table, std::size_t index) {
   const TomlSection s(context.file, "history[" + std::to_string(index) + "]", &table, kHistoryKeys);
@@ -143,31 +161,29 @@ MeasuredHistory ReadHistory(const Context& context, const toml::table& table, st
 
   // Window, checked for its form before the data are read.
   std::optional<std::pair<double, double>> window;
-  if (s.Has("window_s")) {
-    const toml::node& node = *s.Node("window_s");
-    const auto* array = node.as_array();
-    if (array == nullptr || array->size() != 2) {
-      s.Fail("window_s", "must be an array of 2 numbers [from, to] in seconds");
-    }
-    double bounds[2];
-    for (std::size_t i = 0; i < 2; ++i) {
-      const std::optional<double> value = AsNumber((*array)[i]);
-      if (!value)
-        s.FailElement("window_s", i, std::string("must be a number, not ") + TypeName((*array)[i]));
-      if (!std::isfinite(*value)) s.FailElement("window_s", i, "must be a finite number");
-      bounds[i] = *value;
-    }
-    if (!(bounds[0] < bounds[1])) s.Fail("window_s", "the lower bound must be below the upper");
-    window = std::make_pair(bounds[0], bounds[1]);
-  }
+  if (s.Has("window_s")) window = IncreasingPair(s, "window_s", "[from, to] in seconds");
 
-  // Time shift.
+  // Time shift: fixed, or free within [lower, upper] (default: the start -+ 0.5 s).
   enum class Shift { kFixed, kFree };
   const Shift shift =
       s.Enum<Shift>("time_shift", {{"fixed", Shift::kFixed}, {"free", Shift::kFree}}, "fixed",
                     {.suggest = true});
   history.fit_time_shift = shift == Shift::kFree;
   history.time_shift_s = s.OptionalNumber("time_shift_s", TomlSection::Range::kFinite, 0.0);
+  history.time_shift_lower_s = history.time_shift_s - kFreeTimeShiftMargin_s;
+  history.time_shift_upper_s = history.time_shift_s + kFreeTimeShiftMargin_s;
+  if (s.Has("time_shift_range_s")) {
+    if (!history.fit_time_shift)
+      s.Fail("time_shift_range_s", "bounds a free shift: it needs time_shift = \"free\"");
+    const auto range = IncreasingPair(s, "time_shift_range_s", "[lower, upper] in seconds");
+    if (history.time_shift_s < range.first || history.time_shift_s > range.second) {
+      s.Fail("time_shift_range_s", "[" + FormatDouble(range.first) + ", " + FormatDouble(range.second) +
+                                       "] s does not contain the start value time_shift_s = " +
+                                       FormatDouble(history.time_shift_s) + " s");
+    }
+    history.time_shift_lower_s = range.first;
+    history.time_shift_upper_s = range.second;
+  }
 
   // The data.
   HistoryCsv csv = ReadHistoryCsv(history.file, options);
@@ -194,32 +210,36 @@ MeasuredHistory ReadHistory(const Context& context, const toml::table& table, st
                            FormatDouble(csv.time_s.back()) + " s");
   }
 
-  // The simulation must cover the data (model time t - shift).
+  // The simulation must cover the data (model time t - shift). A free shift may carry the
+  // data at its start value as far beyond either end as it can move: before t = 0 by
+  // upper - start, past the duration by start - lower (0.5 s each by default).
   const double duration = context.spec->numerics.duration_s;
-  const double margin = history.fit_time_shift ? kFreeTimeShiftMargin_s : 0.0;
+  const double margin_before = history.fit_time_shift ? history.time_shift_upper_s - history.time_shift_s : 0.0;
+  const double margin_after = history.fit_time_shift ? history.time_shift_s - history.time_shift_lower_s : 0.0;
   const std::string_view where = window ? "window_s" : "file";
   const std::string shift_text =
       history.time_shift_s != 0.0
           ? " minus time_shift_s = " + FormatDouble(history.time_shift_s) + " s"
           : "";
-  const std::string margin_text = history.fit_time_shift
-                                      ? " (with time_shift = \"free\" the data may reach " +
-                                            FormatDouble(kFreeTimeShiftMargin_s) + " s beyond)"
-                                      : "";
+  auto margin_text = [&](double margin) {
+    return history.fit_time_shift ? " (with time_shift = \"free\" the data may reach " + FormatDouble(margin) +
+                                        " s beyond)"
+                                  : std::string();
+  };
   const double first = history.time_s.front() - history.time_shift_s;
   const double last = history.time_s.back() - history.time_shift_s;
-  if (first < -margin) {
+  if (first < -margin_before) {
     s.Fail(where, "the data start at " + FormatDouble(history.time_s.front()) + " s (" +
                       history.file + ":" + std::to_string(lines.front()) + ")" + shift_text +
-                      ", before the simulation starts at t = 0" + margin_text);
+                      ", before the simulation starts at t = 0" + margin_text(margin_before));
   }
-  if (last > duration + margin) {
+  if (last > duration + margin_after) {
     s.Fail(where, "the data run to " + FormatDouble(history.time_s.back()) + " s (" + history.file +
                       ":" + std::to_string(lines.back()) + ")" + shift_text +
                       ", past the case's numerics.duration_s = " + FormatDouble(duration) + " s (" +
                       context.spec->source_path +
                       "); the simulation must cover the data: lengthen the case or set window_s" +
-                      margin_text);
+                      margin_text(margin_after));
   }
   return history;
 }

@@ -26,9 +26,10 @@ const char* SiUnit(Quantity q);
 // Its name in files and messages: "top_tension", "sphere_tension", "sphere_x", ...
 const char* QuantityName(Quantity q);
 
-// How far the data of a history with a free time shift may reach beyond the simulated
-// interval [0, numerics.duration_s] at the shift's start value (docs/experiment-format.md):
-// the fit moves them. With a fixed shift they must lie inside it.
+// The default half-width of a free time shift's range around its start value; the data at
+// the start value may reach as far beyond the simulated interval [0, numerics.duration_s]
+// as the shift can move them (docs/experiment-format.md). With a fixed shift they must lie
+// inside it.
 inline constexpr double kFreeTimeShiftMargin_s = 0.5;
 
 struct MeasuredHistory {
@@ -41,6 +42,9 @@ struct MeasuredHistory {
   double sigma = kNotGiven;
   bool fit_time_shift = false;    // a free per-history time shift (digitized time origin)
   double time_shift_s = 0.0;      // start (or fixed) value: model evaluated at t - shift
+  // Bounds of a free shift (time_shift_range_s; default time_shift_s -+ kFreeTimeShiftMargin_s).
+  double time_shift_lower_s = -kFreeTimeShiftMargin_s;
+  double time_shift_upper_s = kFreeTimeShiftMargin_s;
   std::string provenance;
   std::vector<std::string> warnings;  // e.g. "time steps backwards at line 17; sorted"
 };

@@ -67,4 +67,4 @@ cablefit_test(provenance_test nlohmann_json::nlohmann_json)
 add_dependencies(provenance_test cablefit)
 # The reader bugs found while fuzzing (fuzz/, docs/reliability.md), on their minimised inputs.
 cablefit_test(fuzz_regression_test cablefit_fit)
-cablefit_test(active_set_test cablefit_fit)
+cablefit_test(fit_bounds_test cablefit_fit)

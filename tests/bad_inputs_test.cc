@@ -275,6 +275,10 @@ std::map<std::string, Preparation> Preparations() {
   p["B46"] = {[](W w) { w.Edit("exp.toml", "bad_exp.toml", "sigma = 0.0438", "sigma = 0"); }};
   p["B47"] = {[](W w) { w.Edit("exp.toml", "bad_exp.toml", "quantity = \"top_tension\"", "quantity = \"top_tensoin\""); }};
   p["B48"] = {[](W w) { w.Edit("exp.toml", "bad_exp.toml", "sigma = 0.0438", "sigma = 0.0438\nwindow_s = [6.0, 7.0]"); }};
+  p["B62"] = {[](W w) {
+    w.Edit("exp.toml", "bad_exp.toml", "sigma = 0.0438",
+           "sigma = 0.0438\ntime_shift = \"free\"\ntime_shift_s = 0.2\ntime_shift_range_s = [-0.1, 0.1]");
+  }};
   p["B49"] = {[](W w) { w.Edit("case.toml", "short.toml", "duration_s = 5.0", "duration_s = 2.0");
                         w.Edit("exp.toml", "bad_exp.toml", "case = \"case.toml\"", "case = \"short.toml\""); }};
   p["B50"] = {[](W w) {

@@ -358,6 +358,9 @@ TEST(HistoryCsv, WebPlotDigitizerHeaderlessForm) {
   EXPECT_DOUBLE_EQ(h.sigma, 0.05);
   EXPECT_TRUE(h.fit_time_shift);
   EXPECT_DOUBLE_EQ(h.time_shift_s, 0.02);
+  // The default range of a free shift: its start -+ 0.5 s.
+  EXPECT_DOUBLE_EQ(h.time_shift_lower_s, 0.02 - 0.5);
+  EXPECT_DOUBLE_EQ(h.time_shift_upper_s, 0.02 + 0.5);
 
   // In other units: ms and lbf, converted.
   HistoryCsvOptions options;
@@ -668,6 +671,34 @@ std::vector<BadCase> BadCases() {
        csv,
        {exp + ":7:1: history[0].file = \"h.csv\": the data start at 0.1 s",
         "minus time_shift_s = 0.5 s, before the simulation starts at t = 0"}},
+      {"TimeShiftRangeWithFixedShift",
+       {},
+       "time_shift_range_s = [-0.1, 0.1]\n",
+       csv,
+       {exp + ":11:1: history[0].time_shift_range_s = [-0.1, 0.1]: bounds a free shift: it needs "
+              "time_shift = \"free\""}},
+      {"TimeShiftRangeReversed",
+       {},
+       "time_shift = \"free\"\ntime_shift_range_s = [0.1, -0.1]\n",
+       csv,
+       {exp + ":12:1: history[0].time_shift_range_s = [0.1, -0.1]: the lower bound must be below the upper"}},
+      {"TimeShiftRangeWithoutStart",
+       {},
+       "time_shift = \"free\"\ntime_shift_s = 0.2\ntime_shift_range_s = [-0.1, 0.1]\n",
+       csv,
+       {exp + ":13:1: history[0].time_shift_range_s = [-0.1, 0.1]: [-0.1, 0.1] s does not contain the "
+              "start value time_shift_s = 0.2 s"}},
+      {"TimeShiftRangeNotFinite",
+       {},
+       "time_shift = \"free\"\ntime_shift_range_s = [-inf, 0.1]\n",
+       csv,
+       {"history[0].time_shift_range_s", "must be a finite number"}},
+      {"DataPastDurationBeyondShiftRange",
+       {},
+       "time_shift = \"free\"\ntime_shift_range_s = [-0.2, 0.5]\n",
+       "time_s,top_tension_N\n0.1,4.38\n5.3,4.37\n",
+       {"the data run to 5.3 s", "numerics.duration_s = 5 s",
+        "with time_shift = \"free\" the data may reach 0.2 s beyond"}},
       {"UnknownTimeShift",
        {},
        "time_shift = \"fitted\"\n",

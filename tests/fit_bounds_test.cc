@@ -1,9 +1,10 @@
-// The fit's active set for bounded parameters (fit/fit.cc): a parameter on its bound that
-// the data push outward is held there, one that the data pull back inward is released,
-// and the result meets the bound-constrained optimality conditions (KKT): for a parameter
-// held at its lower bound the cost's gradient is positive, and no Gauss-Newton step on the
-// others can still lower the cost. Data simulated by the model itself (the rubber payout,
-// N = 10, a fixed step: the noise-free optimum is exact), so each test knows its answer.
+// Bounds in the fit (fit/fit.cc). The active set: a parameter on its bound that the data
+// push outward is held there, one that the data pull back inward is released, and the
+// result meets the bound-constrained optimality conditions (KKT): for a parameter held at
+// its lower bound the cost's gradient is positive, and no Gauss-Newton step on the others
+// can still lower the cost. The time shift: recovered, and kept inside the user's
+// time_shift_range_s. Data simulated by the model itself (the rubber payout, N = 10, a
+// fixed step: the noise-free optimum is exact), so each test knows its answer.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -27,8 +28,10 @@ CaseSpec RubberPayout() {
 }
 
 // The top tension at 120 times, simulated with `truth`, plus Gaussian noise of
-// `noise_N` (sigma = noise_N, or 0.05 N without noise).
-Experiment PayoutExperiment(const Coefficients<double>& truth, double noise_N, std::mt19937* rng) {
+// `noise_N` (sigma = noise_N, or 0.05 N without noise); the data's clock runs
+// `clock_offset_s` ahead of the model's (data time t is model time t - offset).
+Experiment PayoutExperiment(const Coefficients<double>& truth, double noise_N, std::mt19937* rng,
+                            double clock_offset_s = 0.0) {
   Experiment e;
   e.name = "payout";
   e.spec = RubberPayout();
@@ -38,7 +41,7 @@ Experiment PayoutExperiment(const Coefficients<double>& truth, double noise_N, s
   h.file = "(simulated)";
   for (int k = 1; k <= 120; ++k) h.time_s.push_back(e.spec.numerics.duration_s * k / 120);
   std::vector<SampleRequest> requests;
-  for (double t : h.time_s) requests.push_back({h.quantity, t});
+  for (double t : h.time_s) requests.push_back({h.quantity, t - clock_offset_s});
   h.value = SampleModel(e.spec, truth, requests).value;
   std::normal_distribution<double> noise(0.0, noise_N > 0 ? noise_N : 1.0);
   if (noise_N > 0)
@@ -119,6 +122,46 @@ TEST(ActiveSet, ParameterOnItsBoundMeetsTheOptimalityConditions) {
     return;
   }
   FAIL() << "no noise draw put Ct at its bound";
+}
+
+// A digitized curve whose clock runs 0.05 s ahead of the model's (noise-free), fitted
+// with EA, CD and a free shift from 0 within [lower, upper].
+FitResult FitClockOffset(double lower, double upper) {
+  std::mt19937 rng(7);
+  Experiment e = PayoutExperiment({9.5, 1.35, 0.0, 1.0, 0.55, 0.5}, 0.0, &rng, 0.05);
+  e.histories[0].fit_time_shift = true;
+  e.histories[0].time_shift_lower_s = lower;
+  e.histories[0].time_shift_upper_s = upper;
+  FitSettings settings;
+  settings.free = {true, false, false, false, true, false};
+  return Fit({e}, settings);
+}
+
+// With the default range -+0.5 s the fit finds the offset and the coefficients exactly.
+TEST(TimeShift, RecoversTheDataClockOffset) {
+  const FitResult r = FitClockOffset(-0.5, 0.5);
+  EXPECT_TRUE(r.converged) << r.termination;
+  ASSERT_EQ(r.histories.size(), 1u);
+  EXPECT_NEAR(r.histories[0].time_shift_s, 0.05, 1e-6 * 0.05);
+  EXPECT_NEAR(Find(r, "EA").value / 9.5, 1.0, 1e-6);
+  EXPECT_NEAR(Find(r, "CD").value / 0.55, 1.0, 1e-6);
+}
+
+// With time_shift_range_s = [-0.02, 0.02] the shift may not reach 0.05: it ends on the
+// range's upper end, and the fit says so instead of giving an interval.
+TEST(TimeShift, StaysInsideTheUserRange) {
+  const FitResult r = FitClockOffset(-0.02, 0.02);
+  ASSERT_EQ(r.histories.size(), 1u);
+  EXPECT_DOUBLE_EQ(r.histories[0].time_shift_s, 0.02);
+  const FittedParameter& shift = Find(r, "time_shift");
+  EXPECT_EQ(shift.lower, -0.02);
+  EXPECT_EQ(shift.upper, 0.02);
+  EXPECT_FALSE(IsGiven(shift.std_error));
+  bool warned = false;
+  for (const std::string& w : r.warnings)
+    warned = warned || (w.find("time_shift [payout/top]") != std::string::npos &&
+                        w.find("ended at its bound 0.02") != std::string::npos);
+  EXPECT_TRUE(warned) << ::testing::PrintToString(r.warnings);
 }
 
 }  // namespace
