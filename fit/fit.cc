@@ -16,6 +16,7 @@
 
 #include "fit/experiment_cost.h"
 #include "fit/numeric_experiment_cost.h"
+#include "fit/student_t.h"
 #include "src/error.h"
 #include "src/simulation.h"
 
@@ -618,6 +619,25 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
     }
   }
 
+  // ---- Interval factor: the sigmas estimated from n - p residual degrees of freedom
+  // make value / standard error Student-t distributed, not normal (each history's share
+  // of dof as in the sigma estimate above).
+  {
+    int free_count = 0, total = 0;
+    for (const Parameter& p : layout.parameters) free_count += p.free;
+    for (const Experiment& e : experiments)
+      for (const MeasuredHistory& h : e.histories) total += static_cast<int>(h.time_s.size());
+    double dof = 0.0;
+    for (size_t e = 0; e < experiments.size(); ++e)
+      for (size_t h = 0; h < experiments[e].histories.size(); ++h)
+        if (estimated[e][h]) {
+          const double n = static_cast<double>(experiments[e].histories[h].time_s.size());
+          dof += std::max(1.0, n - free_count * n / total);
+        }
+    result.interval_dof = any_estimated ? dof : kNotGiven;
+    result.interval_factor = any_estimated ? StudentTQuantile(0.975, dof) : NormalQuantile(0.975);
+  }
+
   // ---- Results.
   for (size_t i = 0; i < layout.parameters.size(); ++i) {
     const Parameter& p = layout.parameters[i];
@@ -635,8 +655,8 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
     f.upper = p.bounds.upper;
     f.std_error = std_error[i];
     if (IsGiven(f.std_error)) {
-      f.ci95_low = f.value - 1.96 * f.std_error;
-      f.ci95_high = f.value + 1.96 * f.std_error;
+      f.ci95_low = f.value - result.interval_factor * f.std_error;
+      f.ci95_high = f.value + result.interval_factor * f.std_error;
     }
     result.parameters.push_back(f);
   }

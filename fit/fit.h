@@ -82,6 +82,12 @@ struct FitResult {
   bool converged = false;
   bool interrupted = false;  // stopped by FitSettings::stop_requested (never converged)
   double wall_time_s = 0.0;
+  // The 95% intervals are value +- interval_factor * std_error: Student's t quantile
+  // t_{0.975, interval_dof} when some sigma was estimated from the residuals (dof: those
+  // histories' samples less their share of the free parameters), else the normal 1.96
+  // (interval_dof kNotGiven).
+  double interval_factor = 0.0;
+  double interval_dof = kNotGiven;
   std::vector<HistoryFit> histories;
   std::vector<std::string> warnings;
   // Per experiment (in input order): the fitted coefficients.

@@ -100,6 +100,11 @@ std::string FitJson(const FitResult& r, const std::vector<Experiment>& experimen
     matrix.push_back(row);
   }
   doc["correlation"] = {{"parameters", names}, {"matrix", matrix}};
+  // How ci95 was formed: value +- factor * std_error.
+  doc["interval"] = {{"level", 0.95},
+                     {"distribution", IsGiven(r.interval_dof) ? "student_t" : "normal"},
+                     {"dof", Number(r.interval_dof)},
+                     {"factor", r.interval_factor}};
   doc["solver"] = {{"initial_cost", r.initial_cost}, {"final_cost", r.final_cost},
                    {"iterations", r.iterations},     {"termination", r.termination},
                    {"converged", r.converged},       {"interrupted", r.interrupted},

@@ -67,4 +67,6 @@ cablefit_test(provenance_test nlohmann_json::nlohmann_json)
 add_dependencies(provenance_test cablefit)
 # The reader bugs found while fuzzing (fuzz/, docs/reliability.md), on their minimised inputs.
 cablefit_test(fuzz_regression_test cablefit_fit)
+# The fit's active set and time-shift bounds; Student's t and the fit's intervals.
 cablefit_test(fit_bounds_test cablefit_fit)
+cablefit_test(student_t_test cablefit_fit)
