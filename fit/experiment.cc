@@ -170,8 +170,6 @@ MeasuredHistory ReadHistory(const Context& context, const toml::table& table, st
                     {.suggest = true});
   history.fit_time_shift = shift == Shift::kFree;
   history.time_shift_s = s.OptionalNumber("time_shift_s", TomlSection::Range::kFinite, 0.0);
-  history.time_shift_lower_s = history.time_shift_s - kFreeTimeShiftMargin_s;
-  history.time_shift_upper_s = history.time_shift_s + kFreeTimeShiftMargin_s;
   if (s.Has("time_shift_range_s")) {
     if (!history.fit_time_shift)
       s.Fail("time_shift_range_s", "bounds a free shift: it needs time_shift = \"free\"");
@@ -210,12 +208,13 @@ MeasuredHistory ReadHistory(const Context& context, const toml::table& table, st
                            FormatDouble(csv.time_s.back()) + " s");
   }
 
-  // The simulation must cover the data (model time t - shift). A free shift may carry the
-  // data at its start value as far beyond either end as it can move: before t = 0 by
-  // upper - start, past the duration by start - lower (0.5 s each by default).
+  // The simulation must cover the data (model time t - shift). At its start value a free
+  // shift may leave the data as far beyond either end as the shift can bring them back:
+  // data before t = 0 come in as the shift decreases (by up to start - lower), data past
+  // the duration as it increases (by up to upper - start); 0.5 s each by default.
   const double duration = context.spec->numerics.duration_s;
-  const double margin_before = history.fit_time_shift ? history.time_shift_upper_s - history.time_shift_s : 0.0;
-  const double margin_after = history.fit_time_shift ? history.time_shift_s - history.time_shift_lower_s : 0.0;
+  const double margin_before = history.fit_time_shift ? history.time_shift_s - history.ShiftLower() : 0.0;
+  const double margin_after = history.fit_time_shift ? history.ShiftUpper() - history.time_shift_s : 0.0;
   const std::string_view where = window ? "window_s" : "file";
   const std::string shift_text =
       history.time_shift_s != 0.0

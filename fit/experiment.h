@@ -42,9 +42,12 @@ struct MeasuredHistory {
   double sigma = kNotGiven;
   bool fit_time_shift = false;    // a free per-history time shift (digitized time origin)
   double time_shift_s = 0.0;      // start (or fixed) value: model evaluated at t - shift
-  // Bounds of a free shift (time_shift_range_s; default time_shift_s -+ kFreeTimeShiftMargin_s).
-  double time_shift_lower_s = -kFreeTimeShiftMargin_s;
-  double time_shift_upper_s = kFreeTimeShiftMargin_s;
+  // Bounds of a free shift (time_shift_range_s); kNotGiven: time_shift_s -+
+  // kFreeTimeShiftMargin_s. Read them through ShiftLower() and ShiftUpper().
+  double time_shift_lower_s = kNotGiven;
+  double time_shift_upper_s = kNotGiven;
+  double ShiftLower() const { return IsGiven(time_shift_lower_s) ? time_shift_lower_s : time_shift_s - kFreeTimeShiftMargin_s; }
+  double ShiftUpper() const { return IsGiven(time_shift_upper_s) ? time_shift_upper_s : time_shift_s + kFreeTimeShiftMargin_s; }
   std::string provenance;
   std::vector<std::string> warnings;  // e.g. "time steps backwards at line 17; sorted"
 };

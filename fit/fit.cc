@@ -97,7 +97,7 @@ Layout MakeLayout(const std::vector<Experiment>& experiments, const FitSettings&
       p.unit = "s";
       p.start = h.time_shift_s;
       p.free = h.fit_time_shift;
-      p.bounds = {h.time_shift_lower_s, h.time_shift_upper_s};
+      p.bounds = {h.ShiftLower(), h.ShiftUpper()};
       p.experiments = {e.name};
       blocks.push_back(static_cast<int>(layout.parameters.size()));
       layout.parameters.push_back(p);

@@ -359,8 +359,8 @@ TEST(HistoryCsv, WebPlotDigitizerHeaderlessForm) {
   EXPECT_TRUE(h.fit_time_shift);
   EXPECT_DOUBLE_EQ(h.time_shift_s, 0.02);
   // The default range of a free shift: its start -+ 0.5 s.
-  EXPECT_DOUBLE_EQ(h.time_shift_lower_s, 0.02 - 0.5);
-  EXPECT_DOUBLE_EQ(h.time_shift_upper_s, 0.02 + 0.5);
+  EXPECT_DOUBLE_EQ(h.ShiftLower(), 0.02 - 0.5);
+  EXPECT_DOUBLE_EQ(h.ShiftUpper(), 0.02 + 0.5);
 
   // In other units: ms and lbf, converted.
   HistoryCsvOptions options;
@@ -695,9 +695,15 @@ std::vector<BadCase> BadCases() {
        {"history[0].time_shift_range_s", "must be a finite number"}},
       {"DataPastDurationBeyondShiftRange",
        {},
-       "time_shift = \"free\"\ntime_shift_range_s = [-0.2, 0.5]\n",
+       "time_shift = \"free\"\ntime_shift_range_s = [-0.5, 0.2]\n",
        "time_s,top_tension_N\n0.1,4.38\n5.3,4.37\n",
        {"the data run to 5.3 s", "numerics.duration_s = 5 s",
+        "with time_shift = \"free\" the data may reach 0.2 s beyond"}},
+      {"DataBeforeZeroBeyondShiftRange",
+       {},
+       "time_shift = \"free\"\ntime_shift_range_s = [-0.2, 0.5]\n",
+       "time_s,top_tension_N\n-0.3,4.38\n0.2,4.37\n",
+       {"the data start at -0.3 s", "before the simulation starts at t = 0",
         "with time_shift = \"free\" the data may reach 0.2 s beyond"}},
       {"UnknownTimeShift",
        {},
@@ -838,6 +844,25 @@ INSTANTIATE_TEST_SUITE_P(Experiment, BadExperimentTest, ::testing::ValuesIn(BadC
                          [](const ::testing::TestParamInfo<BadCase>& info) {
                            return info.param.name;
                          });
+
+// A free shift's range sets how far the data may reach beyond the simulated interval:
+// before t = 0 by start - lower (a smaller shift brings them in), past the duration by
+// upper - start. The mirrored ranges are refused (DataPastDurationBeyondShiftRange,
+// DataBeforeZeroBeyondShiftRange above).
+TEST(Experiment, TimeShiftRangeSetsHowFarTheDataMayReach) {
+  const auto dir = ScratchDir("shift_range");
+  const std::string base = BaseExperiment();
+  WriteText(dir / "late.toml", base + "time_shift = \"free\"\ntime_shift_range_s = [-0.2, 0.5]\n");
+  WriteText(dir / "early.toml", base + "time_shift = \"free\"\ntime_shift_range_s = [-0.5, 0.2]\n");
+  WriteText(dir / "h.csv", "time_s,top_tension_N\n0.1,4.38\n5.3,4.37\n");  // 0.3 s past 5 s
+  const Experiment late = ReadExperimentFile((dir / "late.toml").string());
+  EXPECT_EQ(late.histories[0].ShiftLower(), -0.2);
+  EXPECT_EQ(late.histories[0].ShiftUpper(), 0.5);
+  WriteText(dir / "h.csv", "time_s,top_tension_N\n-0.3,4.38\n0.2,4.37\n");  // 0.3 s before 0
+  const Experiment early = ReadExperimentFile((dir / "early.toml").string());
+  EXPECT_EQ(early.histories[0].ShiftLower(), -0.5);
+  EXPECT_EQ(early.histories[0].ShiftUpper(), 0.2);
+}
 
 TEST(ExperimentErrors, MissingFileAndDirectory) {
   const auto dir = ScratchDir("missing");
