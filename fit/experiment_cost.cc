@@ -130,28 +130,29 @@ bool ExperimentCost::Evaluate(double const* const* parameters, double* residuals
 
     std::vector<double> values(requests.size()), rates;
     std::vector<std::array<double, kNumCoefficients>> derivatives;
-    if (want_coefficients) {
-      std::vector<double> key;
-      for (int b = 0; b < static_cast<int>(parameter_block_sizes().size()); ++b) key.push_back(parameters[b][0]);
-      bool hit = false;
-      {
-        std::lock_guard<std::mutex> lock(cache_mutex_);
-        if (cache_.valid && cache_.parameters == key) {
-          hit = true;
-          for (int k = 0; k < kNumCoefficients; ++k) hit = hit && (!wanted[k] || cache_.wanted[k]);
-          if (hit) {
-            values = cache_.values;
-            rates = cache_.rates;
-            derivatives = cache_.derivatives;
-          }
+    std::vector<double> key;
+    for (int b = 0; b < static_cast<int>(parameter_block_sizes().size()); ++b) key.push_back(parameters[b][0]);
+    // At the cached point the values and time derivatives are at hand whatever is asked
+    // (the shifts' columns and the residuals need no more), the coefficient derivatives
+    // only if they were computed then.
+    bool hit = false;
+    {
+      std::lock_guard<std::mutex> lock(cache_mutex_);
+      if (cache_.valid && cache_.parameters == key) {
+        hit = true;
+        for (int k = 0; k < kNumCoefficients; ++k) hit = hit && (!wanted[k] || cache_.wanted[k]);
+        if (hit) {
+          values = cache_.values;
+          rates = cache_.rates;
+          derivatives = cache_.derivatives;
         }
       }
-      if (!hit) {
-        EvaluateWithDerivatives(parameters, requests, wanted, &values, &rates, &derivatives);
-        std::lock_guard<std::mutex> lock(cache_mutex_);
-        cache_ = {true, key, wanted, values, rates, derivatives};
-      }
-    } else {
+    }
+    if (!hit && want_coefficients) {
+      EvaluateWithDerivatives(parameters, requests, wanted, &values, &rates, &derivatives);
+      std::lock_guard<std::mutex> lock(cache_mutex_);
+      cache_ = {true, key, wanted, values, rates, derivatives};
+    } else if (!hit) {
       auto p = [&](int k) { return scales_[k] * parameters[k][0]; };
       const Coefficients<double> c{p(0), p(1), p(2), p(3), p(4), p(5)};
       const ModelSamples<double> samples = SampleModel(experiment_.spec, c, requests);

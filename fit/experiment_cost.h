@@ -69,7 +69,9 @@ class ExperimentCost final : public ceres::CostFunction {
   bool parallel_directions_ = false;
   // The last evaluation with derivatives, by its exact parameter values: the solver's
   // final Jacobian, the identifiability check's and the covariance's are at one point,
-  // and a simulation with duals is the expensive part of a fit.
+  // and a simulation with duals is the expensive part of a fit. Evaluations without
+  // coefficient derivatives at that point (the residuals for the sigma estimate and the
+  // report, a shift's column) take its values too.
   struct DerivativeCache {
     bool valid = false;
     std::vector<double> parameters;

@@ -132,11 +132,11 @@ Layout MakeLayout(const std::vector<Experiment>& experiments, const FitSettings&
 // cost's gradient pushing it out of the box; the caller then holds it there and solves
 // for the rest: an active set, released again at the end where the gradient points back
 // into the box. A parameter on its bound that the gradient pulls inward stays free.
-class BoundStallDetector : public ceres::IterationCallback {
+class BoundTouchWatcher : public ceres::IterationCallback {
  public:
   // gradient(i): d cost / d values[i] at the current values (NaN if unavailable).
-  BoundStallDetector(std::vector<double*> values, std::vector<ParameterBounds> bounds,
-                     std::function<double(size_t)> gradient)
+  BoundTouchWatcher(std::vector<double*> values, std::vector<ParameterBounds> bounds,
+                    std::function<double(size_t)> gradient)
       : values_(std::move(values)), bounds_(std::move(bounds)), gradient_(std::move(gradient)),
         pushed_out_(values_.size(), false) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
@@ -259,7 +259,10 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
   // Threads beyond one per experiment go to splitting each Jacobian's directions in two
   // (the Jacobian is the same either way, so results do not depend on the thread count).
   const bool parallel_directions = settings.threads >= 2 * static_cast<int>(experiments.size());
-  auto build = [&](ceres::Problem* problem, std::vector<ExperimentCost*>* costs) {
+  // costs: the experiments' costs; problem_costs: what the problem evaluates (the same, or
+  // with numeric Jacobians their central-difference wrappers).
+  auto build = [&](ceres::Problem* problem, std::vector<ExperimentCost*>* costs,
+                   std::vector<ceres::CostFunction*>* problem_costs) {
     for (size_t e = 0; e < experiments.size(); ++e) {
       std::vector<double> block_scales;
       for (int b : layout.blocks[e]) block_scales.push_back(scale[b]);
@@ -267,7 +270,8 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
       costs->push_back(cost);  // with numeric Jacobians, owned by the wrapper (as long as the problem)
       std::vector<double*> blocks;
       for (int b : layout.blocks[e]) blocks.push_back(&values[b]);
-      problem->AddResidualBlock(settings.numeric_jacobian ? MakeNumericExperimentCost(cost) : cost, nullptr, blocks);
+      problem_costs->push_back(settings.numeric_jacobian ? MakeNumericExperimentCost(cost) : cost);
+      problem->AddResidualBlock(problem_costs->back(), nullptr, blocks);
     }
     for (size_t i = 0; i < layout.parameters.size(); ++i) {
       const Parameter& p = layout.parameters[i];
@@ -297,7 +301,7 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
   // per iteration. The step is still clamped onto the box (ParameterBlock::Plus), and the
   // active-set holding below handles parameters that settle on a bound.
   options.max_num_line_search_step_size_iterations = 0;
-  // The bound-stall detector reads the parameter values in its callback.
+  // The bound-touch watcher reads the parameter values in its callback.
   options.update_state_every_iteration = true;
   ProgressPrinter printer(settings.progress);
   options.callbacks.push_back(&printer);
@@ -308,11 +312,14 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
   const int passes = any_estimated ? 2 : 1;
   std::unique_ptr<ceres::Problem> problem;
   std::vector<ExperimentCost*> costs;
+  std::vector<ceres::CostFunction*> problem_costs;
   std::vector<bool> held_at_bound(layout.parameters.size(), false);
+  bool active_set_settled = true;
   for (int pass = 0; pass < passes; ++pass) {
     problem = std::make_unique<ceres::Problem>();
     costs.clear();
-    build(problem.get(), &costs);
+    problem_costs.clear();
+    build(problem.get(), &costs, &problem_costs);
     if (settings.progress != nullptr && passes > 1)
       *settings.progress << (pass == 0 ? "pass 1: sigma from 1% of each history's range\n"
                                        : "pass 2: sigma estimated from the pass-1 residuals\n");
@@ -327,12 +334,12 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
       }
     // Solve with an active set: a parameter on its bound whose gradient points out of the
     // box is held there and the rest are solved for. The set is chosen at the start, grows
-    // when a step leaves a parameter on its bound (BoundStallDetector), and at the end of
+    // when a step leaves a parameter on its bound (BoundTouchWatcher), and at the end of
     // the final pass loses every held parameter whose gradient points back into the box
     // (then the rest are solved again), so that the result meets the bound-constrained
     // optimality conditions.
     std::fill(held_at_bound.begin(), held_at_bound.end(), false);
-    auto bound_side = [&](size_t j) { return BoundStallDetector::Side(*free_values[j], free_bounds[j]); };
+    auto bound_side = [&](size_t j) { return BoundTouchWatcher::Side(*free_values[j], free_bounds[j]); };
     auto hold = [&](size_t j) {
       *free_values[j] = bound_side(j) > 0 ? free_bounds[j].lower : free_bounds[j].upper;
       problem->SetParameterBlockConstant(free_values[j]);
@@ -344,6 +351,7 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
       for (size_t j : which)
         if (held_at_bound[free_ids[j]]) problem->SetParameterBlockVariable(free_values[j]);
       ceres::Problem::EvaluateOptions gradient_options;
+      gradient_options.num_threads = options.num_threads;
       for (size_t j : which) gradient_options.parameter_blocks.push_back(free_values[j]);
       double ignored_cost = 0;
       const bool ok = problem->Evaluate(gradient_options, &ignored_cost, nullptr, gradient, nullptr);
@@ -352,8 +360,9 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
       return ok;
     };
     // The same for one parameter from inside a solve, where Problem::Evaluate may not be
-    // called: from the costs themselves, whose last derivative evaluation (Ceres's, at the
-    // point just accepted) answers it without a simulation.
+    // called: from the problem's cost functions themselves. With exact Jacobians their
+    // last evaluation (Ceres's, at the point just accepted) answers it without a
+    // simulation; with numeric ones it takes the same central differences Ceres takes.
     auto gradient_in_solve = [&](size_t j) {
       const int i = free_ids[j];
       double g = 0;
@@ -366,7 +375,7 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
         std::vector<double> r(costs[e]->num_residuals()), column(r.size());
         std::vector<double*> jacobians(ids.size(), nullptr);
         jacobians[at - ids.begin()] = column.data();
-        if (!costs[e]->Evaluate(blocks.data(), r.data(), jacobians.data())) return kNotGiven;
+        if (!problem_costs[e]->Evaluate(blocks.data(), r.data(), jacobians.data())) return kNotGiven;
         for (size_t k = 0; k < r.size(); ++k) g += r[k] * column[k];
       }
       return g;
@@ -386,6 +395,7 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
     // Every round holds or releases at least one parameter; the limit guards against a
     // cycle of the two (never seen).
     const int max_rounds = 2 * static_cast<int>(free_values.size()) + 2;
+    bool settled = false;
     for (int round = 0; round < max_rounds; ++round) {
       std::vector<double*> watched;
       std::vector<ParameterBounds> watched_bounds;
@@ -396,9 +406,9 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
           watched_bounds.push_back(free_bounds[j]);
           watched_ids.push_back(j);
         }
-      BoundStallDetector stall(watched, watched_bounds, [&](size_t w) { return gradient_in_solve(watched_ids[w]); });
+      BoundTouchWatcher touch(watched, watched_bounds, [&](size_t w) { return gradient_in_solve(watched_ids[w]); });
       ceres::Solver::Options pass_options = options;
-      pass_options.callbacks.push_back(&stall);
+      pass_options.callbacks.push_back(&touch);
       // A pass that only prepares the sigma estimate stops at a relative cost change of
       // 1e-5 per iteration instead of 1e-8. That is the floor of what it can resolve: the
       // anchor-last's cost is not smooth below ~5e-6 of itself (steps along well-determined
@@ -409,19 +419,24 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
       if (pass + 1 < passes) pass_options.function_tolerance = std::max(options.function_tolerance, 1e-5);
       ceres::Solve(pass_options, problem.get(), &summary);
       if (round == 0) first_cost = summary.initial_cost;
+      result.iterations += static_cast<int>(summary.iterations.size()) - 1;
       // Stopped by a request (not by convergence that a late request merely followed).
       const bool stopped = stop.Requested() && summary.termination_type == ceres::USER_SUCCESS;
-      if (stopped) break;
-      if (stall.stalled()) {
-        result.iterations += static_cast<int>(summary.iterations.size()) - 1;
+      if (stopped) {
+        settled = true;
+        break;
+      }
+      if (touch.stalled()) {
         for (size_t w = 0; w < watched.size(); ++w)
-          if (stall.PushedOut(w)) hold(watched_ids[w]);
+          if (touch.PushedOut(w)) hold(watched_ids[w]);
         if (settings.progress != nullptr) *settings.progress << "holding parameters on their bounds; solving the rest\n";
         continue;
       }
       // Converged: in the final pass, release held parameters the data now pull inward.
       // The gradient is taken over all free parameters, so that the identifiability check
       // below, which wants the same derivatives at the same point, finds them cached.
+      // (A solve that ended otherwise, NO_CONVERGENCE or FAILURE, is reported as such.)
+      settled = true;
       const bool any_held = std::find(held_at_bound.begin(), held_at_bound.end(), true) != held_at_bound.end();
       if (pass + 1 < passes || summary.termination_type != ceres::CONVERGENCE || !any_held) break;
       std::vector<size_t> all;
@@ -436,9 +451,15 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
           released_any = true;
         }
       if (!released_any) break;
-      result.iterations += static_cast<int>(summary.iterations.size()) - 1;
+      settled = false;
       if (settings.progress != nullptr)
         *settings.progress << "releasing parameters the data pull off their bounds; solving again\n";
+    }
+    if (!settled) {
+      active_set_settled = false;
+      result.warnings.push_back("the set of parameters held on their bounds did not settle in " + std::to_string(max_rounds) +
+                                " rounds (the data kept pushing parameters onto their bounds and pulling them off): "
+                                "the result is not an optimum");
     }
     summary.initial_cost = first_cost;
     if (summary.initial_cost < 0 || !std::isfinite(summary.initial_cost)) {
@@ -450,7 +471,6 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
     }
     // The final pass's start: its cost is in the same sigma units as the final cost.
     result.initial_cost = summary.initial_cost;
-    result.iterations += static_cast<int>(summary.iterations.size()) - 1;
     if (stop.Requested() && summary.termination_type == ceres::USER_SUCCESS) {
       result.interrupted = true;
       if (pass + 1 < passes)
@@ -486,7 +506,7 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
   }
   result.final_cost = summary.final_cost;
   result.termination = summary.message;
-  result.converged = summary.termination_type == ceres::CONVERGENCE && !result.interrupted;
+  result.converged = summary.termination_type == ceres::CONVERGENCE && !result.interrupted && active_set_settled;
   if (result.interrupted) {
     result.termination = "interrupted after " + std::to_string(result.iterations) +
                          " iterations: the best parameters so far";

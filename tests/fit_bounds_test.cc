@@ -85,23 +85,28 @@ TEST(ActiveSet, ReleasesAParameterTheDataPullOffItsBound) {
   EXPECT_TRUE(Find(r, "Ct").identifiable);
 }
 
-// Ct's truth is 0: a noise draw that ends with Ct on its bound must end there at a KKT
-// point. Checked independently of the fit's own bookkeeping, with a fresh cost at the
-// fitted values: the gradient in Ct is positive (the data push Ct below 0), and the
-// Gauss-Newton decrement of the interior parameters, g' (J'J)^-1 g / 2, is below 1e-6 of
-// the cost (the solver stops at relative cost changes of 1e-8, and a decrement a hundred
-// times that is still no step worth taking). Measured: 1e-9 at the fit's optimum; the
-// same fit stopped after one iteration shows 6e-6, with Ct still held against a gradient
-// that pulls it up.
+// Ct's truth is 0: a noise draw that ends with Ct on its bound (from a start inside the
+// box, so held during a solve) must end there at a KKT point. Checked independently of
+// the fit's own bookkeeping, with a fresh cost at the fitted values: the gradient in Ct
+// is positive (the data push Ct below 0), and the Gauss-Newton decrement of the interior
+// parameters, g' (J'J)^-1 g / 2, is below 1e-8 of the cost: the solver's own stopping
+// threshold (relative cost change 1e-8), so a larger one would mean it stopped where a
+// step still pays. Measured: 5e-12 at the fit's optimum; the same fit allowed only two
+// iterations per solve leaves 5e-8.
 TEST(ActiveSet, ParameterOnItsBoundMeetsTheOptimalityConditions) {
   std::mt19937 rng(5);
   for (int attempt = 0; attempt < 8; ++attempt) {
     Experiment e = PayoutExperiment({9.0, 1.35, 0.0, 1.0, 0.5, 0.5}, 0.02, &rng);
+    e.spec.cable.Ct = 0.005;  // inside the box: a hold can only come from a step onto the bound
     FitSettings settings;
     settings.free = {true, false, true, false, true, false};
+    std::ostringstream progress;
+    settings.progress = &progress;
     const FitResult r = Fit({e}, settings);
     if (Find(r, "Ct").value > 1e-12) continue;  // this draw wanted Ct > 0: draw again
     ASSERT_TRUE(r.converged) << r.termination;
+    const std::string log = progress.str();
+    EXPECT_GT(log.find("holding parameters on their bounds"), log.find("iteration   1")) << log;
     ExperimentCost cost(e, {e.histories[0].sigma});
     const Coefficients<double>& c = r.coefficients[0];
     double p[7] = {c.EA, c.Cn, c.Ct, c.Cm, c.CD, c.CLm, 0.0};
@@ -118,7 +123,7 @@ TEST(ActiveSet, ParameterOnItsBoundMeetsTheOptimalityConditions) {
     const Eigen::Vector2d g = j.transpose() * res;
     const double decrement = 0.5 * g.dot((j.transpose() * j).ldlt().solve(g));
     const double cost_value = 0.5 * res.squaredNorm();
-    EXPECT_LT(decrement, 1e-6 * cost_value) << "EA and CD are not at their optimum with Ct held";
+    EXPECT_LT(decrement, 1e-8 * cost_value) << "EA and CD are not at their optimum with Ct held";
     return;
   }
   FAIL() << "no noise draw put Ct at its bound";
