@@ -2,10 +2,10 @@
 // estimated from the residuals, value +- t_{0.975, dof} * standard error is the 95%
 // interval (the normal factor 1.96 holds only when the sigmas are known).
 //
-// CDF for t >= 0: F(t) = 1 - I_x(dof/2, 1/2) / 2 with x = dof / (dof + t^2), I the
+// Upper tail for t >= 0: P(T > t) = I_x(dof/2, 1/2) / 2 with x = dof / (dof + t^2), I the
 // regularized incomplete beta function (Abramowitz & Stegun 26.7.1, 26.5.8), evaluated by
 // its continued fraction (A&S 26.5.8) with the modified Lentz method; the quantile by
-// bisection on F, to the last bits (it is needed once per fit, never in a loop).
+// bisection on that tail, to the last bits (it is needed once per fit, never in a loop).
 #pragma once
 
 namespace cablefit {
@@ -15,11 +15,12 @@ namespace cablefit {
 double StudentTCdf(double t, double dof);
 
 // The p-quantile, 0 < p < 1: StudentTCdf(StudentTQuantile(p, dof), dof) = p. For dof
-// above 1e7 the normal quantile (they agree to < 1e-7 there). Throws
-// std::invalid_argument for p outside (0, 1) or dof <= 0.
+// above 1e5 (dof = infinity included) the Cornish-Fisher expansion about the normal
+// quantile to 1/dof^4, exact to ~1e-14 there. Throws std::invalid_argument for p
+// outside (0, 1) or dof <= 0.
 double StudentTQuantile(double p, double dof);
 
-// The standard normal p-quantile, 0 < p < 1 (bisection on erfc).
+// The standard normal p-quantile, 0 < p < 1 (bisection on erfc's tail).
 double NormalQuantile(double p);
 
 }  // namespace cablefit

@@ -598,12 +598,19 @@ TEST_F(CliTest, FitWritesJsonAndHdf5) {
       saw_ea = true;
       EXPECT_GT(p["std_error"].get<double>(), 0.0);
       EXPECT_LT(p["ci95"][0].get<double>(), p["value"].get<double>());
+      // The interval as fit.json says it was formed (this set gives its sigma: normal).
+      EXPECT_NEAR(p["ci95"][1].get<double>() - p["value"].get<double>(),
+                  j["interval"]["factor"].get<double>() * p["std_error"].get<double>(), 1e-12 * p["value"].get<double>());
     }
     if (p["coefficient"] == "Cn") {
       EXPECT_TRUE(p["std_error"].is_null());  // not identifiable in a vertical test
     }
   }
   EXPECT_TRUE(saw_ea);
+  EXPECT_EQ(j["interval"]["level"], 0.95);
+  EXPECT_EQ(j["interval"]["distribution"], "normal");
+  EXPECT_TRUE(j["interval"]["dof"].is_null());
+  EXPECT_NEAR(j["interval"]["factor"].get<double>(), 1.959963984540054, 1e-13);
   EXPECT_FALSE(j["warnings"].empty());
   const CommandResult h5 = Run("/usr/bin/python3 -I -c " +
                                ShellQuote("import h5py,sys; f=h5py.File(sys.argv[1]); g=f['ward_rubber_payout_synthetic']; "

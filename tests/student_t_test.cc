@@ -1,6 +1,7 @@
 // Student's t quantiles (fit/student_t.h), against closed forms and published tables:
 // - dof = 1 (Cauchy): t_p = tan(pi (p - 1/2)); dof = 2: t_p = (2p - 1) / sqrt(2 p (1 - p))
-//   (both exact; to 1e-12 relative, a few ulps of the bisection and the continued fraction);
+//   (both exact; to 1e-12 relative: the tail is bisected directly, so what remains is the
+//   continued fraction's and lgamma's ~1e-15 relative error over the density's slope);
 // - dof = 5, 10, 30, 100: the two-sided 95% critical values of the NIST/SEMATECH
 //   e-Handbook of Statistical Methods, table 1.3.6.7.2 (printed to 3 decimals: +-5e-4);
 // - dof -> infinity: the normal quantile z_0.975 = 1.959963984540054.
@@ -42,18 +43,34 @@ TEST(StudentT, PublishedCriticalValues) {
 TEST(StudentT, TendsToTheNormalQuantile) {
   constexpr double kZ975 = 1.959963984540054;
   EXPECT_NEAR(NormalQuantile(0.975), kZ975, 1e-13);
-  EXPECT_NEAR(StudentTQuantile(0.975, 1e9), kZ975, 1e-13);
-  // Below the switch to the normal quantile, t approaches z as z + (z^3 + z) / (4 dof).
-  const double dof = 1e6;
-  EXPECT_NEAR(StudentTQuantile(0.975, dof), kZ975 + (kZ975 * kZ975 * kZ975 + kZ975) / (4 * dof), 1e-10);
+  EXPECT_NEAR(StudentTQuantile(0.975, INFINITY), kZ975, 1e-13);
+  EXPECT_NEAR(StudentTCdf(kZ975, INFINITY), 0.975, 1e-15);
+  // Across the switch from the continued fraction to the expansion about z (dof 1e5)
+  // the two must meet: to 1e-12, the fraction's rounding over its thousands of terms
+  // (measured 3e-13 at p = 0.975; the expansion's own error is ~1e-19 there); the 1/dof
+  // term (9.5e-6 at 1e5) must show.
+  const double below = std::nextafter(1e5, 0.0), above = std::nextafter(1e5, 1e6);  // t moves by ~1e-20
+  for (double p : {0.975, 0.9999, 1e-6})
+    EXPECT_NEAR(StudentTQuantile(p, below) / StudentTQuantile(p, above), 1.0, 1e-12) << p;
+  EXPECT_NEAR(StudentTQuantile(0.975, above) - kZ975, (kZ975 * kZ975 * kZ975 + kZ975) / (4 * 1e5), 1e-9);
+}
+
+TEST(StudentT, FarTailsKeepTheirDigits) {
+  // dof = 1: P(T > t) = 1/2 - atan(t) / pi, so the 1e-20 quantile is tan(pi (1/2 - 1e-20))
+  // = 1 / tan(pi 1e-20) = 1 / (pi 1e-20) to 1e-40 relative.
+  EXPECT_NEAR(StudentTQuantile(1e-20, 1.0) / (-1.0 / (std::numbers::pi * 1e-20)), 1.0, 1e-12);
+  // The normal: z(1e-20) = -9.262340089798408 (the standard normal table's tail).
+  EXPECT_NEAR(NormalQuantile(1e-20), -9.262340089798408, 1e-12);
+  EXPECT_NEAR(StudentTCdf(StudentTQuantile(1e-20, 7.0), 7.0) / 1e-20, 1.0, 1e-12);
 }
 
 TEST(StudentT, SymmetricAndInverseOfTheCdf) {
+  // Binary fractions, so that 1 - p is exact and the symmetry can be checked exactly.
   for (double dof : {1.0, 2.5, 7.0, 300.0}) {
-    for (double p : {0.01, 0.3, 0.5, 0.8, 0.999}) {
+    for (double p : {0.015625, 0.3125, 0.5, 0.8125, 0.998046875}) {
       const double t = StudentTQuantile(p, dof);
       EXPECT_NEAR(StudentTCdf(t, dof), p, 1e-14) << dof << " " << p;
-      EXPECT_DOUBLE_EQ(StudentTQuantile(1 - p, dof), -t) << dof << " " << p;
+      EXPECT_EQ(StudentTQuantile(1 - p, dof), -t) << dof << " " << p;
     }
   }
   EXPECT_EQ(StudentTQuantile(0.5, 3.0), 0.0);
