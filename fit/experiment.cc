@@ -213,8 +213,15 @@ MeasuredHistory ReadHistory(const Context& context, const toml::table& table, st
   // data before t = 0 come in as the shift decreases (by up to start - lower), data past
   // the duration as it increases (by up to upper - start); 0.5 s each by default.
   const double duration = context.spec->numerics.duration_s;
-  const double margin_before = history.fit_time_shift ? history.time_shift_s - history.ShiftLower() : 0.0;
-  const double margin_after = history.fit_time_shift ? history.ShiftUpper() - history.time_shift_s : 0.0;
+  // (Without a range, exactly the default margin: start - (start - 0.5) need not round
+  // back to 0.5, and the message shows it.)
+  const bool ranged = IsGiven(history.time_shift_lower_s);
+  const double margin_before = !history.fit_time_shift ? 0.0
+                               : ranged               ? history.time_shift_s - history.ShiftLower()
+                                                      : kFreeTimeShiftMargin_s;
+  const double margin_after = !history.fit_time_shift ? 0.0
+                              : ranged               ? history.ShiftUpper() - history.time_shift_s
+                                                     : kFreeTimeShiftMargin_s;
   const std::string_view where = window ? "window_s" : "file";
   const std::string shift_text =
       history.time_shift_s != 0.0

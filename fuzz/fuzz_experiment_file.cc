@@ -32,6 +32,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
               "history samples empty, not finite or not strictly increasing");
       Require(cablefit::fuzz::PositiveOrNotGiven(h.sigma), "history sigma");
       Require(cablefit::fuzz::Finite(h.time_shift_s), "history time shift");
+      Require(cablefit::fuzz::Finite(h.ShiftLower()) && cablefit::fuzz::Finite(h.ShiftUpper()) &&
+                  h.ShiftLower() <= h.time_shift_s && h.time_shift_s <= h.ShiftUpper() &&
+                  h.ShiftLower() < h.ShiftUpper(),
+              "history time-shift range not finite, empty or without its start");
       Require(!h.label.empty() && labels.insert(h.label).second, "history label empty or reused");
     }
   } catch (const cablefit::InputError& error) {
