@@ -59,8 +59,10 @@ const FittedParameter& Find(const FitResult& r, const std::string& coefficient) 
 
 // Starting on its bound with the gradient pushing outward (Ct = 0 while EA starts 26% low
 // and CD 27% high), Ct is held while EA and CD settle; there the data pull Ct back into the
-// box (its truth is 0.01), so it must be released and the truth recovered exactly.
-TEST(ActiveSet, ReleasesAParameterTheDataPullOffItsBound) {
+// box (its truth is 0.01), so it must be released and the truth recovered exactly. With
+// numeric Jacobians the holds and releases see central-difference gradients, and the
+// optimum must be the same (the noise-free optimum does not depend on the Jacobian).
+void CheckReleaseFromTheStartBound(bool numeric_jacobian) {
   std::mt19937 rng(1);
   Experiment e = PayoutExperiment({9.5, 1.35, 0.01, 1.0, 0.55, 0.5}, 0.0, &rng);
   e.spec.cable.EA_N = 7.0;
@@ -68,6 +70,7 @@ TEST(ActiveSet, ReleasesAParameterTheDataPullOffItsBound) {
   e.spec.sphere.CD = 0.7;
   FitSettings settings;
   settings.free = {true, false, true, false, true, false};
+  settings.numeric_jacobian = numeric_jacobian;
   std::ostringstream progress;
   settings.progress = &progress;
   const FitResult r = Fit({e}, settings);
@@ -84,6 +87,9 @@ TEST(ActiveSet, ReleasesAParameterTheDataPullOffItsBound) {
   EXPECT_NEAR(Find(r, "CD").value / 0.55, 1.0, 1e-6);
   EXPECT_TRUE(Find(r, "Ct").identifiable);
 }
+
+TEST(ActiveSet, ReleasesAParameterTheDataPullOffItsBound) { CheckReleaseFromTheStartBound(false); }
+TEST(ActiveSet, ReleasesItWithNumericJacobiansToo) { CheckReleaseFromTheStartBound(true); }
 
 // Ct's truth is 0: a noise draw that ends with Ct on its bound (from a start inside the
 // box, so held during a solve) must end there at a KKT point. Checked independently of
