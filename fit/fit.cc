@@ -256,6 +256,21 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
       any_estimated = any_estimated || estimate;
     }
 
+  // Residual degrees of freedom per history, dof_h = n_h - p n_h / n (at least 1): the
+  // free parameters' share of the dof, for the sigma estimate and the interval factor.
+  std::vector<std::vector<double>> history_dof(experiments.size());
+  {
+    int free_count = 0, total = 0;
+    for (const Parameter& p : layout.parameters) free_count += p.free;
+    for (const Experiment& e : experiments)
+      for (const MeasuredHistory& h : e.histories) total += static_cast<int>(h.time_s.size());
+    for (size_t e = 0; e < experiments.size(); ++e)
+      for (const MeasuredHistory& h : experiments[e].histories) {
+        const double n = static_cast<double>(h.time_s.size());
+        history_dof[e].push_back(std::max(1.0, n - free_count * n / total));
+      }
+  }
+
   // Threads beyond one per experiment go to splitting each Jacobian's directions in two
   // (the Jacobian is the same either way, so results do not depend on the thread count).
   const bool parallel_directions = settings.threads >= 2 * static_cast<int>(experiments.size());
@@ -479,11 +494,7 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
       break;
     }
     if (pass + 1 < passes) {
-      // s_h^2 = RSS_h / (n_h - p n_h / n): the free parameters' share of the dof.
-      int free_count = 0, total = 0;
-      for (const Parameter& p : layout.parameters) free_count += p.free;
-      for (const Experiment& e : experiments)
-        for (const MeasuredHistory& h : e.histories) total += static_cast<int>(h.time_s.size());
+      // s_h^2 = RSS_h / dof_h.
       for (size_t e = 0; e < experiments.size(); ++e) {
         std::vector<double*> blocks;
         for (int b : layout.blocks[e]) blocks.push_back(&values[b]);
@@ -498,8 +509,7 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
           const int n = static_cast<int>(experiments[e].histories[h].time_s.size());
           double rss = 0;
           for (int k = 0; k < n; ++k) rss += std::pow(r[costs[e]->offset(h) + k] * sigma[e][h], 2);
-          const double dof = std::max(1.0, n - free_count * static_cast<double>(n) / total);
-          sigma[e][h] = std::max(std::sqrt(rss / dof), 1e-12);
+          sigma[e][h] = std::max(std::sqrt(rss / history_dof[e][h]), 1e-12);
         }
       }
     }
@@ -640,20 +650,13 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
   }
 
   // ---- Interval factor: the sigmas estimated from n - p residual degrees of freedom
-  // make value / standard error Student-t distributed, not normal (each history's share
-  // of dof as in the sigma estimate above).
+  // make value / standard error Student-t distributed, not normal (the estimated
+  // histories' dof_h, as in their sigma estimate).
   {
-    int free_count = 0, total = 0;
-    for (const Parameter& p : layout.parameters) free_count += p.free;
-    for (const Experiment& e : experiments)
-      for (const MeasuredHistory& h : e.histories) total += static_cast<int>(h.time_s.size());
     double dof = 0.0;
     for (size_t e = 0; e < experiments.size(); ++e)
       for (size_t h = 0; h < experiments[e].histories.size(); ++h)
-        if (estimated[e][h]) {
-          const double n = static_cast<double>(experiments[e].histories[h].time_s.size());
-          dof += std::max(1.0, n - free_count * n / total);
-        }
+        if (estimated[e][h]) dof += history_dof[e][h];
     result.interval_dof = any_estimated ? dof : kNotGiven;
     result.interval_factor = any_estimated ? StudentTQuantile(0.975, dof) : NormalQuantile(0.975);
   }

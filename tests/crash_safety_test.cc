@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "src/error.h"
+#include "tests/binary_test.h"
 #include "tests/subprocess.h"
 
 namespace cablefit {
@@ -39,10 +40,11 @@ const fs::path kSource = testing_support::SourceDir();
 const std::string kBinary = testing_support::CablefitBinary();
 constexpr double kLimit_s = 300.0;  // generous: the sanitizer build is ~10x slower
 
-class CrashSafetyTest : public testing::Test {
+class CrashSafetyTest : public testing_support::BinaryTest {
  protected:
+  CrashSafetyTest() : BinaryTest("cablefit_crash", kLimit_s) {}
   void SetUp() override {
-    ASSERT_TRUE(fs::exists(kBinary)) << kBinary << ": build the cablefit target first";
+    BinaryTest::SetUp();
     // The payout case sampled every 0.2 ms: 25001 samples, a ~12 MB HDF5 file whose
     // writing takes long enough to be hit.
     std::string text = ReadWholeFile(kSource / "data/cases/ward_rubber_payout.toml");
@@ -52,19 +54,8 @@ class CrashSafetyTest : public testing::Test {
     std::ofstream(dir_ / "case.toml") << text;
   }
 
-  ProcessResult Cablefit(const std::vector<std::string>& args) {
-    return RunProcess(kBinary, args, dir_, kLimit_s);
-  }
-
   // True if h5py opens `path` and reads every dataset of a simulation result.
-  static bool CompleteHdf5(const fs::path& path, const fs::path& dir) {
-    const ProcessResult r = RunProcess(
-        "/usr/bin/python3", {"-I", (kSource / "tests/h5_check.py").string(), path.string()}, dir, kLimit_s);
-    return r.exit_code == 0;
-  }
-
-  testing_support::ScratchDirectory scratch_{"cablefit_crash"};
-  const fs::path dir_ = scratch_.path();
+  bool CompleteHdf5(const fs::path& path) const { return Python("h5_check.py", {path.string()}).exit_code == 0; }
 };
 
 // Kills `args` with SIGKILL `delay_ms` after the temporary of `output` appears; returns
@@ -105,13 +96,13 @@ TEST_F(CrashSafetyTest, SigkillDuringSimulateKeepsTheEarlierResult) {
       EXPECT_TRUE(now == before) << "delay " << delay_ms << " ms: the kill came before the rename, yet result.h5 changed";
     } else if (now != before) {
       // The kill came after the rename: the new file must be complete.
-      EXPECT_TRUE(CompleteHdf5(dir_ / "result.h5", dir_)) << "delay " << delay_ms << " ms: result.h5 is incomplete";
+      EXPECT_TRUE(CompleteHdf5(dir_ / "result.h5")) << "delay " << delay_ms << " ms: result.h5 is incomplete";
     }
     before = now;
   }
   // The test means something only if kills landed inside the write.
   EXPECT_GE(hits, 4) << "too few kills landed while result.h5 was being written";
-  EXPECT_TRUE(CompleteHdf5(dir_ / "result.h5", dir_));
+  EXPECT_TRUE(CompleteHdf5(dir_ / "result.h5"));
 }
 
 TEST_F(CrashSafetyTest, SigkillDuringFitKeepsTheEarlierOutputs) {

@@ -19,6 +19,7 @@
 
 #include "src/sha256.h"
 #include "src/version.h"
+#include "tests/binary_test.h"
 #include "tests/subprocess.h"
 
 namespace cablefit {
@@ -28,28 +29,19 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using testing_support::ProcessResult;
 using testing_support::ReadWholeFile;
-using testing_support::RunProcess;
 
 const fs::path kSource = testing_support::SourceDir();
 const std::string kBinary = testing_support::CablefitBinary();
 constexpr double kLimit_s = 600.0;
 
-class ProvenanceTest : public testing::Test {
+class ProvenanceTest : public testing_support::BinaryTest {
  protected:
-  void SetUp() override {
-    ASSERT_TRUE(fs::exists(kBinary)) << kBinary << ": build the cablefit target first";
-  }
-  ProcessResult Cablefit(const std::vector<std::string>& args) {
-    return RunProcess(kBinary, args, dir_, kLimit_s);
-  }
-  json Digest(const fs::path& h5) {
-    const ProcessResult r = RunProcess(
-        "/usr/bin/python3", {"-I", (kSource / "tests/h5_digest.py").string(), h5.string()}, dir_, kLimit_s);
+  ProvenanceTest() : BinaryTest("cablefit_provenance", kLimit_s) {}
+  json Digest(const fs::path& h5) const {
+    const ProcessResult r = Python("h5_digest.py", {h5.string()});
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return r.exit_code == 0 ? json::parse(r.out) : json();
   }
-  testing_support::ScratchDirectory scratch_{"cablefit_provenance"};
-  const fs::path dir_ = scratch_.path();
 };
 
 std::string Absolute(const fs::path& p) { return fs::absolute(p).lexically_normal().string(); }
