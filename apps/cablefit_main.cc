@@ -120,6 +120,8 @@ struct SimulateOptions {
   bool quiet = false;
   // Numerics overrides for convergence studies (0 / empty: the case file's value).
   int nodes = 0;
+  int elements = 0;
+  int degree = 0;
   std::string integrator;
   double step_s = 0.0;
   double rtol = 0.0;
@@ -140,8 +142,16 @@ CLI::App* AddSimulateCommand(CLI::App* app, SimulateOptions* options) {
                       "Also write the per-sample scalars to this CSV file");
   command->add_flag("--quiet,-q", options->quiet,
                     "Print nothing but errors and warnings (no summary)");
-  command->add_option("--nodes", options->nodes, "Override numerics.nodes (LGL nodes, ends included)")
-      ->check(CLI::Range(3, 64));
+  CLI::Option* nodes =
+      command->add_option("--nodes", options->nodes, "Override numerics.nodes (one element of LGL nodes, ends included)")
+          ->check(CLI::Range(3, 64));
+  command->add_option("--elements", options->elements,
+                      "Override numerics.elements (spectral elements; with --degree, or the case's degree)")
+      ->check(CLI::Range(1, 320))
+      ->excludes(nodes);
+  command->add_option("--degree", options->degree, "Override numerics.degree (polynomial degree per element)")
+      ->check(CLI::Range(2, 63))
+      ->excludes(nodes);
   command->add_option("--integrator", options->integrator, "Override numerics.integrator")
       ->check(CLI::IsMember({"rk4", "bs3", "abm4", "sdirk3"}));
   command->add_option("--step-s", options->step_s, "Override numerics.step_s (fixed step, s)")
@@ -153,7 +163,18 @@ CLI::App* AddSimulateCommand(CLI::App* app, SimulateOptions* options) {
 }
 
 void ApplyNumericsOverrides(const SimulateOptions& options, CaseSpec* spec) {
-  if (options.nodes > 0) spec->numerics.nodes = options.nodes;
+  NumericsSpec& numerics = spec->numerics;
+  if (options.nodes > 0) {
+    numerics.nodes = options.nodes;
+    numerics.elements = 1;
+    numerics.degree = 0;
+  }
+  if (options.elements > 0 || options.degree > 0) {
+    const int degree = options.degree > 0 ? options.degree : numerics.Degree();
+    if (options.elements > 0) numerics.elements = options.elements;
+    numerics.degree = degree;
+    numerics.nodes = numerics.elements * numerics.degree + 1;
+  }
   if (!options.integrator.empty()) {
     const std::map<std::string, IntegratorKind> kinds = {{"rk4", IntegratorKind::kRk4},
                                                          {"bs3", IntegratorKind::kBs3},

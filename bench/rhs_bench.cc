@@ -14,9 +14,9 @@ namespace {
 
 struct Fixture {
   CableSystem sys;
-  Collocation col;
+  SpectralMesh col;
   InitialState init;
-  explicit Fixture(int nodes) : sys(MakeSystem()), col(MakeLglCollocation(nodes)), init(Start(nodes)) {}
+  explicit Fixture(int nodes) : sys(MakeSystem()), col(MakeSpectralMesh(1, nodes - 1)), init(Start(nodes)) {}
   static CaseSpec Spec(int nodes) {
     CaseSpec spec = ReadCaseFile(std::string(CABLEFIT_SOURCE_DIR) + "/data/cases/ward_nylon_reelin.toml");
     spec.numerics.nodes = nodes;

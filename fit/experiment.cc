@@ -298,9 +298,10 @@ Experiment ParseExperimentText(const std::string& text, const std::string& path)
   // [numerics]: the fit's own discretisation, overriding the case's (a fit evaluates the
   // model dozens of times; an implicit scheme with large steps suits stiff cases).
   {
-    const TomlSection n = OpenSection(path, root, "numerics", /*required=*/false, {"nodes", "integrator", "step_s"});
+    const TomlSection n =
+        OpenSection(path, root, "numerics", /*required=*/false, {"nodes", "elements", "degree", "integrator", "step_s"});
     NumericsSpec& numerics = experiment.spec.numerics;
-    numerics.nodes = n.Integer("nodes", kMinNodes, kMaxNodes, numerics.nodes);
+    ReadMesh(n, &numerics);
     if (n.Has("integrator")) {
       numerics.integrator = n.Enum<IntegratorKind>("integrator",
                                                    {{"rk4", IntegratorKind::kRk4},

@@ -19,7 +19,7 @@
 #include "fit/experiment.h"
 #include "src/cable_model.h"
 #include "src/cable_system.h"
-#include "src/collocation.h"
+#include "src/spectral_mesh.h"
 #include "src/error.h"
 #include "src/initial_state.h"
 #include "src/integrate.h"
@@ -92,14 +92,14 @@ ModelSamples<T> SampleModel(const CaseSpec& spec_in, const Coefficients<T>& c,
   for (const SampleRequest& r : requests) last = std::max(last, r.time_s);
   spec.numerics.duration_s = std::max(spec.numerics.duration_s, last);
   const CableSystem sys = MakeCableSystem(spec);
-  const Collocation col = MakeLglCollocation(spec.numerics.nodes);
-  const InitialState init = MakeInitialState(spec, sys, col);
+  const SpectralMesh mesh = MakeSpectralMesh(spec.numerics);
+  const InitialState init = MakeInitialState(spec, sys, mesh);
 
-  CableModel<T> model(sys, c, col, init.lambda0);
-  CableModel<double> value_model(sys, values, col, init.lambda0);
+  CableModel<T> model(sys, c, mesh, init.lambda0);
+  CableModel<double> value_model(sys, values, mesh, init.lambda0);
   VectorX<T> y(init.y.size());
   if constexpr (kJet) {
-    const Eigen::MatrixXd dy0 = InitialStateSensitivity(spec, sys, col, init);
+    const Eigen::MatrixXd dy0 = InitialStateSensitivity(spec, sys, mesh, init);
     for (int i = 0; i < y.size(); ++i) {
       y[i] = T(init.y[i]);
       for (int k = 0; k < 6; ++k) {

@@ -3,9 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <utility>
 
-#include "src/collocation.h"
 
 namespace cablefit {
 
@@ -48,7 +48,9 @@ std::vector<ReynoldsRange> ReynoldsNumbers(const SimulationResult& sim, double n
   const CaseSpec& spec = sim.spec;
   const double ux = spec.water.current_m_s[0], uy = spec.water.current_m_s[1];
   const Eigen::Index nodes = sim.node_x_m.cols();
-  const Collocation col = MakeLglCollocation(static_cast<int>(nodes));
+  if (static_cast<Eigen::Index>(sim.node_weight.size()) != nodes)
+    throw std::invalid_argument("ReynoldsNumbers: " + std::to_string(sim.node_weight.size()) + " node weights for " +
+                                std::to_string(nodes) + " nodes");
   std::vector<std::pair<double, double>> sphere, normal;
   for (size_t k = 0; k < sim.time_s.size(); ++k) {
     const double speed = std::hypot(sim.sphere_vx_m_s[k] - ux, sim.sphere_vy_m_s[k] - uy);
@@ -64,7 +66,7 @@ std::vector<ReynoldsRange> ReynoldsNumbers(const SimulationResult& sim, double n
       const double un = std::fabs(-ty * vx + tx * vy);
       if (un > 0)
         normal.push_back({un * spec.cable.diameter_m / nu,
-                          col.weight[static_cast<size_t>(j)] * sim.unstretched_length_m[k] * un * un});
+                          sim.node_weight[static_cast<size_t>(j)] * sim.unstretched_length_m[k] * un * un});
     }
   }
   return {RangeOf("sphere", sphere), RangeOf("cable normal", normal)};

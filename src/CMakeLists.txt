@@ -14,6 +14,7 @@ target_link_libraries(cablefit_case
 # cablefit_sim: the forward simulator. Never links or includes Ceres.
 add_library(cablefit_sim
   collocation.cc
+  spectral_mesh.cc
   schedules.cc
   cable_system.cc
   simulation.cc

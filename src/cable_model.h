@@ -5,12 +5,18 @@
 //   Mx r_tt = Te t + (rho Vs - M) g j + CLm rho Vs dC/dt + kd |u| u   at s = 0    (E3)
 // with f_h = m_a[(dC/dt - r_tt).n - (dt/dt . n) u_t] n + Cn rho sqrt(a e/pi)|u_n| u_n n
 //          + Ct rho sqrt(pi a e)|u_t| u_t t,  u = C - r_t.
-// State: P_j, V_j at nodes j = 0..n-1 (node n, the top, is prescribed), laid out as
-//   y = [P_0x, P_0y, ..., P_{n-1}y, V_0x, V_0y, ..., V_{n-1}y (, lambda)],
-// lambda being a state only when the winch gives the stretched rate (lambda_dot = l_dot/e_n).
-// The RHS follows model.md §2 steps 1-7: Q = D P / lambda; V_n = dU/dt - lambda_dot Q_n;
-// divergence form d/ds F = D(Te t) / lambda; explicit 2x2 added-mass solve; weak (SEM)
-// sphere node [(Mx + w0 m) I + w0 m_a n n^T] A_0 = f_s + w0 f_0, w0 = lambda w_0;
+// Discretised by GLL spectral elements in sigma (src/spectral_mesh.h: K elements of
+// degree p, C0, lumped mass; K = 1 is the single-element collocation of model.md §3).
+// State (src/state_layout.h): P_j, V_j at the nodes that carry state, all but the top
+// (node n, prescribed) and, when the s = 0 end is an anchor, node 0 (fixed, at rest);
+// lambda is a state only when the winch gives the stretched rate (lambda_dot = l_dot/e_n).
+// The RHS follows model.md §2 steps 1-7 per element: Q = D_e P / lambda; V_n = dU/dt -
+// lambda_dot Q_n; divergence form d/ds F = D_e(Te t) / lambda inside an element and, at an
+// interface node i between elements l and r, the assembled weak form
+//   W_i d/ds F = [J_l w_p (D_l F^l)_p + J_r w_0 (D_r F^r)_0 + F^r_0 - F^l_p] / lambda
+// (one-sided fluxes; the loads there use the tangent of the weight-averaged Q);
+// explicit 2x2 added-mass solve; weak (SEM) sphere node
+// [(Mx + w0 m) I + w0 m_a n n^T] A_0 = f_s + w0 f_0, w0 = lambda W_0;
 // dV_j/dt = A_j + sigma_j lambda_dot / lambda (D V)_j, dP_j/dt = V_j + sigma_j lambda_dot Q_j.
 //
 // Templated on the scalar T of the coefficients and state (double or ceres::Jet, which
@@ -26,21 +32,27 @@
 #include <vector>
 
 #include "src/cable_system.h"
-#include "src/collocation.h"
+#include "src/spectral_mesh.h"
+#include "src/state_layout.h"
 #include "src/constitutive.h"
 #include "src/error.h"
 #include "src/ode.h"
 
 namespace cablefit {
 
-// Per-node quantities of one evaluation, kept for outputs.
+// Per-node quantities of one evaluation, kept for outputs. Nodal vectors run over the
+// global nodes j = 0..n; at an interface node the derivative quantities (Q, e, t, D V, Te,
+// F) are the weight-averaged one-sided values of its two elements (mooring.md §1). The
+// element-local vectors (index e (p + 1) + l) hold the one-sided values themselves.
 template <typename S>
 struct CableWorkspace {
   std::vector<S> px, py, qx, qy, e, tx, ty, vx, vy, dvx, dvy, te, fx, fy, dfx, dfy;
+  std::vector<S> lqx, lqy, le, ltx, lty, ldvx, ldvy, lte, lfx, lfy;
   S lambda, lambda_dot;
-  void Resize(int nodes) {
+  void Resize(int nodes, int local) {
     for (auto* v : {&px, &py, &qx, &qy, &e, &tx, &ty, &vx, &vy, &dvx, &dvy, &te, &fx, &fy, &dfx, &dfy})
       v->assign(nodes, S(0.0));
+    for (auto* v : {&lqx, &lqy, &le, &ltx, &lty, &ldvx, &ldvy, &lte, &lfx, &lfy}) v->assign(local, S(0.0));
   }
 };
 
@@ -51,28 +63,43 @@ class CableModel {
 
   // lambda0: the unstretched length at t = 0 (the schedule's displacement is added to it,
   // or it is the initial value of the lambda state).
-  CableModel(const CableSystem& system, const Coefficients<T>& coefficients,
-             const Collocation& collocation, double lambda0)
-      : sys_(system), c_(coefficients), col_(collocation), lambda0_(lambda0),
-        stretched_speed_(system.speed_reference == LengthReference::kStretched) {
-    ws_.Resize(col_.num_nodes());
+  CableModel(const CableSystem& system, const Coefficients<T>& coefficients, const SpectralMesh& mesh,
+             double lambda0)
+      : sys_(system), c_(coefficients), mesh_(mesh), lambda0_(lambda0),
+        stretched_speed_(system.speed_reference == LengthReference::kStretched),
+        layout_(mesh.n, system.end0 == EndKind::kSphere, stretched_speed_) {
+    ws_.Resize(mesh_.num_nodes(), mesh_.elements * mesh_.points_per_element());
+    // Per node: its element and local point (the first element that holds it), and at an
+    // interface the two elements' shares of the lumped weight.
+    const int p = mesh_.degree, points = p + 1;
+    local_.resize(mesh_.num_nodes());
+    for (int j = 0; j <= mesh_.n; ++j) {
+      const int e = std::min(j / p, mesh_.elements - 1);
+      NodeLocal& nl = local_[j];
+      nl.element = e;
+      nl.point = j - e * p;
+      nl.k = e * points + nl.point;
+      if (mesh_.IsInterface(j)) {
+        nl.k_left = (e - 1) * points + p;
+        nl.share_left = mesh_.element_length[e - 1] * mesh_.reference.weight[p] / mesh_.weight[j];
+        nl.share_right = mesh_.element_length[e] * mesh_.reference.weight[0] / mesh_.weight[j];
+      }
+    }
   }
 
-  int num_nodes() const { return col_.num_nodes(); }
-  int Size() const { return 4 * col_.n + (stretched_speed_ ? 1 : 0); }
+  int num_nodes() const { return mesh_.num_nodes(); }
+  int Size() const { return layout_.size(); }
   bool has_length_state() const { return stretched_speed_; }
-  const Collocation& collocation() const { return col_; }
+  const SpectralMesh& mesh() const { return mesh_; }
+  const StateLayout& layout() const { return layout_; }
   const CableSystem& system() const { return sys_; }
   const Coefficients<T>& coefficients() const { return c_; }
   double lambda0() const { return lambda0_; }
 
-  static int PositionIndex(int node, int axis) { return 2 * node + axis; }
-  int VelocityIndex(int node, int axis) const { return 2 * col_.n + 2 * node + axis; }
-
   void Rhs(double t, const T* y, T* dydt) const { Kernel<T>(t, y, dydt, ws_); }
 
   // Evaluates the RHS and leaves the per-node quantities (tensions, stretches, positions
-  // including the top node) in the returned workspace.
+  // including the prescribed and anchored nodes) in the returned workspace.
   const CableWorkspace<T>& Evaluate(double t, const T* y, T* dydt) const {
     Kernel<T>(t, y, dydt, ws_);
     return ws_;
@@ -86,38 +113,40 @@ class CableModel {
     return b;
   }
 
-  std::string DescribeComponent(int i) const {
-    const int n = col_.n;
-    if (i >= 4 * n) return "unstretched length lambda";
-    const bool velocity = i >= 2 * n;
-    const int node = (i % (2 * n)) / 2;
-    const std::string axis = (i % 2 == 0) ? "x" : "y";
-    const std::string where = node == 0 ? "node 0 (sphere)" : "node " + std::to_string(node);
-    return where + (velocity ? " velocity " : " position ") + axis;
-  }
+  std::string DescribeComponent(int i) const { return layout_.Describe(i, EndName(sys_.end0)); }
 
   // Estimate of the spectral radius of the Jacobian (model.md §4.1): the fastest axial
-  // mode, omega ~ 1.2 c_sigma / sigma_1 with c_sigma = sqrt(K/m) / lambda, plus the rate
-  // of the Kelvin–Voigt damping on that wavenumber, c_v k^2 / m.
+  // mode, omega ~ c kappa / lambda with c = sqrt(K/m) at the stiffest node, plus the rate
+  // of the Kelvin–Voigt damping on that wavenumber, c_v k^2 / m. kappa: on one element
+  // ending on a sphere, model.md's 1.2 / sigma_1 (within 0.1% of the Jacobian's spectral
+  // radius on the bundled cases, and the step every earlier result was computed with);
+  // otherwise the mesh's held-ends wavenumber (src/spectral_mesh.h), which an anchor
+  // makes exact and interfaces need (twice 1.2 / (J sigma_1)).
   double MaxFrequency(double t, const T* y) const {
-    const int n = col_.n;
+    const int points = mesh_.points_per_element();
     const Vec2 u = sys_.top.Position(t);
-    const double lambda = ValueOf(stretched_speed_ ? y[4 * n] : T(lambda0_ + sys_.winch.Displacement(t)));
+    const double lambda =
+        ValueOf(stretched_speed_ ? y[layout_.Length()] : T(lambda0_ + sys_.winch.Displacement(t)));
+    // A compressed node is stiff under law P (K = EA/e^2) only if compression is allowed;
+    // under zero/smooth handling it carries nothing.
+    const double floor = sys_.options.compression == Compression::kAllow ? 1e-3 : 1.0;
     double k_max = 0.0;
-    for (int i = 0; i <= n; ++i) {
-      double qx = 0, qy = 0;
-      for (int j = 0; j <= n; ++j) {
-        const double px = j < n ? ValueOf(y[2 * j]) : u[0], py = j < n ? ValueOf(y[2 * j + 1]) : u[1];
-        qx += col_.D(i, j) * px;
-        qy += col_.D(i, j) * py;
+    for (int el = 0; el < mesh_.elements; ++el) {
+      const double* d = mesh_.d[el].data();
+      for (int i = 0; i < points; ++i) {
+        double qx = 0, qy = 0;
+        for (int m = 0; m < points; ++m) {
+          const int j = mesh_.Node(el, m);
+          const Vec2 pos = j == mesh_.n ? u : NodePositionValue(j, y);
+          qx += d[i * points + m] * pos[0];
+          qy += d[i * points + m] * pos[1];
+        }
+        const double e = std::max(std::hypot(qx, qy) / lambda, floor);
+        k_max = std::max(k_max, AxialStiffness(e, ValueOf(c_.EA), sys_.options.law));
       }
-      // A compressed node is stiff under law P (K = EA/e^2) only if compression is allowed;
-      // under zero/smooth handling it carries nothing.
-      const double floor = sys_.options.compression == Compression::kAllow ? 1e-3 : 1.0;
-      const double e = std::max(std::hypot(qx, qy) / lambda, floor);
-      k_max = std::max(k_max, AxialStiffness(e, ValueOf(c_.EA), sys_.options.law));
     }
-    const double wavenumber = 1.2 / (col_.sigma[1] * lambda);
+    const bool calibrated = mesh_.elements == 1 && sys_.end0 == EndKind::kSphere;
+    const double wavenumber = calibrated ? 1.2 / (mesh_.reference.sigma[1] * lambda) : mesh_.held_ends_wavenumber / lambda;
     const double c = std::sqrt(k_max / sys_.m);
     return c * wavenumber + sys_.options.axial_damping_Ns * wavenumber * wavenumber / sys_.m;
   }
@@ -130,7 +159,7 @@ class CableModel {
     const int size = Size();
     jacobian->resize(size, size);
     CableWorkspace<Ad> ws;
-    ws.Resize(num_nodes());
+    ws.Resize(num_nodes(), mesh_.elements * mesh_.points_per_element());
     std::vector<Ad> ya(size), fa(size);
     for (int start = 0; start < size; start += 8) {
       for (int i = 0; i < size; ++i) {
@@ -144,13 +173,15 @@ class CableModel {
     }
   }
 
-  // The discrete energy of model.md §3.3 (fixed lambda and top, no current), double only.
+  // The discrete energy of model.md §3.3 (fixed lambda and top, no current), double only:
+  // kinetic and gravity energy on the lumped nodal weights, strain energy by each element's
+  // quadrature of its own (one-sided) stretch.
   double Energy(double t, const double* y) const
     requires std::is_same_v<T, double>
   {
     std::vector<double> f(Size());
     Kernel<double>(t, y, f.data(), ws_);
-    const int n = col_.n;
+    const int n = mesh_.n, points = mesh_.points_per_element();
     const double lambda = ws_.lambda, ma = c_.Cm * sys_.rho * sys_.a;
     const double mx = sys_.mass + c_.CLm * sys_.rho * sys_.volume;
     double sum = 0;
@@ -158,96 +189,198 @@ class CableModel {
       const double nx = ws_.ty[j], ny = -ws_.tx[j];
       const double vn = ws_.vx[j] * nx + ws_.vy[j] * ny;
       const double kinetic = 0.5 * sys_.m * (ws_.vx[j] * ws_.vx[j] + ws_.vy[j] * ws_.vy[j]) + 0.5 * ma * vn * vn;
-      const double strain = StrainEnergy(ws_.e[j], c_.EA, sys_.options.law);
-      sum += col_.weight[j] * (kinetic + strain + sys_.CableWetWeight() * ws_.py[j]);
+      sum += mesh_.weight[j] * (kinetic + sys_.CableWetWeight() * ws_.py[j]);
     }
-    return lambda * sum + 0.5 * mx * (ws_.vx[0] * ws_.vx[0] + ws_.vy[0] * ws_.vy[0]) +
-           sys_.SphereWetWeight() * ws_.py[0];
+    for (int el = 0; el < mesh_.elements; ++el)
+      for (int l = 0; l < points; ++l)
+        sum += mesh_.element_length[el] * mesh_.reference.weight[l] *
+               StrainEnergy((mesh_.elements == 1 ? ws_.e : ws_.le)[el * points + l], c_.EA, sys_.options.law);
+    double energy = lambda * sum;
+    if (sys_.end0 == EndKind::kSphere)
+      energy += 0.5 * mx * (ws_.vx[0] * ws_.vx[0] + ws_.vy[0] * ws_.vy[0]) + sys_.SphereWetWeight() * ws_.py[0];
+    return energy;
   }
 
  private:
+  struct NodeLocal {
+    int element = 0, point = 0, k = 0;  // the (first) element holding the node, its local point, e (p+1) + l
+    int k_left = -1;                    // interface only: the left element's last point
+    double share_left = 0.0, share_right = 0.0;  // J w / W of the left and right element
+  };
+
+  // The value at node j from the local values: the element's own, or at an interface the
+  // weight-average of the two one-sided values.
+  template <typename S>
+  S Gather(const S* local, int j) const {
+    const NodeLocal& nl = local_[j];
+    if (nl.k_left < 0) return local[nl.k];
+    return nl.share_left * local[nl.k_left] + nl.share_right * local[nl.k];
+  }
+
+  // sum_k row[k] values[k], in that order (the order K = 1 has always summed in).
+  template <typename S>
+  static S RowTimes(const double* row, const S* values, int count) {
+    S sum(0.0);
+    for (int k = 0; k < count; ++k) sum += row[k] * values[k];
+    return sum;
+  }
+
+  // A node's position from the state, or the anchor's (the top is the caller's).
+  Vec2 NodePositionValue(int j, const T* y) const {
+    if (!layout_.HasState(j)) return sys_.anchor;
+    return {ValueOf(y[layout_.Position(j, 0)]), ValueOf(y[layout_.Position(j, 1)])};
+  }
+
+  // Strain, unit tangent: from Q = dr/ds, with the stretch floored at 1e-8.
+  template <typename S>
+  void Tangent(double t, int node, const S& qx, const S& qy, S* e, S* tx, S* ty) const {
+    using std::sqrt;
+    S stretch = sqrt(qx * qx + qy * qy);
+    if (ValueOf(stretch) < 1e-8) stretch = S(1e-8);
+    // No cable stretches a hundredfold: such a node means the integration has lost
+    // stability (law P keeps Te < EA, so a blow-up stays bounded and would go unseen).
+    if (!(ValueOf(stretch) < kMaxStretch)) ThrowUnphysicalStretch(t, node, ValueOf(stretch));
+    *e = stretch;
+    *tx = qx / stretch;
+    *ty = qy / stretch;
+  }
+
   template <typename S>
   void Kernel(double t, const S* y, S* dydt, CableWorkspace<S>& w) const {
     using std::abs;
     using std::sqrt;
-    const int n = col_.n, nodes = n + 1;
-    const double* d = col_.d.data();
+    const int n = mesh_.n, p = mesh_.degree, points = p + 1, elements = mesh_.elements;
     const ModelOptions& opt = sys_.options;
     const double rho = sys_.rho, a = sys_.a, m = sys_.m;
     const Vec2 top = sys_.top.Position(t), top_velocity = sys_.top.Velocity(t);
     const double cx = sys_.current[0], cy = sys_.current[1];
+    const int first = layout_.first_free_node();
+    const bool sphere = sys_.end0 == EndKind::kSphere;
+    // One element: its local values are the nodal ones, so they are written there directly
+    // (no gathering: the single-element kernel costs what it always did).
+    const bool single = elements == 1;
+    S* lqx = single ? w.qx.data() : w.lqx.data();
+    S* lqy = single ? w.qy.data() : w.lqy.data();
+    S* le = single ? w.e.data() : w.le.data();
+    S* ltx = single ? w.tx.data() : w.ltx.data();
+    S* lty = single ? w.ty.data() : w.lty.data();
+    S* ldvx = single ? w.dvx.data() : w.ldvx.data();
+    S* ldvy = single ? w.dvy.data() : w.ldvy.data();
+    S* lte = single ? w.te.data() : w.lte.data();
+    S* lfx = single ? w.fx.data() : w.lfx.data();
+    S* lfy = single ? w.fy.data() : w.lfy.data();
 
-    // 1. Positions, lambda, Q = D P / lambda, stretch and unit tangent.
-    for (int j = 0; j < n; ++j) {
-      w.px[j] = y[2 * j];
-      w.py[j] = y[2 * j + 1];
+    // 1. Positions, lambda; per element Q = D_e P / lambda, stretch and unit tangent.
+    for (int j = first; j < n; ++j) {
+      const int i = layout_.Position(j, 0);
+      w.px[j] = y[i];
+      w.py[j] = y[i + 1];
+    }
+    if (!sphere) {
+      w.px[0] = S(sys_.anchor[0]);
+      w.py[0] = S(sys_.anchor[1]);
     }
     w.px[n] = S(top[0]);
     w.py[n] = S(top[1]);
-    w.lambda = stretched_speed_ ? y[4 * n] : S(lambda0_ + sys_.winch.Displacement(t));
+    w.lambda = stretched_speed_ ? y[layout_.Length()] : S(lambda0_ + sys_.winch.Displacement(t));
     if (!(ValueOf(w.lambda) > 0.02 * lambda0_)) ThrowCableUsedUp(t, ValueOf(w.lambda));
     const S inv_lambda = 1.0 / w.lambda;
-    for (int i = 0; i < nodes; ++i) {
-      S qx(0.0), qy(0.0);
-      const double* row = d + i * nodes;
-      for (int j = 0; j < nodes; ++j) {
-        qx += row[j] * w.px[j];
-        qy += row[j] * w.py[j];
+    for (int el = 0; el < elements; ++el) {
+      const double* d = mesh_.d[el].data();
+      const int base = el * p;
+      for (int l = 0; l < points; ++l) {
+        const double* row = d + l * points;
+        const int k = el * points + l;
+        lqx[k] = RowTimes(row, &w.px[base], points) * inv_lambda;
+        lqy[k] = RowTimes(row, &w.py[base], points) * inv_lambda;
+        Tangent(t, base + l, lqx[k], lqy[k], &le[k], &ltx[k], &lty[k]);
       }
-      w.qx[i] = qx * inv_lambda;
-      w.qy[i] = qy * inv_lambda;
-      S e = sqrt(w.qx[i] * w.qx[i] + w.qy[i] * w.qy[i]);
-      if (ValueOf(e) < 1e-8) e = S(1e-8);
-      // No cable stretches a hundredfold: such a node means the integration has lost
-      // stability (law P keeps Te < EA, so a blow-up stays bounded and would go unseen).
-      if (!(ValueOf(e) < kMaxStretch)) ThrowUnphysicalStretch(t, i, ValueOf(e));
-      w.e[i] = e;
-      w.tx[i] = w.qx[i] / e;
-      w.ty[i] = w.qy[i] / e;
     }
-    // 2. Pay-out rate and the velocity of the material at the top.
+    for (int j = 0; j <= n && !single; ++j) {
+      if (local_[j].k_left < 0) {
+        const int k = local_[j].k;
+        w.qx[j] = lqx[k];
+        w.qy[j] = lqy[k];
+        w.e[j] = le[k];
+        w.tx[j] = ltx[k];
+        w.ty[j] = lty[k];
+      } else {  // interface: the tangent of the weight-averaged derivative
+        w.qx[j] = Gather(lqx, j);
+        w.qy[j] = Gather(lqy, j);
+        Tangent(t, j, w.qx[j], w.qy[j], &w.e[j], &w.tx[j], &w.ty[j]);
+      }
+    }
+    // 2. Pay-out rate and the velocity of the material at the ends.
     const double speed = sys_.winch.Speed(t);
     w.lambda_dot = stretched_speed_ ? S(speed / w.e[n]) : S(speed);
-    for (int j = 0; j < n; ++j) {
-      w.vx[j] = y[2 * n + 2 * j];
-      w.vy[j] = y[2 * n + 2 * j + 1];
+    for (int j = first; j < n; ++j) {
+      const int i = layout_.Velocity(j, 0);
+      w.vx[j] = y[i];
+      w.vy[j] = y[i + 1];
+    }
+    if (!sphere) {  // the anchor holds the material at s = 0 (sigma_0 = 0: no transport)
+      w.vx[0] = S(0.0);
+      w.vy[0] = S(0.0);
     }
     w.vx[n] = top_velocity[0] - w.lambda_dot * w.qx[n];
     w.vy[n] = top_velocity[1] - w.lambda_dot * w.qy[n];
-    // 3. D V, tension (with Kelvin–Voigt damping on de/dt = t . D V / lambda), F = Te t.
-    for (int i = 0; i < nodes; ++i) {
-      S dvx(0.0), dvy(0.0);
-      const double* row = d + i * nodes;
-      for (int j = 0; j < nodes; ++j) {
-        dvx += row[j] * w.vx[j];
-        dvy += row[j] * w.vy[j];
+    // 3. Per element D V, tension (with Kelvin–Voigt damping on de/dt = t . D V / lambda),
+    //    F = Te t; their nodal values.
+    for (int el = 0; el < elements; ++el) {
+      const double* d = mesh_.d[el].data();
+      const int base = el * p;
+      for (int l = 0; l < points; ++l) {
+        const double* row = d + l * points;
+        const S dvx = RowTimes(row, &w.vx[base], points), dvy = RowTimes(row, &w.vy[base], points);
+        const int k = el * points + l;
+        ldvx[k] = dvx;
+        ldvy[k] = dvy;
+        S eps = LawStrain<S>(le[k], opt.law);
+        if (opt.axial_damping_Ns > 0)  // Kelvin–Voigt: c_v de/dt, de/dt = t . D V / lambda
+          eps += (opt.axial_damping_Ns / c_.EA) * (ltx[k] * dvx + lty[k] * dvy) * inv_lambda;
+        const S te = c_.EA * CompressionHandled<S>(eps, opt.compression, sys_.smooth_delta);
+        lte[k] = te;
+        lfx[k] = te * ltx[k];
+        lfy[k] = te * lty[k];
       }
-      w.dvx[i] = dvx;
-      w.dvy[i] = dvy;
-      S eps = LawStrain<S>(w.e[i], opt.law);
-      if (opt.axial_damping_Ns > 0)  // Kelvin–Voigt: c_v de/dt, de/dt = t . D V / lambda
-        eps += (opt.axial_damping_Ns / c_.EA) * (w.tx[i] * dvx + w.ty[i] * dvy) * inv_lambda;
-      const S te = c_.EA * CompressionHandled<S>(eps, opt.compression, sys_.smooth_delta);
-      w.te[i] = te;
-      w.fx[i] = te * w.tx[i];
-      w.fy[i] = te * w.ty[i];
     }
-    for (int i = 0; i < n; ++i) {  // d/ds F at the free nodes
-      S sx(0.0), sy(0.0);
-      const double* row = d + i * nodes;
-      for (int j = 0; j < nodes; ++j) {
-        sx += row[j] * w.fx[j];
-        sy += row[j] * w.fy[j];
+    for (int j = 0; j <= n && !single; ++j) {
+      w.dvx[j] = Gather(ldvx, j);
+      w.dvy[j] = Gather(ldvy, j);
+      w.te[j] = Gather(lte, j);
+      w.fx[j] = Gather(lfx, j);
+      w.fy[j] = Gather(lfy, j);
+    }
+    // d/ds F at the nodes with an equation: the strong derivative inside an element; at an
+    // interface the assembled weak divergence, the weight-averaged one-sided derivatives
+    // plus the jump of the flux over the lumped weight.
+    for (int j = first; j < n; ++j) {
+      const NodeLocal& nl = local_[j];
+      // Row l of D_el times the element's local flux values.
+      const auto derivative = [&](int el, int l, const S* f) {
+        return RowTimes(mesh_.d[el].data() + l * points, f + el * points, points);
+      };
+      if (nl.k_left < 0) {
+        const double* row = mesh_.d[nl.element].data() + nl.point * points;
+        const int base = nl.element * points;
+        w.dfx[j] = RowTimes(row, lfx + base, points) * inv_lambda;
+        w.dfy[j] = RowTimes(row, lfy + base, points) * inv_lambda;
+      } else {
+        const double inv_w = 1.0 / mesh_.weight[j];
+        w.dfx[j] = (nl.share_left * derivative(nl.element - 1, p, lfx) +
+                    nl.share_right * derivative(nl.element, 0, lfx) + (lfx[nl.k] - lfx[nl.k_left]) * inv_w) *
+                   inv_lambda;
+        w.dfy[j] = (nl.share_left * derivative(nl.element - 1, p, lfy) +
+                    nl.share_right * derivative(nl.element, 0, lfy) + (lfy[nl.k] - lfy[nl.k_left]) * inv_w) *
+                   inv_lambda;
       }
-      w.dfx[i] = sx * inv_lambda;
-      w.dfy[i] = sy * inv_lambda;
     }
-    // 4-6. Forces and accelerations at the free nodes.
+    // 4-6. Forces and accelerations at the nodes with state.
     const T ma = c_.Cm * (rho * a);
     const double buoyancy = (rho * a - m) * sys_.g;
     const double normal_drag_scale = rho * std::sqrt(a / std::numbers::pi);
     const double tangential_drag_scale = rho * std::sqrt(std::numbers::pi * a);
-    for (int j = 0; j < n; ++j) {
+    for (int j = first; j < n; ++j) {
       const S& tx = w.tx[j];
       const S& ty = w.ty[j];
       const S nx = ty, ny = -tx;
@@ -272,13 +405,14 @@ class CableModel {
         SphereAcceleration(w, fx, fy, nx, ny, ma, &ax, &ay);
       }
       // 7. Moving-coordinate transport terms.
-      const S transport = col_.sigma[j] * w.lambda_dot;
-      dydt[2 * j] = w.vx[j] + transport * w.qx[j];
-      dydt[2 * j + 1] = w.vy[j] + transport * w.qy[j];
-      dydt[2 * n + 2 * j] = ax + transport * inv_lambda * w.dvx[j];
-      dydt[2 * n + 2 * j + 1] = ay + transport * inv_lambda * w.dvy[j];
+      const S transport = mesh_.sigma[j] * w.lambda_dot;
+      const int ip = layout_.Position(j, 0), iv = layout_.Velocity(j, 0);
+      dydt[ip] = w.vx[j] + transport * w.qx[j];
+      dydt[ip + 1] = w.vy[j] + transport * w.qy[j];
+      dydt[iv] = ax + transport * inv_lambda * w.dvx[j];
+      dydt[iv + 1] = ay + transport * inv_lambda * w.dvy[j];
     }
-    if (stretched_speed_) dydt[4 * n] = w.lambda_dot;
+    if (stretched_speed_) dydt[layout_.Length()] = w.lambda_dot;
   }
 
   static constexpr double kMaxStretch = 100.0;
@@ -313,7 +447,7 @@ class CableModel {
       *ay = fsy / mx;
       return;
     }
-    const S omega0 = w.lambda * col_.weight[0];
+    const S omega0 = w.lambda * mesh_.weight[0];
     const S alpha = mx + omega0 * sys_.m, beta = omega0 * ma;
     const S rx = fsx + omega0 * f0x, ry = fsy + omega0 * f0y;
     const S rn = (rx * nx + ry * ny) * (beta / (alpha + beta));
@@ -323,9 +457,11 @@ class CableModel {
 
   CableSystem sys_;
   Coefficients<T> c_;
-  Collocation col_;
+  SpectralMesh mesh_;
   double lambda0_;
   bool stretched_speed_;
+  StateLayout layout_;
+  std::vector<NodeLocal> local_;
   mutable CableWorkspace<T> ws_;
 };
 

@@ -37,15 +37,24 @@ CableSystem MakeCableSystem(const CaseSpec& spec) {
                        ": the fibres would need more than the cable's cross-section");
     s.m += s.rho * (s.a - fibre_area);
   }
-  s.radius = spec.sphere.diameter_m / 2;
-  RequirePositive(s.radius, where + "sphere.diameter_m");
-  s.volume = 4.0 / 3.0 * std::numbers::pi * s.radius * s.radius * s.radius;
-  s.mass = spec.sphere.mass_kg;
-  RequirePositive(s.mass, where + "sphere.mass_kg");
+  s.end0 = spec.end0;
+  if (spec.end0 == EndKind::kSphere) {
+    s.radius = spec.sphere.diameter_m / 2;
+    RequirePositive(s.radius, where + "sphere.diameter_m");
+    s.volume = 4.0 / 3.0 * std::numbers::pi * s.radius * s.radius * s.radius;
+    s.mass = spec.sphere.mass_kg;
+    RequirePositive(s.mass, where + "sphere.mass_kg");
+  } else {
+    s.anchor = spec.anchor.position_m;
+    if (!std::isfinite(s.anchor[0]) || !std::isfinite(s.anchor[1]))
+      throw InputError(where + "anchor.position_m: must be two finite numbers");
+  }
   s.options = spec.model;
   s.speed_reference = spec.winch.speed_reference;
-  s.coefficients = {spec.cable.EA_N, spec.cable.Cn, spec.cable.Ct,
-                    spec.cable.Cm,   spec.sphere.CD, spec.sphere.CLm};
+  // An anchored end has no sphere: its coefficients are 0 and act on nothing.
+  const bool sphere = spec.end0 == EndKind::kSphere;
+  s.coefficients = {spec.cable.EA_N, spec.cable.Cn, spec.cable.Ct, spec.cable.Cm,
+                    sphere ? spec.sphere.CD : 0.0, sphere ? spec.sphere.CLm : 0.0};
   RequirePositive(s.coefficients.EA, where + "cable.EA_N");
   const double lambda0 = spec.winch.initial_length_m;
   RequirePositive(lambda0, where + "winch.initial_length_m");

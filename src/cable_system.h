@@ -36,8 +36,10 @@ struct CableSystem {
   Vec2 current = {0.0, 0.0};
   // Cable.
   double d0 = 0.0, a = 0.0, m = 0.0;
-  // Sphere.
+  // The s = 0 end: a sphere, or an anchor (no mass, volume or drag).
+  EndKind end0 = EndKind::kSphere;
   double radius = 0.0, volume = 0.0, mass = 0.0;
+  Vec2 anchor = {0.0, 0.0};
   // Options.
   ModelOptions options;
   double smooth_delta = 0.0;  // resolved smooth_strain_scale

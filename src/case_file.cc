@@ -28,9 +28,11 @@
 #pragma GCC diagnostic pop
 #include <toml++/toml.h>
 
+#include "src/collocation.h"
 #include "src/error.h"
 #include "src/input_limits.h"
 #include "src/sha256.h"
+#include "src/spectral_mesh.h"
 #include "src/toml_section.h"
 
 namespace cablefit {
@@ -261,6 +263,25 @@ void ReadSphere(const Context& context, const toml::table& root, const WaterSpec
   sphere->CLm = s.RequiredNumber("CLm", Range::kNonNegative);
 }
 
+// The s = 0 end: [sphere] (a body) or [anchor] (a fixed point), exactly one of them.
+void ReadEnd0(const Context& context, const toml::table& root, CaseSpec* spec) {
+  const toml::node* sphere = root.get("sphere");
+  const toml::node* anchor = root.get("anchor");
+  if (sphere != nullptr && anchor != nullptr) {
+    throw InputError(Position(context.file, anchor->source().begin) +
+                     ": [anchor] and [sphere] both given: the s = 0 end is one or the other");
+  }
+  if (anchor == nullptr) {
+    spec->end0 = EndKind::kSphere;
+    ReadSphere(context, root, spec->water, &spec->sphere);
+    return;
+  }
+  spec->end0 = EndKind::kAnchor;
+  const TomlSection s = OpenSection(context.file, root, "anchor", true, {"position_m"});
+  if (!s.Has("position_m")) s.FailMissing("position_m", "(the anchor's fixed point [x, y] in m)");
+  spec->anchor.position_m = s.Pair("position_m", {kNotGiven, kNotGiven});
+}
+
 void ReadWinch(const Context& context, const toml::table& root, WinchSpec* winch) {
   const TomlSection s = OpenSection(context.file, root, "winch", true,
                    {"initial_length_m", "length_reference", "speed_reference", "kind", "speed_m_s",
@@ -337,7 +358,7 @@ void ReadTop(const Context& context, const toml::table& root, TopMotionSpec* top
 }
 
 void ReadInitial(const Context& context, const toml::table& root, const Vec2& top_position,
-                 InitialSpec* initial) {
+                 const CaseSpec& spec, InitialSpec* initial) {
   const TomlSection s = OpenSection(context.file, root, "initial", false,
                    {"kind", "sphere_position_m", "sphere_x_m", "tension_N"});
   std::string kind;
@@ -348,6 +369,15 @@ void ReadInitial(const Context& context, const toml::table& root, const Vec2& to
                                        {"straight", InitialKind::kStraight}},
                                       "static", {.chosen = &kind});
   const std::string condition = "for initial.kind = \"" + kind + "\"";
+  if (spec.end0 == EndKind::kAnchor) {
+    // The anchor fixes the end: a static line hangs from it, a straight one runs to it.
+    if (initial->kind == InitialKind::kPinnedStatic || initial->kind == InitialKind::kHeldStatic)
+      s.Fail("kind", "needs a sphere at s = 0, but this case has an [anchor] (use \"static\" or \"straight\")");
+    if (spec.anchor.position_m == top_position)
+      throw InputError(context.file + ": anchor.position_m coincides with the top's initial position");
+    s.RejectUnused("with an [anchor] (its position_m fixes the end; the stretch follows from the distance)");
+    return;
+  }
   if (initial->kind == InitialKind::kPinnedStatic || initial->kind == InitialKind::kStraight) {
     if (!s.Has("sphere_position_m")) s.FailMissing("sphere_position_m", condition);
     initial->sphere_position_m = s.Pair("sphere_position_m", {kNotGiven, kNotGiven});
@@ -387,11 +417,38 @@ void ReadModel(const Context& context, const toml::table& root, ModelOptions* mo
   s.RejectUnused("when model.compression = \"" + compression + "\"");
 }
 
+}  // namespace
+
+void ReadMesh(const TomlSection& s, NumericsSpec* numerics) {
+  // nodes = N is one element of degree N - 1; elements and degree choose the mesh.
+  if (s.Has("nodes") && (s.Has("elements") || s.Has("degree")))
+    s.Fail("nodes", "give either nodes (one element) or elements and degree, not both");
+  // Over a case's numerics (an experiment file's [numerics]): nodes means one element again;
+  // elements or degree alone keeps the other of the case's mesh.
+  if (s.Has("nodes")) {
+    numerics->nodes = s.Integer("nodes", kMinNodes, kMaxNodes, numerics->nodes);
+    numerics->elements = 1;
+    numerics->degree = 0;
+  }
+  if (s.Has("elements") || s.Has("degree")) {
+    numerics->elements = s.Integer("elements", 1, kMaxMeshNodes - 1, numerics->elements);
+    numerics->degree = s.Integer("degree", kMinNodes - 1, kMaxNodes - 1, numerics->Degree());
+    const long total = static_cast<long>(numerics->elements) * numerics->degree + 1;
+    if (total > kMaxMeshNodes)
+      s.Fail(s.Has("elements") ? "elements" : "degree",
+             "gives " + std::to_string(total) + " nodes (elements x degree + 1): at most " +
+                 std::to_string(kMaxMeshNodes) + " are supported");
+    numerics->nodes = numerics->elements * numerics->degree + 1;
+  }
+}
+
+namespace {
+
 void ReadNumericsAndOutput(const Context& context, const toml::table& root, NumericsSpec* numerics,
                            OutputSpec* output) {
   const TomlSection s = OpenSection(context.file, root, "numerics", true,
-                   {"nodes", "integrator", "duration_s", "step_s", "safety", "rtol", "atol"});
-  numerics->nodes = s.Integer("nodes", 3, 64, numerics->nodes);
+                   {"nodes", "elements", "degree", "integrator", "duration_s", "step_s", "safety", "rtol", "atol"});
+  ReadMesh(s, numerics);
   numerics->integrator = s.Enum<IntegratorKind>("integrator",
                                                 {{"rk4", IntegratorKind::kRk4},
                                                  {"bs3", IntegratorKind::kBs3},
@@ -431,17 +488,17 @@ CaseSpec ParseCaseText(const std::string& text, const std::string& source_name) 
   spec.inputs.push_back({"case", source_name, Sha256Hex(text)});
   const Context context{source_name, std::filesystem::path(source_name).parent_path(), &spec.inputs};
   RejectUnknownTables(context.file, root,
-                      {"case", "cable", "sphere", "water", "winch", "top", "initial", "model",
+                      {"case", "cable", "sphere", "anchor", "water", "winch", "top", "initial", "model",
                        "numerics", "output"});
   spec.source_path = source_name;
   spec.source_text = text;
   ReadCase(context, root, &spec);
   ReadWater(context, root, &spec.water);
   ReadCable(context, root, &spec.cable);
-  ReadSphere(context, root, spec.water, &spec.sphere);
+  ReadEnd0(context, root, &spec);
   ReadWinch(context, root, &spec.winch);
   ReadTop(context, root, &spec.top);
-  ReadInitial(context, root, spec.top.position_m, &spec.initial);
+  ReadInitial(context, root, spec.top.position_m, spec, &spec.initial);
   ReadModel(context, root, &spec.model);
   ReadNumericsAndOutput(context, root, &spec.numerics, &spec.output);
   return spec;

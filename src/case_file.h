@@ -23,4 +23,9 @@ CaseSpec ReadCaseFile(const std::string& path);
 // CaseSpec::source_path, and its directory anchors relative CSV paths. Throws InputError.
 CaseSpec ParseCaseText(const std::string& text, const std::string& source_name);
 
+class TomlSection;
+// The mesh keys of a [numerics] table (case or experiment file): nodes = N (one element of
+// degree N - 1), or elements = K and degree = p; not both. Throws InputError at the key.
+void ReadMesh(const TomlSection& numerics_section, NumericsSpec* numerics);
+
 }  // namespace cablefit

@@ -27,6 +27,9 @@ enum class TopMotionKind { kFixed, kHarmonic, kTable };
 enum class InitialKind { kStatic, kPinnedStatic, kHeldStatic, kStraight };
 enum class IntegratorKind { kRk4, kBs3, kAbm4, kSdirk3 };
 enum class CtConvention { kSurfaceArea, kDiameter };
+// The condition at the s = 0 end (mooring.md §2); the s = lambda end is always prescribed.
+enum class EndKind { kSphere, kAnchor };
+inline const char* EndName(EndKind kind) { return kind == EndKind::kSphere ? "sphere" : "anchor"; }
 
 inline constexpr double kNotGiven = std::numeric_limits<double>::quiet_NaN();
 inline bool IsGiven(double x) { return !std::isnan(x); }
@@ -52,6 +55,11 @@ struct SphereSpec {
   double weight_in_water_N = kNotGiven;  // (M - rho Vs) g; positive sinks
   double CD = kNotGiven;                 // drag, force = 1/2 rho CD pi R^2 |u| u
   double CLm = kNotGiven;                // added-mass coefficient
+};
+
+// A fixed point holding the s = 0 end: the cable's end is pinned there at rest.
+struct AnchorSpec {
+  Vec2 position_m = {kNotGiven, kNotGiven};
 };
 
 struct WaterSpec {
@@ -117,7 +125,10 @@ struct ModelOptions {
 };
 
 struct NumericsSpec {
-  int nodes = 10;  // N = n + 1 LGL nodes, ends included
+  int nodes = 10;  // N = n + 1 LGL nodes, ends included, when elements = 1 and degree is not given
+  int elements = 1;  // K spectral elements (mooring.md §1)
+  int degree = 0;    // p per element; 0: nodes - 1 (one element, today's discretisation)
+  int Degree() const { return degree > 0 ? degree : nodes - 1; }
   IntegratorKind integrator = IntegratorKind::kRk4;
   double duration_s = kNotGiven;
   double step_s = kNotGiven;  // fixed step; not given: from the stability estimate
@@ -145,7 +156,9 @@ struct CaseSpec {
   std::string source_text;  // the file's text, recorded in outputs
   std::vector<InputDigest> inputs;  // the case file, then its CSV tables (empty if built in code)
   CableSpec cable;
-  SphereSpec sphere;
+  EndKind end0 = EndKind::kSphere;  // [sphere] or [anchor] at s = 0
+  SphereSpec sphere;                // end0 == kSphere
+  AnchorSpec anchor;                // end0 == kAnchor
   WaterSpec water;
   WinchSpec winch;
   TopMotionSpec top;

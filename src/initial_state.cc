@@ -30,20 +30,25 @@ StaticConstraint ConstraintOf(InitialKind kind) {
 }
 
 // The initial state for a given unstretched length lambda0.
-InitialState ShapeFor(const CaseSpec& spec, const CableSystem& sys, const Collocation& col, double lambda0) {
+InitialState ShapeFor(const CaseSpec& spec, const CableSystem& sys, const SpectralMesh& mesh, double lambda0) {
   InitialState out;
   out.lambda0 = lambda0;
   const InitialSpec& init = spec.initial;
   const Vec2 top = sys.top.Position(0.0);
   const double e_guess = GuessStretch(sys);
   const bool sinks = sys.SphereWetWeight() + sys.CableWetWeight() * lambda0 > 0;
-  CableModel<double> model(sys, sys.coefficients, col, lambda0);
+  CableModel<double> model(sys, sys.coefficients, mesh, lambda0);
 
+  const bool anchored = sys.end0 == EndKind::kAnchor;
   if (init.kind == InitialKind::kStraight) {
-    const double dx = init.sphere_position_m[0] - top[0], dy = init.sphere_position_m[1] - top[1];
+    // To the sphere's given position, or to the anchor (where the line's stretch follows
+    // from the distance: the case reader refuses a tension there).
+    const Vec2 end = anchored ? sys.anchor : init.sphere_position_m;
+    const double dx = end[0] - top[0], dy = end[1] - top[1];
     const double distance = std::hypot(dx, dy);
     if (!(distance > 0))
-      throw InputError("initial.sphere_position_m: the sphere must not be at the top position");
+      throw InputError(anchored ? "anchor.position_m: the anchor must not be at the top position"
+                                : "initial.sphere_position_m: the sphere must not be at the top position");
     double stretch = distance / lambda0;
     if (IsGiven(init.tension_N)) {
       stretch = StretchForTension(init.tension_N, sys.coefficients.EA, sys.options.law);
@@ -56,7 +61,11 @@ InitialState ShapeFor(const CaseSpec& spec, const CableSystem& sys, const Colloc
   }
 
   VectorX<double> guess;
-  if (init.kind == InitialKind::kStatic) {
+  if (anchored) {  // hanging between the anchor and the top
+    const double e = StretchForTension(std::fabs(sys.CableWetWeight()) * lambda0, sys.coefficients.EA,
+                                       sys.options.law);
+    guess = SaggedLineState(model, 0.0, sys.anchor, std::isfinite(e) ? e : 1.0);
+  } else if (init.kind == InitialKind::kStatic) {
     guess = StraightLineState(model, 0.0, {0.0, sinks ? -1.0 : 1.0}, e_guess);
   } else if (init.kind == InitialKind::kPinnedStatic) {
     const double e = StretchForTension(std::fabs(sys.CableWetWeight()) * lambda0, sys.coefficients.EA,
@@ -87,7 +96,7 @@ InitialState ShapeFor(const CaseSpec& spec, const CableSystem& sys, const Colloc
   for (int k = 1; k <= kSteps; ++k) {
     CableSystem scaled = sys;
     scaled.current = {sys.current[0] * k / kSteps, sys.current[1] * k / kSteps};
-    CableModel<double> step_model(scaled, scaled.coefficients, col, lambda0);
+    CableModel<double> step_model(scaled, scaled.coefficients, mesh, lambda0);
     const StaticSolution s = SolveStatics(step_model, 0.0, y, constraint);
     y = s.y;
     out.holding_force_N = s.holding_force_N;
@@ -97,18 +106,18 @@ InitialState ShapeFor(const CaseSpec& spec, const CableSystem& sys, const Colloc
   return out;
 }
 
-double StretchedLength(const CableSystem& sys, const Collocation& col, const InitialState& state) {
-  CableModel<double> model(sys, sys.coefficients, col, state.lambda0);
+double StretchedLength(const CableSystem& sys, const SpectralMesh& mesh, const InitialState& state) {
+  CableModel<double> model(sys, sys.coefficients, mesh, state.lambda0);
   VectorX<double> f(model.Size());
   const CableWorkspace<double>& w = model.Evaluate(0.0, state.y.data(), f.data());
   double sum = 0.0;
-  for (int j = 0; j <= col.n; ++j) sum += col.weight[j] * w.e[j];
+  for (int j = 0; j <= mesh.n; ++j) sum += mesh.weight[j] * w.e[j];
   return w.lambda * sum;
 }
 
 }  // namespace
 
-InitialState MakeInitialState(const CaseSpec& spec, const CableSystem& sys, const Collocation& col) {
+InitialState MakeInitialState(const CaseSpec& spec, const CableSystem& sys, const SpectralMesh& mesh) {
   const InitialKind kind = spec.initial.kind;
   if (kind != InitialKind::kStraight) {
     const double v = sys.winch.Speed(0.0);
@@ -123,7 +132,7 @@ InitialState MakeInitialState(const CaseSpec& spec, const CableSystem& sys, cons
   const double length = spec.winch.initial_length_m;
   InitialState state;
   if (spec.winch.length_reference == LengthReference::kUnstretched) {
-    state = ShapeFor(spec, sys, col, length);
+    state = ShapeFor(spec, sys, mesh, length);
   } else {
     if (kind == InitialKind::kStraight && !IsGiven(spec.initial.tension_N))
       throw InputError("winch.length_reference = \"stretched\" with initial.kind = \"straight\" needs "
@@ -131,8 +140,8 @@ InitialState MakeInitialState(const CaseSpec& spec, const CableSystem& sys, cons
     // Fixed point lambda <- lambda L_target / L(lambda): converges fast since L ~ e lambda.
     double lambda0 = length / GuessStretch(sys);
     for (int iter = 0; iter < 60; ++iter) {
-      state = ShapeFor(spec, sys, col, lambda0);
-      const double stretched = StretchedLength(sys, col, state);
+      state = ShapeFor(spec, sys, mesh, lambda0);
+      const double stretched = StretchedLength(sys, mesh, state);
       if (std::fabs(stretched - length) < 1e-13 * length) break;
       lambda0 *= length / stretched;
       if (iter == 59)
@@ -140,8 +149,9 @@ InitialState MakeInitialState(const CaseSpec& spec, const CableSystem& sys, cons
                              FormatNumber(length) + " m (reached " + FormatNumber(stretched) + " m)");
     }
   }
-  for (int j = 0; j < col.n; ++j)
-    if (state.y[2 * j + 1] > 1e-9) {
+  const StateLayout layout(mesh.n, sys.end0 == EndKind::kSphere, spec.winch.speed_reference == LengthReference::kStretched);
+  for (int j = layout.first_free_node(); j <= layout.last_free_node(); ++j)
+    if (state.y[layout.Position(j, 1)] > 1e-9) {
       state.warnings.push_back("the initial shape has node " + std::to_string(j) + " at y = " +
                                FormatNumber(state.y[2 * j + 1]) + " m, above the water surface: the model assumes y <= 0");
       break;
@@ -153,10 +163,10 @@ InitialState MakeInitialState(const CaseSpec& spec, const CableSystem& sys, cons
 
 namespace cablefit {
 
-Eigen::MatrixXd InitialStateSensitivity(const CaseSpec& spec, const CableSystem& sys, const Collocation& col,
+Eigen::MatrixXd InitialStateSensitivity(const CaseSpec& spec, const CableSystem& sys, const SpectralMesh& mesh,
                                         const InitialState& state) {
-  const int n = col.n;
-  CableModel<double> model(sys, sys.coefficients, col, state.lambda0);
+  CableModel<double> model(sys, sys.coefficients, mesh, state.lambda0);
+  const StateLayout& layout = model.layout();
   const int size = model.Size();
   Eigen::MatrixXd sensitivity = Eigen::MatrixXd::Zero(size, 6);
   if (spec.winch.length_reference == LengthReference::kStretched)
@@ -168,22 +178,19 @@ Eigen::MatrixXd InitialStateSensitivity(const CaseSpec& spec, const CableSystem&
     const double te = spec.initial.tension_N, ea = sys.coefficients.EA;
     const double de_dea = sys.options.law == ConstitutiveLaw::kPaper ? -te / ((ea - te) * (ea - te)) : -te / (ea * ea);
     const Vec2 top = sys.top.Position(0.0);
-    const double dx = state.y[0] - top[0], dy = state.y[1] - top[1], distance = std::hypot(dx, dy);
-    for (int j = 0; j < n; ++j) {
-      const double along = (1.0 - col.sigma[j]) * state.lambda0 * de_dea;
-      sensitivity(2 * j, 0) = along * dx / distance;
-      sensitivity(2 * j + 1, 0) = along * dy / distance;
+    // A straight line to the sphere with a given tension (never an anchor: refused there).
+    const double dx = state.y[layout.Position(0, 0)] - top[0], dy = state.y[layout.Position(0, 1)] - top[1];
+    const double distance = std::hypot(dx, dy);
+    for (int j = layout.first_free_node(); j <= layout.last_free_node(); ++j) {
+      const double along = (1.0 - mesh.sigma[j]) * state.lambda0 * de_dea;
+      sensitivity(layout.Position(j, 0), 0) = along * dx / distance;
+      sensitivity(layout.Position(j, 1), 0) = along * dy / distance;
     }
     return sensitivity;
   }
   // Static: the free coordinates as in SolveStatics.
-  std::vector<int> free;
-  for (int k = 0; k < 2 * n; ++k) {
-    if (kind == InitialKind::kPinnedStatic && k < 2) continue;
-    if (kind == InitialKind::kHeldStatic && k == 0) continue;
-    free.push_back(k);
-  }
-  const int offset = model.VelocityIndex(0, 0);
+  const std::vector<int> free = FreeCoordinates(layout, ConstraintOf(kind));
+  const int offset = layout.velocity_offset();
   Eigen::MatrixXd jacobian;
   model.Jacobian(0.0, state.y.data(), &jacobian);
   Eigen::MatrixXd a_y(free.size(), free.size());
@@ -200,7 +207,7 @@ Eigen::MatrixXd InitialStateSensitivity(const CaseSpec& spec, const CableSystem&
   const Coefficients<double>& c = sys.coefficients;
   const Coefficients<Ad> ca{seeded(c.EA, 0), seeded(c.Cn, 1), seeded(c.Ct, 2),
                             seeded(c.Cm, 3), seeded(c.CD, 4), seeded(c.CLm, 5)};
-  CableModel<Ad> ad_model(sys, ca, col, state.lambda0);
+  CableModel<Ad> ad_model(sys, ca, mesh, state.lambda0);
   std::vector<Ad> y(size), f(size);
   for (int i = 0; i < size; ++i) {
     y[i] = Ad(state.y[i]);

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "src/cable_system.h"
-#include "src/collocation.h"
+#include "src/spectral_mesh.h"
 #include "src/ode.h"
 
 namespace cablefit {
@@ -24,7 +24,7 @@ struct InitialState {
 
 // Throws InputError for an impossible request (naming the key), NumericalError if the
 // static solver fails.
-InitialState MakeInitialState(const CaseSpec& spec, const CableSystem& system, const Collocation& collocation);
+InitialState MakeInitialState(const CaseSpec& spec, const CableSystem& system, const SpectralMesh& mesh);
 
 }  // namespace cablefit
 
@@ -38,6 +38,6 @@ namespace cablefit {
 // Throws InputError for a stretched initial length (lambda0 itself would depend on EA:
 // not supported).
 Eigen::MatrixXd InitialStateSensitivity(const CaseSpec& spec, const CableSystem& system,
-                                        const Collocation& collocation, const InitialState& state);
+                                        const SpectralMesh& mesh, const InitialState& state);
 
 }  // namespace cablefit

@@ -46,6 +46,53 @@ void CheckMatrix(const char* name, const Eigen::MatrixXd& m, size_t samples, siz
 // HDF5 helpers.
 
 // Switches HDF5's automatic error printing off for the lifetime of the object.
+// Every per-sample output channel, once: the HDF5 group and dataset, the CSV column (the
+// group prefix for the ends) and its unit and meaning. The s = 0 end's group is named after
+// it ("sphere" or "anchor"); kEnd0 marks it.
+constexpr const char* kEnd0 = "";
+struct Channel {
+  const char* group;  // "" for the file's root, kEnd0 for the s = 0 end's group
+  const char* name;
+  const char* unit;
+  const char* description;  // "%s" stands for the s = 0 end's name
+  std::vector<double> SimulationResult::*values;
+};
+const Channel kChannels[] = {
+    {nullptr, "time_s", "s", "sample time", &SimulationResult::time_s},
+    {"top", "tension_N", "N", "effective tension at the prescribed (top) end", &SimulationResult::top_tension_N},
+    {"top", "wall_tension_N", "N", "wall tension at the prescribed (top) end", &SimulationResult::top_wall_tension_N},
+    {kEnd0, "tension_N", "N", "effective tension at the %s end", &SimulationResult::sphere_tension_N},
+    {kEnd0, "wall_tension_N", "N", "wall tension at the %s end", &SimulationResult::sphere_wall_tension_N},
+    {kEnd0, "x_m", "m", "%s position x", &SimulationResult::sphere_x_m},
+    {kEnd0, "y_m", "m", "%s position y (up, surface y = 0)", &SimulationResult::sphere_y_m},
+    {kEnd0, "vx_m_s", "m/s", "%s velocity x", &SimulationResult::sphere_vx_m_s},
+    {kEnd0, "vy_m_s", "m/s", "%s velocity y", &SimulationResult::sphere_vy_m_s},
+    {"winch", "unstretched_length_m", "m", "unstretched cable length lambda(t)", &SimulationResult::unstretched_length_m},
+    {"winch", "payout_rate_m_s", "m/s", "d lambda / dt (unstretched), > 0 payout", &SimulationResult::payout_rate_m_s},
+    {"cable", "stretched_length_m", "m", "stretched cable length", &SimulationResult::stretched_length_m},
+    {"cable", "min_tension_N", "N", "minimum over nodes of the effective tension", &SimulationResult::min_tension_N},
+};
+
+std::string GroupOf(const Channel& c, const SimulationResult& r) {
+  if (c.group == nullptr) return "";
+  return c.group == kEnd0 ? EndName(r.spec.end0) : c.group;
+}
+
+// The CSV column: the ends' channels carry their group as a prefix (top_tension_N,
+// sphere_x_m), the others their bare name.
+std::string CsvColumn(const Channel& c, const SimulationResult& r) {
+  const std::string group = GroupOf(c, r);
+  const bool end = c.group == kEnd0 || group == "top";
+  return end ? group + "_" + c.name : c.name;
+}
+
+std::string Describe(const Channel& c, const SimulationResult& r) {
+  std::string text = c.description;
+  const size_t at = text.find("%s");
+  if (at != std::string::npos) text.replace(at, 2, EndName(r.spec.end0));
+  return text;
+}
+
 class ScopedSilentHdf5Errors {
  public:
   ScopedSilentHdf5Errors() {
@@ -237,47 +284,30 @@ void WriteContents(const Hdf5Writer& w, hid_t file, const SimulationResult& r,
   w.DoubleAttribute(file, "slack_time_s", r.slack_time_s);
   w.DoubleAttribute(file, "first_slack_time_s", r.first_slack_time_s);
   w.DoubleAttribute(file, "max_node_y_m", r.max_node_y_m);
+  w.StringAttribute(file, "end0", EndName(r.spec.end0));  // what the s = 0 end is: its group's name
+  w.IntegerAttribute(file, "mesh_elements", r.spec.numerics.elements);
+  w.IntegerAttribute(file, "mesh_degree", r.spec.numerics.Degree());
   w.StringArrayAttribute(file, "warnings", r.warnings);
   w.StringArrayAttribute(file, "input_sha256sum", InputSha256Lines(r.spec));
 
-  w.Series(file, "time_s", r.time_s, "s", "sample time");
-
-  {
-    Handle top = w.CreateGroup(file, "top");
-    w.Series(top.get(), "tension_N", r.top_tension_N, "N",
-             "effective tension at the prescribed (top) end");
-    w.Series(top.get(), "wall_tension_N", r.top_wall_tension_N, "N",
-             "wall tension at the prescribed (top) end");
-  }
-  {
-    Handle sphere = w.CreateGroup(file, "sphere");
-    w.Series(sphere.get(), "tension_N", r.sphere_tension_N, "N",
-             "effective tension at the sphere end");
-    w.Series(sphere.get(), "wall_tension_N", r.sphere_wall_tension_N, "N",
-             "wall tension at the sphere end");
-    w.Series(sphere.get(), "x_m", r.sphere_x_m, "m", "sphere position x");
-    w.Series(sphere.get(), "y_m", r.sphere_y_m, "m", "sphere position y (up, surface y = 0)");
-    w.Series(sphere.get(), "vx_m_s", r.sphere_vx_m_s, "m/s", "sphere velocity x");
-    w.Series(sphere.get(), "vy_m_s", r.sphere_vy_m_s, "m/s", "sphere velocity y");
-  }
-  {
-    Handle winch = w.CreateGroup(file, "winch");
-    w.Series(winch.get(), "unstretched_length_m", r.unstretched_length_m, "m",
-             "unstretched cable length lambda(t)");
-    w.Series(winch.get(), "payout_rate_m_s", r.payout_rate_m_s, "m/s",
-             "d lambda / dt (unstretched), > 0 payout");
-  }
-  {
-    Handle cable = w.CreateGroup(file, "cable");
-    w.Series(cable.get(), "stretched_length_m", r.stretched_length_m, "m",
-             "stretched cable length");
-    w.Series(cable.get(), "min_tension_N", r.min_tension_N, "N",
-             "minimum over nodes of the effective tension");
+  // The table lists each group's channels together: one group per run of them.
+  const size_t count = std::size(kChannels);
+  for (size_t i = 0; i < count;) {
+    const std::string name = GroupOf(kChannels[i], r);
+    size_t end = i;
+    while (end < count && GroupOf(kChannels[end], r) == name) ++end;
+    if (name.empty()) {
+      for (; i < end; ++i) w.Series(file, kChannels[i].name, r.*kChannels[i].values, kChannels[i].unit, Describe(kChannels[i], r));
+      continue;
+    }
+    Handle group = w.CreateGroup(file, name);
+    for (; i < end; ++i)
+      w.Series(group.get(), kChannels[i].name, r.*kChannels[i].values, kChannels[i].unit, Describe(kChannels[i], r));
   }
   {
     Handle group = w.CreateGroup(file, "nodes");
     w.Series(group.get(), "sigma", r.node_sigma, "1",
-             "LGL node coordinate sigma = s / lambda, node 0 = sphere");
+             "mesh node coordinate sigma = s / lambda, node 0 = the " + std::string(EndName(r.spec.end0)) + " end");
     w.NodeMatrix(group.get(), "x_m", r.node_x_m, samples, nodes, "m",
                  "node position x, samples x nodes");
     w.NodeMatrix(group.get(), "y_m", r.node_y_m, samples, nodes, "m",
@@ -325,18 +355,7 @@ std::string UtcTimestamp() {
 
 void CheckResultShapes(const SimulationResult& r) {
   const size_t n = r.time_s.size();
-  CheckLength("unstretched_length_m", r.unstretched_length_m.size(), n);
-  CheckLength("payout_rate_m_s", r.payout_rate_m_s.size(), n);
-  CheckLength("stretched_length_m", r.stretched_length_m.size(), n);
-  CheckLength("top_tension_N", r.top_tension_N.size(), n);
-  CheckLength("top_wall_tension_N", r.top_wall_tension_N.size(), n);
-  CheckLength("sphere_tension_N", r.sphere_tension_N.size(), n);
-  CheckLength("sphere_wall_tension_N", r.sphere_wall_tension_N.size(), n);
-  CheckLength("min_tension_N", r.min_tension_N.size(), n);
-  CheckLength("sphere_x_m", r.sphere_x_m.size(), n);
-  CheckLength("sphere_y_m", r.sphere_y_m.size(), n);
-  CheckLength("sphere_vx_m_s", r.sphere_vx_m_s.size(), n);
-  CheckLength("sphere_vy_m_s", r.sphere_vy_m_s.size(), n);
+  for (const Channel& c : kChannels) CheckLength(CsvColumn(c, r).c_str(), (r.*c.values).size(), n);
   const size_t m = r.node_sigma.size();
   CheckMatrix("node_x_m", r.node_x_m, n, m);
   CheckMatrix("node_y_m", r.node_y_m, n, m);
@@ -416,24 +435,14 @@ void WriteResultCsv(const SimulationResult& r, const std::string& path,
   std::string text = comment(std::string("cablefit ") + kVersion + " (commit " + kGitCommit + ")");
   if (!command_line.empty()) text += comment("command_line: " + command_line);
   for (const std::string& line : InputSha256Lines(r.spec)) text += comment("sha256sum: " + line);
-  text +=
-      "time_s,top_tension_N,top_wall_tension_N,sphere_tension_N,sphere_wall_tension_N,"
-      "sphere_x_m,sphere_y_m,sphere_vx_m_s,sphere_vy_m_s,unstretched_length_m,"
-      "payout_rate_m_s,stretched_length_m,min_tension_N\n";
-  text.reserve(text.size() + r.time_s.size() * 13 * 25);
-  const std::vector<double>* columns[] = {&r.time_s,
-                                          &r.top_tension_N,
-                                          &r.top_wall_tension_N,
-                                          &r.sphere_tension_N,
-                                          &r.sphere_wall_tension_N,
-                                          &r.sphere_x_m,
-                                          &r.sphere_y_m,
-                                          &r.sphere_vx_m_s,
-                                          &r.sphere_vy_m_s,
-                                          &r.unstretched_length_m,
-                                          &r.payout_rate_m_s,
-                                          &r.stretched_length_m,
-                                          &r.min_tension_N};
+  std::vector<const std::vector<double>*> columns;
+  for (const Channel& c : kChannels) {
+    if (!columns.empty()) text += ',';
+    text += CsvColumn(c, r);
+    columns.push_back(&(r.*c.values));
+  }
+  text += '\n';
+  text.reserve(text.size() + r.time_s.size() * columns.size() * 25);
   for (size_t i = 0; i < r.time_s.size(); ++i) {
     bool first = true;
     for (const std::vector<double>* column : columns) {

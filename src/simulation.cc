@@ -8,7 +8,7 @@
 
 #include "src/cable_model.h"
 #include "src/cable_system.h"
-#include "src/collocation.h"
+#include "src/spectral_mesh.h"
 #include "src/error.h"
 #include "src/initial_state.h"
 #include "src/integrate.h"
@@ -83,13 +83,14 @@ class OutputSampler {
   void Record(double t) {
     const CableWorkspace<double>& w = model_.Evaluate(t, state_.data(), slope_.data());
     const CableSystem& sys = model_.system();
-    const int n = model_.collocation().n;
+    const SpectralMesh& mesh = model_.mesh();
+    const int n = mesh.n;
     SimulationResult& r = *result_;
     auto wall = [&](int j) { return w.te[j] + sys.rho * sys.g * sys.a * w.py[j] / w.e[j]; };
     double stretched = 0.0, min_te = w.te[0];
     bool slack = false;  // some node compressed (e < 1) or pushing (Te < 0, compression = allow)
     for (int j = 0; j <= n; ++j) {
-      stretched += model_.collocation().weight[j] * w.e[j];
+      stretched += mesh.weight[j] * w.e[j];
       min_te = std::min(min_te, w.te[j]);
       slack = slack || w.e[j] < 1.0 || w.te[j] < 0.0;
       if (w.py[j] > r.max_node_y_m) r.max_node_y_m = w.py[j];
@@ -131,18 +132,19 @@ class OutputSampler {
 
 SimulationResult Simulate(const CaseSpec& spec) {
   const CableSystem system = MakeCableSystem(spec);
-  const Collocation collocation = MakeLglCollocation(spec.numerics.nodes);
-  const InitialState initial = MakeInitialState(spec, system, collocation);
-  CableModel<double> model(system, system.coefficients, collocation, initial.lambda0);
+  const SpectralMesh mesh = MakeSpectralMesh(spec.numerics);
+  const InitialState initial = MakeInitialState(spec, system, mesh);
+  CableModel<double> model(system, system.coefficients, mesh, initial.lambda0);
 
   SimulationResult result;
   result.spec = spec;
-  result.node_sigma = collocation.sigma;
+  result.node_sigma = mesh.sigma;
+  result.node_weight = mesh.weight;
   result.warnings = initial.warnings;
   {
     VectorX<double> f(model.Size());
     const CableWorkspace<double>& w = model.Evaluate(0.0, initial.y.data(), f.data());
-    result.initial_top_tension_N = w.te[collocation.n];
+    result.initial_top_tension_N = w.te[mesh.n];
   }
 
   const double duration = spec.numerics.duration_s;

@@ -17,7 +17,8 @@ namespace cablefit {
 
 struct SimulationResult {
   CaseSpec spec;
-  std::vector<double> node_sigma;  // LGL nodes in sigma = s / lambda, node 0 = sphere
+  std::vector<double> node_sigma;   // mesh nodes in sigma = s / lambda, node 0 = the s = 0 end
+  std::vector<double> node_weight;  // their lumped quadrature weights on [0, 1]
 
   // One entry per output sample.
   std::vector<double> time_s;

@@ -12,22 +12,11 @@
 namespace cablefit {
 namespace {
 
-// Position coordinates that are unknown under the constraint (node 0 is the sphere).
-std::vector<int> FreeCoordinates(int n, StaticConstraint constraint) {
-  std::vector<int> free;
-  for (int k = 0; k < 2 * n; ++k) {
-    if (constraint == StaticConstraint::kPinned && k < 2) continue;
-    if (constraint == StaticConstraint::kHeldX && k == 0) continue;
-    free.push_back(k);
-  }
-  return free;
-}
-
 // Accelerations of the free coordinates at rest.
 Eigen::VectorXd Residual(const CableModel<double>& model, double t, const VectorX<double>& y,
                          const std::vector<int>& free, VectorX<double>* f) {
   model.Rhs(t, y.data(), f->data());
-  const int offset = model.VelocityIndex(0, 0);
+  const int offset = model.layout().velocity_offset();
   Eigen::VectorXd r(free.size());
   for (size_t i = 0; i < free.size(); ++i) r[i] = (*f)[offset + free[i]];
   return r;
@@ -35,19 +24,31 @@ Eigen::VectorXd Residual(const CableModel<double>& model, double t, const Vector
 
 }  // namespace
 
+std::vector<int> FreeCoordinates(const StateLayout& layout, StaticConstraint constraint) {
+  std::vector<int> free;
+  for (int j = layout.first_free_node(); j <= layout.last_free_node(); ++j)
+    for (int axis = 0; axis < 2; ++axis) {
+      // The constraints hold the sphere, node 0 (an anchored node 0 has no state at all).
+      if (j == 0 && constraint == StaticConstraint::kPinned) continue;
+      if (j == 0 && axis == 0 && constraint == StaticConstraint::kHeldX) continue;
+      free.push_back(layout.Position(j, axis));
+    }
+  return free;
+}
+
 VectorX<double> StraightLineState(const CableModel<double>& model, double t, Vec2 direction,
                                   double stretch) {
-  const Collocation& col = model.collocation();
-  const int n = col.n;
+  const SpectralMesh& mesh = model.mesh();
+  const StateLayout& layout = model.layout();
   VectorX<double> y = VectorX<double>::Zero(model.Size());
   const Vec2 top = model.system().top.Position(t);
   const double lambda = model.lambda0() + (model.has_length_state() ? 0.0 : model.system().winch.Displacement(t));
-  for (int j = 0; j < n; ++j) {
-    const double along = (1.0 - col.sigma[j]) * lambda * stretch;
-    y[2 * j] = top[0] + along * direction[0];
-    y[2 * j + 1] = top[1] + along * direction[1];
+  for (int j = layout.first_free_node(); j <= layout.last_free_node(); ++j) {
+    const double along = (1.0 - mesh.sigma[j]) * lambda * stretch;
+    y[layout.Position(j, 0)] = top[0] + along * direction[0];
+    y[layout.Position(j, 1)] = top[1] + along * direction[1];
   }
-  if (model.has_length_state()) y[4 * n] = lambda;
+  if (model.has_length_state()) y[layout.Length()] = lambda;
   return y;
 }
 
@@ -89,8 +90,8 @@ bool CatenaryThrough(Vec2 p1, Vec2 p2, double length, bool sags_down, std::vecto
 }  // namespace
 
 VectorX<double> SaggedLineState(const CableModel<double>& model, double t, Vec2 sphere, double stretch) {
-  const Collocation& col = model.collocation();
-  const int n = col.n;
+  const SpectralMesh& mesh = model.mesh();
+  const StateLayout& layout = model.layout();
   const Vec2 top = model.system().top.Position(t);
   const bool sags_down = model.system().CableWetWeight() >= 0;
   // Over-stretched (twice the guessed strain): a taut guess keeps Newton away from the
@@ -99,28 +100,26 @@ VectorX<double> SaggedLineState(const CableModel<double>& model, double t, Vec2 
   const double length = model.lambda0() * (1.0 + 2.0 * strain);
   std::vector<Vec2> points;
   VectorX<double> y = VectorX<double>::Zero(model.Size());
-  if (!CatenaryThrough(sphere, top, length, sags_down, &points, col.sigma)) {
+  if (!CatenaryThrough(sphere, top, length, sags_down, &points, mesh.sigma)) {
     // Near-vertical chord or a line shorter than the chord: the straight line (taut).
     points.clear();
-    for (double f : col.sigma) points.push_back({sphere[0] + f * (top[0] - sphere[0]), sphere[1] + f * (top[1] - sphere[1])});
+    for (double f : mesh.sigma) points.push_back({sphere[0] + f * (top[0] - sphere[0]), sphere[1] + f * (top[1] - sphere[1])});
   }
-  for (int j = 0; j < n; ++j) {
-    y[2 * j] = points[j][0];
-    y[2 * j + 1] = points[j][1];
+  points[0] = sphere;
+  for (int j = layout.first_free_node(); j <= layout.last_free_node(); ++j) {
+    y[layout.Position(j, 0)] = points[j][0];
+    y[layout.Position(j, 1)] = points[j][1];
   }
-  y[0] = sphere[0];
-  y[1] = sphere[1];
-  if (model.has_length_state()) y[4 * n] = model.lambda0();
+  if (model.has_length_state()) y[layout.Length()] = model.lambda0();
   return y;
 }
 
 StaticSolution SolveStatics(const CableModel<double>& model, double t, const VectorX<double>& guess,
                             StaticConstraint constraint) {
-  const int n = model.collocation().n;
-  const std::vector<int> free = FreeCoordinates(n, constraint);
-  const int offset = model.VelocityIndex(0, 0);
+  const std::vector<int> free = FreeCoordinates(model.layout(), constraint);
+  const int offset = model.layout().velocity_offset();
   VectorX<double> y = guess;
-  y.segment(offset, 2 * n).setZero();
+  y.segment(offset, offset).setZero();
   VectorX<double> f(model.Size());
   Eigen::MatrixXd jacobian;
   Eigen::MatrixXd block(free.size(), free.size());
@@ -175,7 +174,7 @@ StaticSolution SolveStatics(const CableModel<double>& model, double t, const Vec
     const double ax = f[offset], ay = f[offset + 1];
     const double mx = sys.mass + model.coefficients().CLm * sys.rho * sys.volume;
     const bool weak = sys.options.sphere_node == SphereNode::kWeak;
-    const double omega0 = weak ? ws.lambda * model.collocation().weight[0] : 0.0;
+    const double omega0 = weak ? ws.lambda * model.mesh().weight[0] : 0.0;
     const double alpha = mx + omega0 * sys.m, beta = omega0 * model.coefficients().Cm * sys.rho * sys.a;
     const double nx = ws.ty[0], ny = -ws.tx[0], an = ax * nx + ay * ny;
     solution.holding_force_N = {-(alpha * ax + beta * an * nx), -(alpha * ay + beta * an * ny)};

@@ -7,8 +7,11 @@
 // a horizontal force, y free: the buoy-relaxation start).
 #pragma once
 
+#include <vector>
+
 #include "src/cable_model.h"
 #include "src/ode.h"
+#include "src/state_layout.h"
 
 namespace cablefit {
 
@@ -20,6 +23,10 @@ struct StaticSolution {
   double residual = 0.0;   // max |A_j| over the free coordinates, m/s^2
   Vec2 holding_force_N = {0.0, 0.0};  // force on the sphere that keeps it pinned/held
 };
+
+// The position components of y that are unknown under the constraint (pinned and held
+// constrain the sphere, node 0), as indices into y.
+std::vector<int> FreeCoordinates(const StateLayout& layout, StaticConstraint constraint);
 
 // Solves from the initial guess `guess` (a full state; the fixed sphere coordinates are
 // taken from it). Throws NumericalError if Newton does not converge, naming the residual.

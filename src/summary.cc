@@ -53,6 +53,10 @@ std::string FormatSummary(const SimulationResult& r) {
     Line(&out, "samples",
          Format("%zu, t = %.6g s to %.6g s", n, r.time_s.front(), r.time_s.back()));
   }
+  const NumericsSpec& numerics = r.spec.numerics;
+  Line(&out, "mesh", Format("%d element%s of degree %d (%zu nodes), s = 0 end: %s", numerics.elements,
+                            numerics.elements == 1 ? "" : "s", numerics.Degree(), r.node_sigma.size(),
+                            EndName(r.spec.end0)));
   Line(&out, "initial top tension",
        Format("%.6g N (%s)", r.initial_top_tension_N, InitialKindName(r.spec.initial.kind)));
 

@@ -34,6 +34,8 @@ cablefit_test(collocation_test)
 cablefit_test(case_file_test)
 cablefit_test(integrators_test Ceres::ceres)
 cablefit_test(statics_test)
+# Spectral elements, the state layout, the anchored end; K = 1 against the replaced kernel.
+cablefit_test(sem_test)
 cablefit_test(modes_test)
 cablefit_test(dynamics_test)
 cablefit_test(jet_test Ceres::ceres)

@@ -275,6 +275,10 @@ std::map<std::string, Preparation> Preparations() {
   p["B46"] = {[](W w) { w.Edit("exp.toml", "bad_exp.toml", "sigma = 0.0438", "sigma = 0"); }};
   p["B47"] = {[](W w) { w.Edit("exp.toml", "bad_exp.toml", "quantity = \"top_tension\"", "quantity = \"top_tensoin\""); }};
   p["B48"] = {[](W w) { w.Edit("exp.toml", "bad_exp.toml", "sigma = 0.0438", "sigma = 0.0438\nwindow_s = [6.0, 7.0]"); }};
+  p["B63"] = {[](W w) { w.Edit("case.toml", "bad.toml", "[water]", "[anchor]\nposition_m = [0.0, -1.0]\n\n[water]"); }};
+  p["B64"] = {[](W w) { w.Edit("case.toml", "bad.toml", "nodes = 10", "nodes = 10\nelements = 4"); }};
+  p["B65"] = {[](W w) { w.Edit("case.toml", "bad.toml", "nodes = 10", "elements = 100\ndegree = 6"); }};
+  p["B66"] = {[](W) {}};
   p["B62"] = {[](W w) {
     w.Edit("exp.toml", "bad_exp.toml", "sigma = 0.0438",
            "sigma = 0.0438\ntime_shift = \"free\"\ntime_shift_s = 0.2\ntime_shift_range_s = [-0.1, 0.1]");

@@ -221,6 +221,13 @@ rise_time_s = 0.7
 duration_s = 5.0
 )";
 
+const char kSphereTable[] = R"([sphere]
+diameter_m = 0.0508
+weight_in_water_N = 4.369374
+CD = 0.5
+CLm = 0.5
+)";
+
 std::string Replace(std::string text, const std::string& from, const std::string& to) {
   const std::size_t at = text.find(from);
   EXPECT_NE(at, std::string::npos) << from;
@@ -363,6 +370,26 @@ std::vector<BadCase> BadCases() {
        {"TOML syntax error"}},
       {"duplicate_key", AddLine(base, "cable", "Cn = 1.2"), "Cn = 1.35",
        {"TOML syntax error", "Cn"}},
+      // The s = 0 end and the mesh (issue 11).
+      {"sphere_and_anchor", base + "\n[anchor]\nposition_m = [0, -1]\n", "[anchor]",
+       {"[anchor] and [sphere] both given"}},
+      {"anchor_without_position", Replace(base, kSphereTable, "[anchor]\n"), "[anchor]",
+       {"missing required key anchor.position_m"}},
+      {"anchor_pinned_static",
+       AddLine(Replace(base, kSphereTable, "[anchor]\nposition_m = [0.5, -1.4]\n"), "initial",
+               "kind = \"pinned_static\""),
+       "kind = \"pinned_static\"", {"initial.kind", "needs a sphere"}},
+      {"anchor_with_sphere_position",
+       AddLine(Replace(base, kSphereTable, "[anchor]\nposition_m = [0.5, -1.4]\n"), "initial",
+               "kind = \"straight\"\nsphere_position_m = [0.5, -1.4]"),
+       "sphere_position_m", {"initial.sphere_position_m", "with an [anchor]"}},
+      {"nodes_and_degree", AddLine(base, "numerics", "nodes = 10\ndegree = 4"), "nodes = 10",
+       {"numerics.nodes = 10", "not both"}},
+      {"elements_zero", AddLine(base, "numerics", "elements = 0"), "elements = 0",
+       {"numerics.elements = 0"}},
+      {"degree_one", AddLine(base, "numerics", "degree = 1"), "degree = 1", {"numerics.degree = 1"}},
+      {"mesh_too_large", AddLine(base, "numerics", "elements = 40\ndegree = 9"), "elements = 40",
+       {"numerics.elements = 40", "361 nodes", "at most 321"}},
   };
 }
 
@@ -393,6 +420,22 @@ INSTANTIATE_TEST_SUITE_P(CaseFile, BadCaseTest, testing::ValuesIn(BadCases()),
 
 // ---------------------------------------------------------------------------------------
 // Conversions and options.
+
+TEST(CaseFile, AnchoredEndAndSpectralMesh) {
+  const std::string text = AddLine(Replace(kBase, kSphereTable, "[anchor]\nposition_m = [0.5, -1.4]\n"),
+                                   "numerics", "elements = 4\ndegree = 6");
+  const CaseSpec spec = ParseCaseText(text, "anchored.toml");
+  EXPECT_EQ(spec.end0, EndKind::kAnchor);
+  EXPECT_EQ(spec.anchor.position_m, (Vec2{0.5, -1.4}));
+  EXPECT_EQ(spec.numerics.elements, 4);
+  EXPECT_EQ(spec.numerics.Degree(), 6);
+  EXPECT_EQ(spec.numerics.nodes, 25);
+  // A case without the new keys: one element of nodes - 1, a sphere (existing files).
+  const CaseSpec plain = ParseCaseText(kBase, "base.toml");
+  EXPECT_EQ(plain.end0, EndKind::kSphere);
+  EXPECT_EQ(plain.numerics.elements, 1);
+  EXPECT_EQ(plain.numerics.Degree(), plain.numerics.nodes - 1);
+}
 
 TEST(CaseFile, CtInDiameterConventionIsDividedByPi) {
   const std::string text = AddLine(Replace(kBase, "Ct = 0.0", "Ct = 0.0314159265358979"),

@@ -28,11 +28,11 @@ using testing::VerificationCase;
 
 struct ModelUnderTest {
   CableSystem sys;
-  Collocation col;
+  SpectralMesh col;
   InitialState init;
   CableModel<double> model;
   explicit ModelUnderTest(const CaseSpec& spec)
-      : sys(MakeCableSystem(spec)), col(MakeLglCollocation(spec.numerics.nodes)),
+      : sys(MakeCableSystem(spec)), col(MakeSpectralMesh(spec.numerics)),
         init(MakeInitialState(spec, sys, col)), model(sys, sys.coefficients, col, init.lambda0) {}
 };
 
@@ -153,7 +153,7 @@ TEST(ExactPayout, RhsVanishesOnTheExactSolution) {
           // 1 ulp went through D once more; allow 64 ulps of that term (model.md quotes
           // 2e-11, 4 ulps, for its N = 10 prototype).
           double row = 0;
-          for (int k = 0; k <= n; ++k) row += std::fabs(s.col.D(j, k));
+          for (int k = 0; k <= n; ++k) row += std::fabs(s.col.reference.D(j, k));
           const double tol = 64 * 2.2e-16 * row * te / (lambda * s.sys.m);
           EXPECT_NEAR(f[2 * j], 0.0, 2e-11);
           EXPECT_NEAR(f[2 * j + 1], -(1.0 - s.col.sigma[j]) * pc.rate * e_star, 2e-11) << j;
@@ -246,7 +246,7 @@ void CheckTerminalVelocity(double wet_weight, double mass, double vt_ref, double
     for (double te : w.te) max_tension = std::max(max_tension, std::fabs(te));
   });
   EXPECT_EQ(max_tension, 0.0);  // the premise of the test: no cable force at any step
-  const int vy = s.model.VelocityIndex(0, 1);
+  const int vy = s.model.layout().Velocity(0, 1);
   // RK4 at h = 1e-3 s on a tau ~ 0.1-0.4 s problem: error ~ (h/tau)^4 ~ 1e-10.
   EXPECT_NEAR(std::fabs(y[vy]), vt * std::tanh(1.0 / tau), 1e-8);
   EXPECT_NEAR(std::fabs(y[1] + 20.0), tau * vt * std::log(std::cosh(1.0 / tau)), 1e-8);

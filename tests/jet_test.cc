@@ -35,7 +35,7 @@ constexpr double kDuration = 0.6;
 constexpr double kStep = 1e-4;
 
 // Final state of the double simulation with coefficients c.
-VectorX<double> RunDouble(const CableSystem& sys, const Collocation& col, const InitialState& init,
+VectorX<double> RunDouble(const CableSystem& sys, const SpectralMesh& col, const InitialState& init,
                           const Coefficients<double>& c) {
   CableModel<double> model(sys, c, col, init.lambda0);
   VectorX<double> y = init.y;
@@ -54,7 +54,7 @@ double& Component(Coefficients<double>& c, int k) {
 TEST(JetThroughSimulation, DerivativesMatchCentralDifferences) {
   const CaseSpec spec = BuoyCase();
   const CableSystem sys = MakeCableSystem(spec);
-  const Collocation col = MakeLglCollocation(spec.numerics.nodes);
+  const SpectralMesh col = MakeSpectralMesh(spec.numerics);
   const InitialState init = MakeInitialState(spec, sys, col);
 
   Coefficients<double> c = sys.coefficients;
@@ -114,7 +114,7 @@ TEST(RhsJacobian, MatchesFiniteDifferences) {
   // A moving, stretched, drag-loaded state: take the buoy 0.3 s after release.
   const CaseSpec spec = BuoyCase();
   const CableSystem sys = MakeCableSystem(spec);
-  const Collocation col = MakeLglCollocation(spec.numerics.nodes);
+  const SpectralMesh col = MakeSpectralMesh(spec.numerics);
   const InitialState init = MakeInitialState(spec, sys, col);
   CableModel<double> model(sys, sys.coefficients, col, init.lambda0);
   VectorX<double> y = init.y;
@@ -150,7 +150,7 @@ TEST(RhsJacobian, MatchesFiniteDifferences) {
 TEST(JetThroughSdirk3, SensitivitiesMatchCentralDifferences) {
   const CaseSpec spec = BuoyCase();
   const CableSystem sys = MakeCableSystem(spec);
-  const Collocation col = MakeLglCollocation(spec.numerics.nodes);
+  const SpectralMesh col = MakeSpectralMesh(spec.numerics);
   const InitialState init = MakeInitialState(spec, sys, col);
   IntegratorOptions options;
   options.kind = IntegratorKind::kSdirk3;

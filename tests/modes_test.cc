@@ -28,7 +28,7 @@ using testing::VerificationCase;
 // Sorted positive imaginary parts of the eigenvalues of the axis-`axis` block of J.
 std::vector<double> ModeFrequencies(const CaseSpec& spec, int axis, double* max_real_part = nullptr) {
   const CableSystem sys = MakeCableSystem(spec);
-  const Collocation col = MakeLglCollocation(spec.numerics.nodes);
+  const SpectralMesh col = MakeSpectralMesh(spec.numerics);
   const InitialState init = MakeInitialState(spec, sys, col);
   CableModel<double> model(sys, sys.coefficients, col, init.lambda0);
   Eigen::MatrixXd jac;

@@ -13,8 +13,9 @@
 #include "reports/figures.h"
 #include "reports/report.h"
 #include "reports/reynolds.h"
-#include "src/sha256.h"
+#include "src/collocation.h"
 #include "src/error.h"
+#include "src/sha256.h"
 
 namespace cablefit {
 namespace {
@@ -134,6 +135,7 @@ TEST(ReynoldsTest, ConstructedRunsByHand) {
     sim.spec.sphere.diameter_m = 0.0508;
     sim.spec.water.current_m_s = {0.0, current_y};
     const int samples = static_cast<int>(speeds.size());
+    sim.node_weight = MakeLglCollocation(nodes).weight;  // one element of degree 4
     sim.node_x_m.resize(samples, nodes);
     sim.node_y_m = Eigen::MatrixXd::Constant(samples, nodes, -1.0);
     sim.node_vx_m_s = Eigen::MatrixXd::Zero(samples, nodes);

@@ -11,7 +11,7 @@
 
 #include "src/cable_model.h"
 #include "src/cable_system.h"
-#include "src/collocation.h"
+#include "src/spectral_mesh.h"
 #include "src/error.h"
 #include "src/initial_state.h"
 #include "src/statics.h"
@@ -27,13 +27,13 @@ using testing::VerificationCase;
 
 struct Static {
   CableSystem sys;
-  Collocation col;
+  SpectralMesh col;
   InitialState state;
   std::vector<double> e, te, x, y;
 };
 
 Static Solve(const CaseSpec& spec) {
-  Static s{MakeCableSystem(spec), MakeLglCollocation(spec.numerics.nodes), {}, {}, {}, {}, {}};
+  Static s{MakeCableSystem(spec), MakeSpectralMesh(spec.numerics), {}, {}, {}, {}, {}};
   s.state = MakeInitialState(spec, s.sys, s.col);
   CableModel<double> model(s.sys, s.sys.coefficients, s.col, s.state.lambda0);
   VectorX<double> f(model.Size());
@@ -53,7 +53,7 @@ TEST(StaticVertical, RubberLawP) {
     EXPECT_NEAR(s.e[0], 1.94358171, 1e-8) << nodes;
     EXPECT_NEAR(s.e[n], 1.94911149, 1e-8) << nodes;
     EXPECT_NEAR(-s.y[0], 2.95844285, 1e-8) << nodes;
-    EXPECT_NEAR(Interpolate(s.col, s.y.data(), 1, 0.5), -1.48027208, 1e-8) << nodes;
+    EXPECT_NEAR(Interpolate(s.col.reference, s.y.data(), 1, 0.5), -1.48027208, 1e-8) << nodes;
     const double wall0 = s.te[0] + s.sys.rho * s.sys.g * s.sys.a * s.y[0] / s.e[0];
     EXPECT_NEAR(wall0, 4.1779563, 1e-7) << nodes;
     for (int j = 0; j <= n; ++j) EXPECT_EQ(s.x[j], 0.0);
