@@ -366,11 +366,6 @@ int RunFit(const FitOptions& options, const std::string& command_line) {
   const FitSettings settings = MakeFitSettings(options);
   std::vector<Experiment> experiments;
   for (const std::string& path : options.experiment_paths) experiments.push_back(ReadExperimentFile(path));
-  for (size_t a = 0; a < experiments.size(); ++a)
-    for (size_t b = a + 1; b < experiments.size(); ++b)
-      if (experiments[a].name == experiments[b].name)
-        throw InputError(experiments[b].path + ": experiment name '" + experiments[b].name + "' is also used by " +
-                         experiments[a].path);
   for (const Experiment& e : experiments)
     for (const MeasuredHistory& h : e.histories)
       for (const std::string& w : h.warnings) std::cerr << "cablefit: warning: " << e.name << "/" << h.label << ": " << w << '\n';

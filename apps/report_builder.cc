@@ -15,7 +15,7 @@
 #include <ostream>
 
 #include "fit/experiment.h"
-#include "fit/model_sampler.h"
+#include "src/model_sampler.h"
 #include "reports/handbook.h"
 #include "reports/reynolds.h"
 #include "src/error.h"
@@ -304,11 +304,43 @@ std::vector<FileProvenance> InputFiles(const json& je, const Experiment& experim
   return files;
 }
 
+// The numerics the fit integrated the experiment with (fit.json "numerics", ModelCase), so
+// that the report's runs are the fitted model's, step for step. A fit.json from before
+// they were recorded: the experiment's own, said in a warning.
+void ApplyFitNumerics(const json& je, const std::string& where, Experiment* experiment,
+                      std::vector<std::string>* warnings) {
+  if (!je.contains("numerics") || je["numerics"].is_null()) {
+    warnings->push_back(experiment->name + ": fit.json records no numerics; the report integrates with the "
+                        "experiment's, which may differ from the fit's (a frozen explicit step)");
+    return;
+  }
+  const json& n = Field(je, "numerics", where);
+  const std::string at = where + ": numerics";
+  NumericsSpec& numerics = experiment->spec.numerics;
+  const std::string integrator = String(n, "integrator", at);
+  bool known = false;
+  for (IntegratorKind kind : {IntegratorKind::kRk4, IntegratorKind::kBs3, IntegratorKind::kAbm4, IntegratorKind::kSdirk3})
+    if (integrator == internal::SchemeName(kind)) {
+      numerics.integrator = kind;
+      known = true;
+    }
+  if (!known) throw InputError(at + ".integrator = \"" + Excerpt(integrator) + "\": not an integrator");
+  numerics.step_s = OptionalNumber(n, "step_s", at);
+  numerics.elements = Count(n, "elements", at);
+  numerics.degree = Count(n, "degree", at);
+  numerics.nodes = numerics.elements * numerics.degree + 1;
+  numerics.safety = FiniteNumber(n, "safety", at);
+  numerics.rtol = FiniteNumber(n, "rtol", at);
+  numerics.atol = FiniteNumber(n, "atol", at);
+  experiment->spec.model.smooth_strain_scale = OptionalNumber(n, "smooth_strain_scale", at);
+}
+
 ExperimentReport BuildExperiment(const json& je, const std::string& fit_json_path, const Handbook& handbook,
                                  std::ostream* progress, std::vector<std::string>* warnings) {
   const std::string where = fit_json_path + ": experiment";
-  const Experiment experiment = ReadExperimentFile(String(je, "path", where));
+  Experiment experiment = ReadExperimentFile(String(je, "path", where));
   const std::string here = where + " " + experiment.name;
+  ApplyFitNumerics(je, here, &experiment, warnings);
   ExperimentReport er;
   er.name = experiment.name;
   er.description = experiment.description;
@@ -337,7 +369,9 @@ ExperimentReport BuildExperiment(const json& je, const std::string& fit_json_pat
   const ModelSamples<double> with_handbook = SampleModel(experiment.spec, start, requests);
   const ModelSamples<double> with_fitted = SampleModel(experiment.spec, fitted, requests);
 
-  const SimulationResult fitted_run = Simulate(WithCoefficients(experiment.spec, fitted));
+  double last = 0.0;
+  for (const SampleRequest& q : requests) last = std::max(last, q.time_s);
+  const SimulationResult fitted_run = Simulate(ModelCase(experiment.spec, fitted, last));
   er.reynolds = ReynoldsNumbers(fitted_run, handbook.kinematic_viscosity_m2_s);
 
   size_t offset = 0;

@@ -7,19 +7,9 @@
 #include <vector>
 
 #include "src/case_spec.h"
+#include "src/quantity.h"
 
 namespace cablefit {
-
-// What a history measures. Tensions are effective tensions at a cable end (at the water
-// surface, as in the Ward tests, effective and wall tension agree).
-enum class Quantity {
-  kTopTension,     // at the prescribed end s = lambda (winch, ship, or anchor pin)
-  kSphereTension,  // at the sphere end s = 0
-  kSphereX,        // sphere position, m
-  kSphereY,
-  kSphereVx,       // sphere velocity, m/s
-  kSphereVy,
-};
 
 // The SI unit of a quantity ("N", "m", "m/s").
 const char* SiUnit(Quantity q);

@@ -118,48 +118,71 @@ void ExperimentCost::EvaluateWithDerivatives(double const* const* parameters, co
   if (failure) std::rethrow_exception(failure);
 }
 
+void ExperimentCost::Values(double const* const* parameters, const std::vector<SampleRequest>& requests,
+                            const std::array<bool, kNumCoefficients>& wanted, bool any_jacobian,
+                            std::vector<double>* values_out, std::vector<double>* rates_out,
+                            std::vector<std::array<double, kNumCoefficients>>* derivatives_out) const {
+  std::vector<double>& values = *values_out;
+  std::vector<double>& rates = *rates_out;
+  std::vector<std::array<double, kNumCoefficients>>& derivatives = *derivatives_out;
+  bool want_coefficients = false;
+  for (int k = 0; k < kNumCoefficients; ++k) want_coefficients = want_coefficients || wanted[k];
+  values.assign(requests.size(), 0.0);
+  std::vector<double> key;
+  for (int b = 0; b < static_cast<int>(parameter_block_sizes().size()); ++b) key.push_back(parameters[b][0]);
+  // At the cached point the values and time derivatives are at hand whatever is asked
+  // (the shifts' columns and the residuals need no more), the coefficient derivatives
+  // only if they were computed then.
+  bool hit = false;
+  {
+    std::lock_guard<std::mutex> lock(cache_mutex_);
+    if (cache_.valid && cache_.parameters == key) {
+      hit = true;
+      for (int k = 0; k < kNumCoefficients; ++k) hit = hit && (!wanted[k] || cache_.wanted[k]);
+      if (hit) {
+        values = cache_.values;
+        rates = cache_.rates;
+        derivatives = cache_.derivatives;
+      }
+    }
+  }
+  if (!hit && want_coefficients) {
+    EvaluateWithDerivatives(parameters, requests, wanted, &values, &rates, &derivatives);
+    std::lock_guard<std::mutex> lock(cache_mutex_);
+    cache_ = {true, key, wanted, values, rates, derivatives};
+  } else if (!hit) {
+    auto p = [&](int k) { return scales_[k] * parameters[k][0]; };
+    const Coefficients<double> c{p(0), p(1), p(2), p(3), p(4), p(5)};
+    const ModelSamples<double> samples = SampleModel(experiment_.spec, c, requests);
+    values = samples.value;
+    rates = samples.time_derivative;
+    if (any_jacobian) derivatives.assign(requests.size(), {});
+  }
+}
+
+bool ExperimentCost::ModelValues(double const* const* parameters, std::vector<SampleRequest>* requests,
+                                 std::vector<double>* values) const {
+  try {
+    *requests = Requests(parameters);
+    std::vector<double> rates;
+    std::vector<std::array<double, kNumCoefficients>> derivatives;
+    Values(parameters, *requests, {}, false, values, &rates, &derivatives);
+    return true;
+  } catch (const std::exception& e) {
+    std::lock_guard<std::mutex> lock(error_mutex_);
+    last_error_ = experiment_.name + ": " + e.what();
+    return false;
+  }
+}
+
 bool ExperimentCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
   try {
     const std::vector<SampleRequest> requests = Requests(parameters);
     std::array<bool, kNumCoefficients> wanted{};
-    bool want_coefficients = false;
-    for (int k = 0; k < kNumCoefficients; ++k) {
-      wanted[k] = jacobians != nullptr && jacobians[k] != nullptr;
-      want_coefficients = want_coefficients || wanted[k];
-    }
-
-    std::vector<double> values(requests.size()), rates;
+    for (int k = 0; k < kNumCoefficients; ++k) wanted[k] = jacobians != nullptr && jacobians[k] != nullptr;
+    std::vector<double> values, rates;
     std::vector<std::array<double, kNumCoefficients>> derivatives;
-    std::vector<double> key;
-    for (int b = 0; b < static_cast<int>(parameter_block_sizes().size()); ++b) key.push_back(parameters[b][0]);
-    // At the cached point the values and time derivatives are at hand whatever is asked
-    // (the shifts' columns and the residuals need no more), the coefficient derivatives
-    // only if they were computed then.
-    bool hit = false;
-    {
-      std::lock_guard<std::mutex> lock(cache_mutex_);
-      if (cache_.valid && cache_.parameters == key) {
-        hit = true;
-        for (int k = 0; k < kNumCoefficients; ++k) hit = hit && (!wanted[k] || cache_.wanted[k]);
-        if (hit) {
-          values = cache_.values;
-          rates = cache_.rates;
-          derivatives = cache_.derivatives;
-        }
-      }
-    }
-    if (!hit && want_coefficients) {
-      EvaluateWithDerivatives(parameters, requests, wanted, &values, &rates, &derivatives);
-      std::lock_guard<std::mutex> lock(cache_mutex_);
-      cache_ = {true, key, wanted, values, rates, derivatives};
-    } else if (!hit) {
-      auto p = [&](int k) { return scales_[k] * parameters[k][0]; };
-      const Coefficients<double> c{p(0), p(1), p(2), p(3), p(4), p(5)};
-      const ModelSamples<double> samples = SampleModel(experiment_.spec, c, requests);
-      values = samples.value;
-      rates = samples.time_derivative;
-      if (jacobians != nullptr) derivatives.assign(requests.size(), {});
-    }
+    Values(parameters, requests, wanted, jacobians != nullptr, &values, &rates, &derivatives);
     for (size_t h = 0; h < experiment_.histories.size(); ++h) {
       const MeasuredHistory& history = experiment_.histories[h];
       const double inv_sigma = 1.0 / sigma_[h];

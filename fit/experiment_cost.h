@@ -1,6 +1,6 @@
 // The Ceres cost of one experiment: residual_i = (model(t_i - shift_h) - y_i) / sigma_h for
 // every sample i of every history h, the model sampled from the simulator's dense output
-// (fit/model_sampler.h).
+// (src/model_sampler.h).
 //
 // Parameter blocks, all of size 1: the six coefficients EA, Cn, Ct, Cm, CD, CLm (in that
 // order; shared with other experiments by passing the same pointers), then one time shift
@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "fit/experiment.h"
-#include "fit/model_sampler.h"
+#include "src/model_sampler.h"
 
 namespace cablefit {
 
@@ -47,11 +47,23 @@ class ExperimentCost final : public ceres::CostFunction {
   // Index of the first residual of history h.
   int offset(int h) const { return offsets_[h]; }
   const Experiment& experiment() const { return experiment_; }
+  // The model values that Evaluate(parameters, residuals, nullptr) subtracts the data
+  // from, one per residual, and the requests (quantity, model time) they answer: the
+  // same numbers, by the same path. False (with last_error) where the model fails.
+  bool ModelValues(double const* const* parameters, std::vector<SampleRequest>* requests,
+                   std::vector<double>* values) const;
+
   // The message of the last failed evaluation ("" if none).
   std::string last_error() const;
 
  private:
   std::vector<SampleRequest> Requests(double const* const* parameters) const;
+  // The model values and time derivatives at the requests, and d value / d coefficient k
+  // for the coefficients wanted (derivatives sized only if any_jacobian): from the cache
+  // at its point, else by a simulation with or without duals.
+  void Values(double const* const* parameters, const std::vector<SampleRequest>& requests,
+              const std::array<bool, kNumCoefficients>& wanted, bool any_jacobian, std::vector<double>* values,
+              std::vector<double>* rates, std::vector<std::array<double, kNumCoefficients>>* derivatives) const;
   // Model values, their time derivatives and d value / d coefficient k for the requested
   // coefficients (wanted[k]; derivatives[i][k] stays 0 for the others).
   void EvaluateWithDerivatives(double const* const* parameters, const std::vector<SampleRequest>& requests,

@@ -222,6 +222,13 @@ std::vector<Experiment> WithFrozenSteps(std::vector<Experiment> experiments) {
 FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& settings) {
   const auto start_time = std::chrono::steady_clock::now();
   if (experiments_in.empty()) throw InputError("fit: no experiment given");
+  // The default sphere group is the experiment's name: two experiments of one name would
+  // silently share their sphere's coefficients.
+  for (size_t a = 0; a < experiments_in.size(); ++a)
+    for (size_t b = a + 1; b < experiments_in.size(); ++b)
+      if (experiments_in[a].name == experiments_in[b].name)
+        throw InputError(experiments_in[b].path + ": experiment name '" + experiments_in[b].name +
+                         "' is also used by " + experiments_in[a].path);
   const std::vector<Experiment> experiments = WithFrozenSteps(experiments_in);
   Layout layout = MakeLayout(experiments, settings);
   FitResult result;
@@ -690,8 +697,13 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
     result.coefficients.push_back(c);
     std::vector<double*> blocks;
     for (int b : layout.blocks[e]) blocks.push_back(&values[b]);
-    std::vector<double> r(costs[e]->num_residuals());
-    const bool ok = costs[e]->Evaluate(blocks.data(), r.data(), nullptr);
+    std::vector<double> r(costs[e]->num_residuals()), model;
+    std::vector<SampleRequest> requests;
+    const bool ok = costs[e]->Evaluate(blocks.data(), r.data(), nullptr) &&
+                    costs[e]->ModelValues(blocks.data(), &requests, &model);
+    double last = 0.0;
+    for (const SampleRequest& q : requests) last = std::max(last, q.time_s);
+    result.model_cases.push_back(ModelCase(experiments[e].spec, c, last));
     for (size_t h = 0; h < experiments[e].histories.size(); ++h) {
       const MeasuredHistory& history = experiments[e].histories[h];
       HistoryFit hf;
@@ -707,6 +719,11 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
       for (int k = 0; k < hf.samples; ++k) ss += std::pow(ok ? r[costs[e]->offset(h) + k] : NAN, 2);
       hf.rms_normalised_residual = std::sqrt(ss / hf.samples);
       hf.rms_residual = hf.rms_normalised_residual * hf.sigma;
+      if (ok) {
+        const auto first = static_cast<std::ptrdiff_t>(costs[e]->offset(static_cast<int>(h)));
+        hf.model_value.assign(model.begin() + first, model.begin() + first + hf.samples);
+        for (int k = 0; k < hf.samples; ++k) hf.model_time_s.push_back(requests[first + k].time_s);
+      }
       result.histories.push_back(hf);
     }
   }

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "fit/experiment.h"
+#include "src/case_spec.h"
 #include "src/cable_system.h"
 
 namespace cablefit {
@@ -68,6 +69,9 @@ struct HistoryFit {
   double rms_residual = 0.0;             // SI
   double rms_normalised_residual = 0.0;  // in units of sigma
   double time_shift_s = 0.0;             // fitted (or fixed) shift: model evaluated at t - shift
+  // The model values the final residuals were computed from, at the model times
+  // t_i - shift (one per sample, in the history's order), SI.
+  std::vector<double> model_time_s, model_value;
 };
 
 struct FitResult {
@@ -90,8 +94,12 @@ struct FitResult {
   double interval_dof = kNotGiven;
   std::vector<HistoryFit> histories;
   std::vector<std::string> warnings;
-  // Per experiment (in input order): the fitted coefficients.
+  // Per experiment (in input order): the fitted coefficients, and the case the model was
+  // integrated as at the optimum (src/model_sampler.h, ModelCase: those coefficients, the
+  // fit's numerics including a frozen explicit step, the held smooth-law delta, the
+  // duration reaching the last sample). Simulate(model_cases[e]) is the fitted curve.
   std::vector<Coefficients<double>> coefficients;
+  std::vector<CaseSpec> model_cases;
 };
 
 // Throws InputError for an impossible request (no free parameter, bounds that exclude

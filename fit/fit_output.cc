@@ -10,7 +10,7 @@
 #include <sstream>
 #include <system_error>
 
-#include "fit/model_sampler.h"
+#include "src/model_sampler.h"
 #include "src/atomic_file.h"
 #include "src/error.h"
 #include "src/result_writer.h"
@@ -133,6 +133,22 @@ std::string FitJson(const FitResult& r, const std::vector<Experiment>& experimen
       const Coefficients<double>& c = r.coefficients[index];
       coefficients = {{"EA", c.EA}, {"Cn", c.Cn}, {"Ct", c.Ct}, {"Cm", c.Cm}, {"CD", c.CD}, {"CLm", c.CLm}};
     }
+    // The numerics the model was integrated with at the optimum (ModelCase): with the case
+    // file and the coefficients they reproduce the fitted curve (`simulate` of that case).
+    json numerics = nullptr;
+    if (index < r.model_cases.size()) {
+      const CaseSpec& m = r.model_cases[index];
+      numerics = {{"integrator", internal::SchemeName(m.numerics.integrator)},
+                  {"step_s", Number(m.numerics.step_s)},
+                  {"elements", m.numerics.elements},
+                  {"degree", m.numerics.Degree()},
+                  {"nodes", m.numerics.elements * m.numerics.Degree() + 1},
+                  {"duration_s", m.numerics.duration_s},
+                  {"safety", m.numerics.safety},
+                  {"rtol", m.numerics.rtol},
+                  {"atol", m.numerics.atol},
+                  {"smooth_strain_scale", Number(m.model.smooth_strain_scale)}};
+    }
     // The inputs as they were when fitted, by absolute path and digest: a report made
     // later, or elsewhere, finds them and can tell whether they changed since.
     json files = json::array();
@@ -142,6 +158,7 @@ std::string FitJson(const FitResult& r, const std::vector<Experiment>& experimen
                     {"path", AbsolutePath(e.path)},
                     {"case_path", AbsolutePath(e.case_path)},
                     {"coefficients", coefficients},
+                    {"numerics", numerics},
                     {"histories", histories},
                     {"files", files}});
   }
@@ -173,10 +190,24 @@ void WriteFitOutputs(const std::string& dir, const FitResult& result, const std:
   const std::string h5_path = (std::filesystem::path(dir) / "fit.h5").string();
   CheckOutputPath(json_path);
   CheckOutputPath(h5_path);
-  std::vector<std::pair<std::string, SimulationResult>> results;
+  // Each experiment's fitted run as the fit integrated it (its model case), and beside it,
+  // per history, the model values the final residuals were computed from.
+  std::vector<ResultGroup> results;
   for (size_t e = 0; e < experiments.size(); ++e) {
-    SimulationResult sim = Simulate(WithCoefficients(experiments[e].spec, result.coefficients[e]));
-    results.emplace_back(experiments[e].name, std::move(sim));
+    ResultGroup group{experiments[e].name, Simulate(result.model_cases[e]), {}};
+    for (const HistoryFit& h : result.histories) {
+      if (h.experiment != experiments[e].name || h.model_value.empty()) continue;
+      const MeasuredHistory* measured = nullptr;
+      for (const MeasuredHistory& m : experiments[e].histories) measured = m.label == h.label ? &m : measured;
+      const std::string where = "histories/" + HistoryGroupName(h.label);
+      const std::string unit = SiUnit(h.quantity);
+      group.extra.push_back({where, "data_time_s", measured->time_s, "s", "measurement time"});
+      group.extra.push_back({where, "data_value", measured->value, unit, std::string("measured ") + QuantityName(h.quantity)});
+      group.extra.push_back({where, "model_time_s", h.model_time_s, "s", "model time: data time minus the time shift"});
+      group.extra.push_back({where, "model_value", h.model_value, unit,
+                             "the model value the final residual (model - data) / sigma was computed from"});
+    }
+    results.push_back(std::move(group));
   }
   // Every input's digest at the root, as sha256sum lines in one string (each group also
   // has its case's, as an array of lines); computed once for fit.h5 and fit.json.

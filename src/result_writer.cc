@@ -390,13 +390,20 @@ void WriteResultHdf5(const SimulationResult& result, const std::string& path,
   WriteHdf5Atomically(path, [&](const Hdf5Writer& w, hid_t file) { WriteContents(w, file, result, command_line); });
 }
 
-void WriteResultsHdf5(const std::vector<std::pair<std::string, SimulationResult>>& results,
-                      const std::string& path, const std::string& command_line,
+std::string HistoryGroupName(const std::string& label) {
+  std::string name = label;
+  for (char& c : name)
+    if (c == '/') c = '_';
+  return name.empty() || name == "." ? "_" : name;
+}
+
+void WriteResultsHdf5(const std::vector<ResultGroup>& results, const std::string& path,
+                      const std::string& command_line,
                       const std::vector<std::pair<std::string, std::string>>& root_attributes) {
-  for (const auto& [name, result] : results) {
-    if (name.empty() || name.find('/') != std::string::npos || name == ".")
-      throw std::invalid_argument("result group name '" + name + "' is empty or contains '/'");
-    CheckResultShapes(result);
+  for (const ResultGroup& g : results) {
+    if (g.name.empty() || g.name.find('/') != std::string::npos || g.name == ".")
+      throw std::invalid_argument("result group name '" + g.name + "' is empty or contains '/'");
+    CheckResultShapes(g.result);
   }
   WriteHdf5Atomically(path, [&](const Hdf5Writer& w, hid_t file) {
     w.StringAttribute(file, "format", "cablefit-results");
@@ -406,9 +413,19 @@ void WriteResultsHdf5(const std::vector<std::pair<std::string, SimulationResult>
     w.StringAttribute(file, "command_line", command_line);
     w.StringAttribute(file, "created_utc", UtcTimestamp());
     for (const auto& [key, value] : root_attributes) w.StringAttribute(file, key, value);
-    for (const auto& [name, result] : results) {
-      Handle group = w.CreateGroup(file, name);
-      WriteContents(w, group.get(), result, command_line);
+    for (const ResultGroup& g : results) {
+      Handle group = w.CreateGroup(file, g.name);
+      WriteContents(w, group.get(), g.result, command_line);
+      for (const ExtraSeries& x : g.extra) {
+        // Intermediate groups as needed (the link creation property creates them).
+        Handle lcpl(w.Check(H5Pcreate(H5P_LINK_CREATE), "create a link property list"), H5Pclose);
+        w.Check(H5Pset_create_intermediate_group(lcpl.get(), 1), "set intermediate group creation");
+        hid_t sub = H5Gopen2(group.get(), x.group.c_str(), H5P_DEFAULT);
+        if (sub < 0) sub = w.Check(H5Gcreate2(group.get(), x.group.c_str(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT),
+                                   "create group " + x.group);
+        Handle subgroup(sub, H5Gclose);
+        w.Series(subgroup.get(), x.name, x.values, x.unit.c_str(), x.description);
+      }
     }
   });
 }

@@ -43,9 +43,29 @@ void WriteResultHdf5(const SimulationResult& result, const std::string& path,
 // attributes format ("cablefit-results"), format_version, cablefit_version, git_commit,
 // command_line, created_utc and the given extra string attributes. Names must be
 // non-empty and contain no '/'.
-void WriteResultsHdf5(const std::vector<std::pair<std::string, SimulationResult>>& results,
-                      const std::string& path, const std::string& command_line = "",
+// A series written beside a group's simulation, in its subgroup `group` ("a/b", created
+// as needed), e.g. a fit's per-history model values at the data times.
+struct ExtraSeries {
+  std::string group;
+  std::string name;
+  std::vector<double> values;
+  std::string unit;
+  std::string description;
+};
+
+struct ResultGroup {
+  std::string name;
+  SimulationResult result;
+  std::vector<ExtraSeries> extra;
+};
+
+void WriteResultsHdf5(const std::vector<ResultGroup>& results, const std::string& path,
+                      const std::string& command_line = "",
                       const std::vector<std::pair<std::string, std::string>>& root_attributes = {});
+
+// A label as an HDF5 link name: '/' (the path separator) becomes '_', and an empty or "."
+// name becomes "_".
+std::string HistoryGroupName(const std::string& label);
 
 // One row per sample, header
 // time_s,top_tension_N,top_wall_tension_N,sphere_tension_N,sphere_wall_tension_N,

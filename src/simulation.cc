@@ -11,20 +11,10 @@
 #include "src/spectral_mesh.h"
 #include "src/error.h"
 #include "src/initial_state.h"
-#include "src/integrate.h"
+#include "src/model_integration.h"
 
 namespace cablefit {
 namespace {
-
-IntegratorOptions MakeIntegratorOptions(const NumericsSpec& numerics) {
-  IntegratorOptions o;
-  o.kind = numerics.integrator;
-  o.step_s = numerics.step_s;
-  o.safety = numerics.safety;
-  o.rtol = numerics.rtol;
-  o.atol = numerics.atol;
-  return o;
-}
 
 // Samples the outputs at t_k = k * interval from each accepted step's dense output.
 class OutputSampler {
@@ -152,7 +142,7 @@ SimulationResult Simulate(const CaseSpec& spec) {
   OutputSampler sampler(model, interval, duration, &result);
   VectorX<double> y = initial.y;
   const auto start = std::chrono::steady_clock::now();
-  result.stats = Integrate(model, 0.0, duration, &y, MakeIntegratorOptions(spec.numerics), sampler);
+  result.stats = IntegrateModel(model, model, 0.0, duration, &y, IntegratorOptionsFor(spec.numerics), sampler);
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   sampler.Finish();
 

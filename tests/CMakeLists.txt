@@ -72,3 +72,5 @@ cablefit_test(fuzz_regression_test cablefit_fit)
 # The fit's active set and time-shift bounds; Student's t and the fit's intervals.
 cablefit_test(fit_bounds_test cablefit_fit)
 cablefit_test(student_t_test cablefit_fit)
+# One model path: fit.h5 and the report's runs are the fitted model's numbers.
+cablefit_test(model_path_test cablefit_fit)

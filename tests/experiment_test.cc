@@ -18,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include "fit/fit.h"
 #include "fit/history_csv.h"
 #include "src/error.h"
 
@@ -911,6 +912,26 @@ TEST(Quantities, NamesAndUnits) {
   EXPECT_STREQ(SiUnit(Quantity::kSphereTension), "N");
   EXPECT_STREQ(SiUnit(Quantity::kSphereY), "m");
   EXPECT_STREQ(SiUnit(Quantity::kSphereVx), "m/s");
+}
+
+}  // namespace
+}  // namespace cablefit
+
+namespace cablefit {
+namespace {
+
+// Two experiments of one name (and no sphere_group) would share "sphere of NAME": Fit()
+// itself refuses them, whoever calls it (before, only the command line checked).
+TEST(FitInputs, TwoExperimentsWithOneNameAreRefusedByFit) {
+  const std::string path = std::string(CABLEFIT_SOURCE_DIR) + "/data/experiments/ward_rubber_payout_synthetic.toml";
+  const Experiment e = ReadExperimentFile(path);
+  try {
+    Fit({e, e}, FitSettings{});
+    FAIL() << "no error for two experiments named " << e.name;
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("experiment name '" + e.name + "' is also used by"), std::string::npos)
+        << error.what();
+  }
 }
 
 }  // namespace

@@ -13,7 +13,7 @@
 
 #include "fit/experiment_cost.h"
 #include "fit/fit.h"
-#include "fit/model_sampler.h"
+#include "src/model_sampler.h"
 #include "src/case_file.h"
 #include "tests/test_support.h"
 

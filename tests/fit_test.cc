@@ -11,7 +11,7 @@
 
 #include "fit/experiment_cost.h"
 #include "fit/fit.h"
-#include "fit/model_sampler.h"
+#include "src/model_sampler.h"
 #include "src/case_file.h"
 #include "tests/test_support.h"
 
@@ -287,7 +287,7 @@ TEST(Jacobian, RubberAnchorLast) {
   spec.numerics.duration_s = 1.5;
   CheckJacobian(spec, Quantity::kSphereVy, 5e-4);
   // The fixed-end tension through the slack phase: the smooth law's automatic delta moves
-  // with EA unless held (fit/model_sampler.h), which showed here as a 2.4% EA mismatch.
+  // with EA unless held (src/model_sampler.h), which showed here as a 2.4% EA mismatch.
   CheckJacobian(spec, Quantity::kTopTension, 5e-4);
 }
 

@@ -16,7 +16,7 @@
 #include <stdexcept>
 
 #include "fit/fit.h"
-#include "fit/model_sampler.h"
+#include "src/model_sampler.h"
 #include "fit/student_t.h"
 #include "src/case_file.h"
 #include "tests/test_support.h"

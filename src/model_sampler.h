@@ -1,6 +1,9 @@
 // The model of one experiment sampled at the data times, on a scalar T (double for
 // residuals, ceres::Jet<double, K> for residuals and their derivatives with respect to
-// up to K of the six coefficients EA, Cn, Ct, Cm, CD, CLm, as seeded in the Jets).
+// up to K of the six coefficients EA, Cn, Ct, Cm, CD, CLm, as seeded in the Jets). It is
+// the simulator's (the fit brings only the Jets): ModelCase is the case it integrates and
+// IntegrateModel (src/model_integration.h) the scheme, both also those of `Simulate`, so
+// that Simulate(ModelCase(...)) is the fitted curve.
 //
 // y(t; c) is simulated from the case's initial state, whose own dependence on c enters
 // the Jets through the implicit-function sensitivity dy0/dc (src/initial_state.h); the
@@ -16,14 +19,13 @@
 #include <numeric>
 #include <vector>
 
-#include "fit/experiment.h"
 #include "src/cable_model.h"
 #include "src/cable_system.h"
-#include "src/spectral_mesh.h"
 #include "src/error.h"
 #include "src/initial_state.h"
-#include "src/integrate.h"
-#include "src/integrator_sdirk3_jet.h"
+#include "src/model_integration.h"
+#include "src/quantity.h"
+#include "src/spectral_mesh.h"
 
 namespace cablefit {
 
@@ -66,6 +68,23 @@ inline CaseSpec WithCoefficients(CaseSpec spec, const Coefficients<double>& c) {
   return spec;
 }
 
+// The case the model of a fit integrates for coefficients c up to model time
+// `last_time_s`: the coefficients written in; the smooth compression law's automatic delta
+// held at the case's value (it scales with 1/EA, a numerical regularisation that must not
+// move with the fitted EA: the Jets hold it, and a moving delta made the residuals
+// disagree with them in slack phases); the duration reaching the last sample; and an
+// SDIRK3 run on its fixed grid, with the grid's default step written out (1e-3 s). It is
+// what fit.json records, so that the fitted curve can be re-simulated from it.
+inline CaseSpec ModelCase(const CaseSpec& spec_in, const Coefficients<double>& c, double last_time_s) {
+  CaseSpec spec = WithCoefficients(spec_in, c);
+  if (spec.model.compression == Compression::kSmooth && !IsGiven(spec.model.smooth_strain_scale))
+    spec.model.smooth_strain_scale = MakeCableSystem(spec_in).smooth_delta;
+  spec.numerics.duration_s = std::max(spec.numerics.duration_s, last_time_s);
+  if (spec.numerics.integrator == IntegratorKind::kSdirk3 && !IsGiven(spec.numerics.step_s))
+    spec.numerics.step_s = internal::kSdirk3DefaultStep;
+  return spec;
+}
+
 inline double ValuePart(double x) { return x; }
 template <typename T>
 double ValuePart(const T& x) {
@@ -82,15 +101,9 @@ ModelSamples<T> SampleModel(const CaseSpec& spec_in, const Coefficients<T>& c,
   constexpr bool kJet = !std::is_same_v<T, double>;
   const Coefficients<double> values{ValuePart(c.EA), ValuePart(c.Cn), ValuePart(c.Ct),
                                     ValuePart(c.Cm), ValuePart(c.CD), ValuePart(c.CLm)};
-  CaseSpec spec = WithCoefficients(spec_in, values);
-  // The smooth compression law's automatic delta scales with 1/EA: hold it at the case's
-  // value, a numerical regularisation that must not move with the fitted EA (the Jets
-  // hold it, and a moving delta made the residuals disagree with them in slack phases).
-  if (spec.model.compression == Compression::kSmooth && !IsGiven(spec.model.smooth_strain_scale))
-    spec.model.smooth_strain_scale = MakeCableSystem(spec_in).smooth_delta;
   double last = 0.0;
   for (const SampleRequest& r : requests) last = std::max(last, r.time_s);
-  spec.numerics.duration_s = std::max(spec.numerics.duration_s, last);
+  const CaseSpec spec = ModelCase(spec_in, values, last);
   const CableSystem sys = MakeCableSystem(spec);
   const SpectralMesh mesh = MakeSpectralMesh(spec.numerics);
   const InitialState init = MakeInitialState(spec, sys, mesh);
@@ -131,12 +144,7 @@ ModelSamples<T> SampleModel(const CaseSpec& spec_in, const Coefficients<T>& c,
       ++next;
     }
   }
-  IntegratorOptions options;
-  options.kind = spec.numerics.integrator;
-  options.step_s = spec.numerics.step_s;
-  options.safety = spec.numerics.safety;
-  options.rtol = spec.numerics.rtol;
-  options.atol = spec.numerics.atol;
+  const IntegratorOptions options = IntegratorOptionsFor(spec.numerics);
 
   // The time derivative of a quantity on a step's dense output, by the central difference
   // of the cubic (one-sided at the step's ends).
@@ -164,16 +172,11 @@ ModelSamples<T> SampleModel(const CaseSpec& spec_in, const Coefficients<T>& c,
         ++next;
       }
   };
-  if (next < order.size()) {
-    if (options.kind == IntegratorKind::kSdirk3) {
-      // The implicit scheme carries the Jets through its own Newton iteration (exact
-      // sensitivities with stiffness-free steps), and runs the same iteration and grid on
-      // double for residual-only evaluations.
-      out.stats = IntegrateSdirk3Jet(model, value_model, 0.0, spec.numerics.duration_s, &y, options, observer);
-    } else {
-      out.stats = Integrate(model, 0.0, spec.numerics.duration_s, &y, options, observer);
-    }
-  }
+  // The implicit scheme carries the Jets through its own Newton iteration (exact
+  // sensitivities with stiffness-free steps), and runs the same iteration and grid on
+  // double for residual-only evaluations.
+  if (next < order.size())
+    out.stats = IntegrateModel(model, value_model, 0.0, spec.numerics.duration_s, &y, options, observer);
   return out;
 }
 
