@@ -19,13 +19,12 @@
 #include <string>
 #include <vector>
 
+#include "fit/coefficient_table.h"
 #include "fit/experiment.h"
 #include "src/model_sampler.h"
 
 namespace cablefit {
 
-inline constexpr int kNumCoefficients = 6;
-inline constexpr const char* kCoefficientNames[kNumCoefficients] = {"EA", "Cn", "Ct", "Cm", "CD", "CLm"};
 
 class ExperimentCost final : public ceres::CostFunction {
  public:

@@ -1,0 +1,95 @@
+// Parameters, groups, start values and bounds of a joint fit (see parameter_layout.h).
+#include "fit/parameter_layout.h"
+
+#include <cmath>
+#include <map>
+#include <utility>
+
+#include "fit/coefficient_table.h"
+#include "src/error.h"
+
+namespace cablefit {
+
+double TypicalScale(const std::string& /*coefficient*/, double start) {
+  return std::fabs(start) > 0 ? std::fabs(start) : 0.01;
+}
+
+std::string CableGroup(const Experiment& e) {
+  if (!e.cable_group.empty()) return e.cable_group;
+  return "cable d=" + FormatNumber(e.spec.cable.diameter_m * 1000, 4) + " mm, " +
+         FormatNumber(e.spec.cable.mass_per_length_kg_m * 1000, 4) + " g/m";
+}
+
+std::string SphereGroup(const Experiment& e) {
+  return e.sphere_group.empty() ? "sphere of " + e.name : e.sphere_group;
+}
+
+double CoefficientOf(const CaseSpec& spec, int k) {
+  const double values[kNumCoefficients] = {spec.cable.EA_N, spec.cable.Cn, spec.cable.Ct,
+                                           spec.cable.Cm,   spec.sphere.CD, spec.sphere.CLm};
+  return values[k];
+}
+
+
+Layout MakeLayout(const std::vector<Experiment>& experiments, const FitSettings& settings) {
+  Layout layout;
+  std::map<std::pair<int, std::string>, int> index;
+  for (const Experiment& e : experiments) {
+    std::vector<int> blocks;
+    for (int k = 0; k < kNumCoefficients; ++k) {
+      const std::string group = kCoefficients[k].sphere ? SphereGroup(e) : CableGroup(e);
+      const auto key = std::make_pair(k, group);
+      const double start = CoefficientOf(e.spec, k);
+      auto it = index.find(key);
+      if (it == index.end()) {
+        Parameter p;
+        p.coefficient = kCoefficientNames[k];
+        p.group = group;
+        p.unit = kCoefficients[k].unit;
+        p.start = start;
+        p.free = settings.free[k];
+        p.bounds = settings.bounds[k];
+        it = index.emplace(key, static_cast<int>(layout.parameters.size())).first;
+        layout.parameters.push_back(p);
+      } else if (layout.parameters[it->second].start != start) {
+        layout.warnings.push_back(std::string(kCoefficientNames[k]) + " [" + group + "]: the experiments' case files start it at " +
+                                  FormatNumber(layout.parameters[it->second].start) + " and " + FormatNumber(start) + "; using " +
+                                  FormatNumber(layout.parameters[it->second].start));
+      }
+      layout.parameters[it->second].experiments.push_back(e.name);
+      blocks.push_back(it->second);
+    }
+    for (const MeasuredHistory& h : e.histories) {
+      Parameter p;
+      p.coefficient = "time_shift";
+      p.group = e.name + "/" + h.label;
+      p.unit = "s";
+      p.start = h.time_shift_s;
+      p.free = h.fit_time_shift;
+      p.bounds = {h.ShiftLower(), h.ShiftUpper()};
+      p.experiments = {e.name};
+      blocks.push_back(static_cast<int>(layout.parameters.size()));
+      layout.parameters.push_back(p);
+    }
+    layout.blocks.push_back(blocks);
+  }
+  // Bounds: physical defaults, then validation of what the user gave.
+  for (Parameter& p : layout.parameters) {
+    if (p.coefficient != "time_shift") {
+      if (!IsGiven(p.bounds.lower)) p.bounds.lower = p.coefficient == "EA" ? 1e-3 * p.start : 0.0;
+      if (!(p.bounds.lower >= 0.0))
+        throw InputError("bounds of " + p.Name() + ": lower bound " + FormatNumber(p.bounds.lower) + " is negative (unphysical)");
+    }
+    if (IsGiven(p.bounds.upper) && !(p.bounds.lower < p.bounds.upper))
+      throw InputError("bounds of " + p.Name() + ": lower " + FormatNumber(p.bounds.lower) + " is not below upper " + FormatNumber(p.bounds.upper));
+    if (p.free && (p.start < p.bounds.lower || (IsGiven(p.bounds.upper) && p.start > p.bounds.upper)))
+      throw InputError(p.Name() + ": start value " + FormatNumber(p.start) + " is outside its bounds [" + FormatNumber(p.bounds.lower) + ", " +
+                       (IsGiven(p.bounds.upper) ? FormatNumber(p.bounds.upper) : std::string("inf")) + "]");
+  }
+  bool any_free = false;
+  for (const Parameter& p : layout.parameters) any_free = any_free || p.free;
+  if (!any_free) throw InputError("fit: no free parameter (free them with --free, e.g. --free Cn,CD)");
+  return layout;
+}
+
+}  // namespace cablefit
