@@ -1,0 +1,74 @@
+// The subcommands of `cablefit`: for each an options struct, a function that adds it to
+// the parser and one that runs it (and throws; Main reports through RunReportingErrors).
+//   cablefit simulate CASE [--out RESULT.h5] [--csv RESULT.csv] [--quiet]  (simulate_command.cc)
+//   cablefit fit EXPERIMENT... [--free ...] [--fix ...] [--out DIR]           (fit_command.cc)
+//   cablefit report FIT_DIR... [--out DIR] [--handbook FILE]                  (report_command.cc)
+//   cablefit validate [--experiments DIR] [--only NAME...] [--out DIR]        (report_command.cc)
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <string>
+#include <vector>
+
+#include "src/version.h"  // kDataDir, the default data directory
+
+namespace cablefit::app {
+
+struct SimulateOptions {
+  std::string case_path;
+  std::string out_path;  // empty: <case stem>.h5 in the current directory
+  std::string csv_path;  // empty: no CSV
+  bool quiet = false;
+  // Numerics overrides for convergence studies (0 / empty: the case file's value).
+  int nodes = 0;
+  int elements = 0;
+  int degree = 0;
+  std::string integrator;
+  double step_s = 0.0;
+  double rtol = 0.0;
+};
+
+CLI::App* AddSimulateCommand(CLI::App* app, SimulateOptions* options);
+void RunSimulate(const SimulateOptions& options, const std::string& command_line);
+
+struct FitOptions {
+  std::vector<std::string> experiment_paths;
+  std::vector<std::string> free;   // coefficient names to free
+  std::vector<std::string> fix;    // coefficient names to fix
+  std::vector<std::string> bounds; // NAME=LOWER:UPPER (either side may be empty)
+  std::string out_dir = "fit_out";
+  int max_iterations = 50;
+  int threads = 2;
+  bool quiet = false;
+  bool numeric_jacobian = false;  // hidden: central-difference Jacobians (bench/fit_bench.py)
+};
+
+CLI::App* AddFitCommand(CLI::App* app, FitOptions* options);
+// The exit code: 0, kExitNumerical (no convergence, outputs written) or 128 + signal.
+int RunFit(const FitOptions& options, const std::string& command_line);
+
+struct ReportOptions {
+  std::vector<std::string> fit_dirs;
+  std::string out_dir = "reports/out";
+  std::string handbook = std::string(kDataDir) + "/handbook.toml";
+  bool quiet = false;
+};
+
+CLI::App* AddReportCommand(CLI::App* app, ReportOptions* options);
+void RunReport(const ReportOptions& options, const std::string& command_line,
+               const std::vector<std::string>& notes = {});
+
+struct ValidateOptions {
+  std::string experiments_dir = std::string(kDataDir) + "/experiments";
+  std::vector<std::string> only;
+  std::string out_dir = "reports/out";
+  std::string handbook = std::string(kDataDir) + "/handbook.toml";
+  int threads = 2;
+  bool quiet = false;
+};
+
+CLI::App* AddValidateCommand(CLI::App* app, ValidateOptions* options);
+int RunValidate(const ValidateOptions& options, const std::string& command_line);
+
+}  // namespace cablefit::app

@@ -1,0 +1,122 @@
+// cablefit fit: read experiments, fit them jointly, write fit.json and fit.h5.
+#include <cmath>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "apps/command_line.h"
+#include "apps/commands.h"
+#include "apps/interrupt.h"
+#include "fit/coefficient_table.h"
+#include "fit/experiment.h"
+#include "fit/fit.h"
+#include "fit/fit_output.h"
+#include "src/atomic_file.h"
+#include "src/error.h"
+
+namespace cablefit::app {
+
+CLI::App* AddFitCommand(CLI::App* app, FitOptions* options) {
+  CLI::App* command = app->add_subcommand(
+      "fit", "Fit EA, Cn, Ct, Cm, CD (and optionally CLm, time shifts) to one or more experiments jointly");
+  command->add_option("EXPERIMENT", options->experiment_paths, "Experiment files (docs/experiment-format.md)")
+      ->required();
+  command->add_option("--free", options->free, "Coefficients to fit, comma-separated (EA,Cn,Ct,Cm,CD,CLm)")
+      ->delimiter(',');
+  command->add_option("--fix", options->fix, "Coefficients to hold at the case file's values")->delimiter(',');
+  command->add_option("--bound", options->bounds, "Bounds NAME=LOWER:UPPER, e.g. --bound CD=0.3:0.8");
+  command->add_option("--out,-o", options->out_dir, "Output directory for fit.json and fit.h5 (default fit_out)");
+  command->add_option("--max-iterations", options->max_iterations, "Solver iterations at most (default 50)")
+      ->check(CLI::Range(1, 10000));
+  command->add_option("--threads", options->threads, "Threads evaluating the experiments (default 2)")
+      ->check(CLI::Range(1, 64));
+  command->add_flag("--quiet,-q", options->quiet, "No per-iteration progress");
+  // Hidden from --help (an empty group): Jacobians by central differences instead of the
+  // exact ones, for cross-checks and bench/fit_bench.py only (fit/numeric_experiment_cost.h).
+  command->add_flag("--numeric-jacobian", options->numeric_jacobian,
+                    "Central-difference Jacobians instead of exact ones (benchmark only)")
+      ->group("");
+  command->footer(
+      "Default: EA, Cn, Ct, Cm, CD free, CLm fixed, each from its case file's value, all >= 0.\n"
+      "Exit codes: 0 converged, 1 usage, 2 input, 3 numerical (also: did not converge; the\n"
+      "outputs are still written), 4 output I/O, 130 interrupted by Ctrl-C (143 by SIGTERM;\n"
+      "the best parameters so far are written, marked \"interrupted\": true).");
+  return command;
+}
+
+namespace {
+
+int CoefficientIndex(const std::string& name, const std::string& option) {
+  for (int k = 0; k < kNumCoefficients; ++k)
+    if (name == kCoefficientNames[k]) return k;
+  throw UsageError(option + " " + name + ": unknown coefficient (one of EA, Cn, Ct, Cm, CD, CLm)");
+}
+
+
+double ParseBound(const std::string& text, const std::string& spec) {
+  if (text.empty()) return kNotGiven;
+  size_t used = 0;
+  double value = 0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || !std::isfinite(value)) throw UsageError("--bound " + spec + ": '" + text + "' is not a number");
+  return value;
+}
+
+
+FitSettings MakeFitSettings(const FitOptions& options) {
+  FitSettings settings;
+  for (const std::string& name : options.free) settings.free[CoefficientIndex(name, "--free")] = true;
+  for (const std::string& name : options.fix) {
+    const int k = CoefficientIndex(name, "--fix");
+    for (const std::string& f : options.free)
+      if (f == name) throw UsageError("--free and --fix both name " + name);
+    settings.free[k] = false;
+  }
+  for (const std::string& spec : options.bounds) {
+    const size_t eq = spec.find('='), colon = spec.find(':', eq == std::string::npos ? 0 : eq);
+    if (eq == std::string::npos || colon == std::string::npos)
+      throw UsageError("--bound " + spec + ": expected NAME=LOWER:UPPER");
+    const int k = CoefficientIndex(spec.substr(0, eq), "--bound");
+    settings.bounds[k] = {ParseBound(spec.substr(eq + 1, colon - eq - 1), spec), ParseBound(spec.substr(colon + 1), spec)};
+  }
+  settings.max_iterations = options.max_iterations;
+  settings.threads = options.threads;
+  settings.numeric_jacobian = options.numeric_jacobian;
+  settings.progress = options.quiet ? nullptr : &std::cout;
+  settings.stop_requested = &g_stop_requested;
+  return settings;
+}
+
+}  // namespace
+
+int RunFit(const FitOptions& options, const std::string& command_line) {
+  const FitSettings settings = MakeFitSettings(options);
+  std::vector<Experiment> experiments;
+  for (const std::string& path : options.experiment_paths) experiments.push_back(ReadExperimentFile(path));
+  for (const Experiment& e : experiments)
+    for (const MeasuredHistory& h : e.histories)
+      for (const std::string& w : h.warnings) std::cerr << "cablefit: warning: " << e.name << "/" << h.label << ": " << w << '\n';
+  if (!options.quiet) std::cout << "fitting " << experiments.size() << " experiment(s)\n";
+  const StopOnInterrupt stop_on_interrupt;
+  const FitResult result = Fit(experiments, settings);
+  std::cout << FormatFitSummary(result);
+  WriteFitOutputs(options.out_dir, result, experiments, command_line);
+  if (!options.quiet) std::cout << "wrote " << options.out_dir << "/fit.json and " << options.out_dir << "/fit.h5\n";
+  if (result.interrupted) {
+    std::cerr << "cablefit: error: the fit was interrupted after " << result.iterations
+              << " iterations; the best parameters so far are written, marked \"interrupted\": true\n";
+    return InterruptedExitCode();
+  }
+  if (!result.converged) {
+    std::cerr << "cablefit: error: the fit did not converge: " << result.termination
+              << " (the best parameters so far are written)\n";
+    return kExitNumerical;
+  }
+  return kExitOk;
+}
+
+}  // namespace cablefit::app

@@ -1,0 +1,149 @@
+// cablefit report (fit directories -> validation report) and cablefit validate (fit the
+// bundled experiments, then report them).
+#include <algorithm>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "apps/command_line.h"
+#include "apps/commands.h"
+#include "apps/interrupt.h"
+#include "apps/report_builder.h"
+#include "fit/experiment.h"
+#include "fit/fit.h"
+#include "fit/fit_output.h"
+#include "src/atomic_file.h"
+#include "src/error.h"
+
+namespace cablefit::app {
+
+CLI::App* AddReportCommand(CLI::App* app, ReportOptions* options) {
+  CLI::App* command = app->add_subcommand(
+      "report", "Write a validation report (index.html, report.md, metrics.json) for one or more fit directories");
+  command->add_option("FIT_DIR", options->fit_dirs, "Output directories of `cablefit fit` (with fit.json)")->required();
+  command->add_option("--out,-o", options->out_dir, "Report directory (default reports/out)");
+  command->add_option("--handbook", options->handbook, "Handbook coefficients (default: the bundled data/handbook.toml)")
+      ->capture_default_str();
+  command->add_flag("--quiet,-q", options->quiet, "No progress lines");
+  command->footer("Exit codes: 0 written, 1 usage, 2 input, 3 numerical, 4 output I/O.");
+  return command;
+}
+
+void RunReport(const ReportOptions& options, const std::string& command_line,
+               const std::vector<std::string>& notes) {
+  ReportInputs inputs;
+  inputs.notes = notes;
+  inputs.fit_dirs = options.fit_dirs;
+  inputs.handbook_path = options.handbook;
+  inputs.command_line = command_line;
+  inputs.progress = options.quiet ? nullptr : &std::cout;
+  const Report report = BuildReport(inputs);
+  WriteReport(options.out_dir, report);
+  if (!options.quiet) std::cout << "wrote " << options.out_dir << "/index.html, report.md and metrics.json\n";
+}
+
+
+CLI::App* AddValidateCommand(CLI::App* app, ValidateOptions* options) {
+  CLI::App* command = app->add_subcommand(
+      "validate", "Fit the bundled experiments one by one and jointly, and write the validation report");
+  command->add_option("--experiments", options->experiments_dir,
+                      "Directory of experiment files (default: the bundled data/experiments)")
+      ->capture_default_str();
+  command->add_option("--only", options->only, "Only these experiments (names), comma-separated")->delimiter(',');
+  command->add_option("--out,-o", options->out_dir, "Report directory; fits go to its fits/ (default reports/out)");
+  command->add_option("--handbook", options->handbook, "Handbook coefficients (default: the bundled data/handbook.toml)")
+      ->capture_default_str();
+  command->add_option("--threads", options->threads, "Threads evaluating the experiments (default 2)")
+      ->check(CLI::Range(1, 64));
+  command->add_flag("--quiet,-q", options->quiet, "No progress lines");
+  command->footer(
+      "Experiments are grouped by the last word of their names (synthetic, moordyn): each is\n"
+      "fitted alone, and every group of two or more jointly. Exit codes: 0 all fits converged,\n"
+      "3 some did not (the report is still written and says so), 1/2/4 as for fit, 130\n"
+      "interrupted by Ctrl-C, 143 by SIGTERM (the report covers the fits done).");
+  return command;
+}
+
+int RunValidate(const ValidateOptions& options, const std::string& command_line) {
+  std::vector<std::string> paths;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(options.experiments_dir, ec))
+    if (entry.path().extension() == ".toml") paths.push_back(entry.path().string());
+  if (ec) throw InputError(options.experiments_dir + ": cannot list experiments: " + ec.message());
+  std::sort(paths.begin(), paths.end());
+  std::vector<Experiment> experiments;
+  for (const std::string& path : paths) {
+    Experiment e = ReadExperimentFile(path);
+    if (options.only.empty() || std::find(options.only.begin(), options.only.end(), e.name) != options.only.end())
+      experiments.push_back(std::move(e));
+  }
+  for (const std::string& name : options.only) {
+    bool found = false;
+    for (const Experiment& e : experiments) found = found || e.name == name;
+    if (!found) throw UsageError("--only " + name + ": no such experiment in " + options.experiments_dir);
+  }
+  if (experiments.empty()) throw InputError(options.experiments_dir + ": no experiment files (*.toml)");
+
+  FitSettings settings;
+  settings.threads = options.threads;
+  settings.stop_requested = &g_stop_requested;
+  const StopOnInterrupt stop_on_interrupt;
+  const std::filesystem::path fits = std::filesystem::path(options.out_dir) / "fits";
+  std::vector<std::string> fit_dirs, failures;
+  bool all_converged = true;
+  // A fit that fails (a model that cannot be evaluated at its start, say) is named at the
+  // top of the report; the others are still fitted and reported.
+  auto fit = [&](const std::vector<Experiment>& set, const std::string& name) {
+    if (g_stop_requested.load()) {  // interrupted: report what is done
+      failures.push_back("The fit " + name + " was not run: validate was interrupted.");
+      return;
+    }
+    if (!options.quiet) std::cout << "validate: fitting " << name << '\n';
+    auto failed = [&](const std::exception& e) {
+      std::cerr << "cablefit: error: fit " << name << " failed: " << e.what() << '\n';
+      failures.push_back("The fit " + name + " failed and is not in this report: " + e.what());
+      all_converged = false;
+    };
+    try {
+      const FitResult result = Fit(set, settings);
+      const std::string dir = (fits / name).string();
+      WriteFitOutputs(dir, result, set, command_line);
+      if (!options.quiet) std::cout << FormatFitSummary(result);
+      all_converged = all_converged && result.converged;
+      fit_dirs.push_back(dir);
+    } catch (const NumericalError& e) {
+      failed(e);
+    } catch (const IoError& e) {  // e.g. an input gone since it was read
+      failed(e);
+    }
+  };
+  std::map<std::string, std::vector<Experiment>> groups;
+  for (const Experiment& e : experiments) {
+    fit({e}, e.name);
+    const size_t at = e.name.rfind('_');
+    groups[at == std::string::npos ? e.name : e.name.substr(at + 1)].push_back(e);
+  }
+  for (const auto& [group, set] : groups)
+    if (set.size() > 1) fit(set, "joint_" + group);
+
+  if (fit_dirs.empty()) throw NumericalError("validate: every fit failed; no report written");
+  ReportOptions report;
+  report.fit_dirs = fit_dirs;
+  report.out_dir = options.out_dir;
+  report.handbook = options.handbook;
+  report.quiet = options.quiet;
+  RunReport(report, command_line, failures);
+  if (g_stop_requested.load()) {
+    std::cerr << "cablefit: error: validate was interrupted (the report covers the fits done)\n";
+    return InterruptedExitCode();
+  }
+  if (!all_converged) {
+    std::cerr << "cablefit: error: some fits did not converge (see the report)\n";
+    return kExitNumerical;
+  }
+  return kExitOk;
+}
+
+}  // namespace cablefit::app
