@@ -25,6 +25,7 @@
 #include "src/case_file.h"
 #include "src/collocation.h"
 #include "src/error.h"
+#include "src/input_limits.h"
 #include "src/toml_section.h"
 
 namespace cablefit {
@@ -64,11 +65,11 @@ std::string ResolveFile(const TomlSection& s, std::string_view key,
   const std::string relative = s.RequiredString(key);
   const std::filesystem::path path = (directory / relative).lexically_normal();
   const std::string shown = path.string();
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (!std::filesystem::exists(status)) s.Fail(key, std::string("no such ") + what + " " + shown);
-  if (std::filesystem::is_directory(status)) {
-    s.Fail(key, shown + " is a directory, not a " + what);
+  // The size is the reader's to check (its own limit and message).
+  switch (CheckInputFile(path, UINTMAX_MAX).problem) {
+    case FileProblem::kMissing: s.Fail(key, std::string("no such ") + what + " " + shown);
+    case FileProblem::kDirectory: s.Fail(key, shown + " is a directory, not a " + what);
+    default: break;
   }
   return shown;
 }

@@ -162,20 +162,15 @@ class Reader {
   }
 
   void CheckFile() const {
-    std::error_code ec;
-    const auto status = std::filesystem::status(path_, ec);
-    if (!std::filesystem::exists(status)) {
-      throw InputError(path_ + ": cannot read history CSV: no such file" + options_.context);
-    }
-    if (std::filesystem::is_directory(status)) {
-      throw InputError(path_ + ": cannot read history CSV: it is a directory" + options_.context);
-    }
-    if (const std::uintmax_t bytes = std::filesystem::file_size(path_, ec);
-        !ec && bytes > kMaxCsvFileBytes) {
-      throw InputError(path_ + ": cannot read history CSV: it has " + std::to_string(bytes) +
-                       " bytes, more than the " + std::to_string(kMaxCsvFileBytes >> 20) +
-                       " MiB a history may have (decimate it, or cut it to the time window)" +
-                       options_.context);
+    const std::string cannot = path_ + ": cannot read history CSV: ";
+    switch (const FileCheck check = CheckInputFile(path_, kMaxCsvFileBytes); check.problem) {
+      case FileProblem::kMissing: throw InputError(cannot + "no such file" + options_.context);
+      case FileProblem::kDirectory: throw InputError(cannot + "it is a directory" + options_.context);
+      case FileProblem::kTooLarge:
+        throw InputError(cannot + "it has " + std::to_string(check.bytes) + " bytes, more than the " +
+                         std::to_string(kMaxCsvFileBytes >> 20) +
+                         " MiB a history may have (decimate it, or cut it to the time window)" + options_.context);
+      case FileProblem::kNone: break;
     }
   }
 

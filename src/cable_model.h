@@ -418,13 +418,13 @@ class CableModel {
   static constexpr double kMaxStretch = 100.0;
 
   [[noreturn]] void ThrowUnphysicalStretch(double t, int node, double e) const {
-    throw NumericalError("integration diverged at t = " + std::to_string(t) + " s: node " + std::to_string(node) +
-                         " is stretched to e = " + std::to_string(e) +
+    throw NumericalError("integration diverged at t = " + FormatNumber(t) + " s: node " + std::to_string(node) +
+                         " is stretched to e = " + FormatNumber(e) +
                          " (unphysical: the scheme has lost stability; reduce numerics.step_s or safety)");
   }
   [[noreturn]] void ThrowCableUsedUp(double t, double lambda) const {
-    throw NumericalError("at t = " + std::to_string(t) + " s the winch has reeled in all but " +
-                         std::to_string(lambda) + " m of the " + std::to_string(lambda0_) +
+    throw NumericalError("at t = " + FormatNumber(t) + " s the winch has reeled in all but " +
+                         FormatNumber(lambda) + " m of the " + FormatNumber(lambda0_) +
                          " m of cable (less than 2% left): shorten numerics.duration_s or the schedule");
   }
 

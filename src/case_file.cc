@@ -68,13 +68,13 @@ Table ReadCsvTable(const TomlSection& section, std::string_view key, const Conte
   if (relative.empty()) section.Fail(key, "must name a CSV file");
   const std::filesystem::path path = context.directory / relative;
   const std::string shown = path.lexically_normal().string();
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) section.Fail(key, shown + " is a directory");
-  if (!std::filesystem::exists(path, ec)) section.Fail(key, "no such file " + shown);
-  if (const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
-      !ec && bytes > kMaxCsvFileBytes) {
-    section.Fail(key, shown + " has " + std::to_string(bytes) + " bytes, more than the " +
-                          std::to_string(kMaxCsvFileBytes >> 20) + " MiB a table may have");
+  switch (const FileCheck check = CheckInputFile(path, kMaxCsvFileBytes); check.problem) {
+    case FileProblem::kDirectory: section.Fail(key, shown + " is a directory");
+    case FileProblem::kMissing: section.Fail(key, "no such file " + shown);
+    case FileProblem::kTooLarge:
+      section.Fail(key, shown + " has " + std::to_string(check.bytes) + " bytes, more than the " +
+                            std::to_string(kMaxCsvFileBytes >> 20) + " MiB a table may have");
+    case FileProblem::kNone: break;
   }
 
   // Cells are read as text and converted with std::from_chars: the CSV library's own

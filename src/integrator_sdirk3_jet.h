@@ -213,8 +213,8 @@ IntegratorStats IntegrateSdirk3Jet(const JetSystem& system, const DoubleSystem& 
     if (!try_step(t, t_new)) {
       ++stats.rejected_steps;
       if (depth >= 6)
-        throw NumericalError("integration failed at t = " + std::to_string(t) + " s: the sdirk3 stage equations do "
-                             "not converge even at step " + std::to_string(h) + " s; reduce numerics.step_s" +
+        throw NumericalError("integration failed at t = " + FormatNumber(t) + " s: the sdirk3 stage equations do "
+                             "not converge even at step " + FormatNumber(h) + " s; reduce numerics.step_s" +
                              (last_failure.empty() ? std::string() : " (last failure: " + last_failure + ")"));
       const double mid = t + 0.5 * h;
       advance(t, mid, depth + 1);

@@ -171,15 +171,14 @@ bool IsBlank(const std::string& text) {
 
 std::string ReadInputFile(const std::string& path, std::string_view what) {
   const std::string cannot = path + ": cannot read " + std::string(what) + ": ";
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (!std::filesystem::exists(status)) throw InputError(cannot + "no such file");
-  if (std::filesystem::is_directory(status)) throw InputError(cannot + "it is a directory");
-  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
-  if (!ec && bytes > kMaxTomlFileBytes) {
-    throw InputError(cannot + "it has " + std::to_string(bytes) + " bytes, more than the " +
-                     std::to_string(kMaxTomlFileBytes >> 20) + " MiB a " + std::string(what) +
-                     " may have (tables belong in CSV files)");
+  switch (const FileCheck check = CheckInputFile(path, kMaxTomlFileBytes); check.problem) {
+    case FileProblem::kMissing: throw InputError(cannot + "no such file");
+    case FileProblem::kDirectory: throw InputError(cannot + "it is a directory");
+    case FileProblem::kTooLarge:
+      throw InputError(cannot + "it has " + std::to_string(check.bytes) + " bytes, more than the " +
+                       std::to_string(kMaxTomlFileBytes >> 20) + " MiB a " + std::string(what) +
+                       " may have (tables belong in CSV files)");
+    case FileProblem::kNone: break;
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(cannot + std::strerror(errno));
