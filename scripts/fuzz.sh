@@ -8,7 +8,7 @@
 # build-fuzz/artifacts/NAME/, libFuzzer's output to build-fuzz/logs/NAME.log. Prints one
 # summary per target; exits 1 if any target found a crash, sanitizer report, uncaught
 # exception, broken invariant, leak, timeout or out-of-memory. JOBS (default 1) sets the
-# build's parallelism.
+# build's parallelism and how many targets fuzz at once (FUZZ_JOBS overrides the latter).
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -30,26 +30,28 @@ CC=clang CXX=clang++ cmake -S "$root" -B "$build" -DCABLEFIT_FUZZ=ON \
 cmake --build "$build" -j"${JOBS:-1}" --target "${targets[@]/#/fuzz_}" >"$build/build.log" 2>&1 ||
   { tail -n 30 "$build/build.log"; exit 2; }
 
-failed=0
-for t in "${targets[@]}"; do
-  corpus="$build/corpus/$t"
-  artifacts="$build/artifacts/$t"
-  log="$build/logs/$t.log"
+# One target: fuzz it, then print its summary line (and the log's end on a finding);
+# returns 1 on a finding. The targets run FUZZ_JOBS at a time (default JOBS, then 1), each
+# single-threaded, their summaries printed in the targets' order.
+fuzz_one() {
+  local t="$1"
+  local corpus="$build/corpus/$t" artifacts="$build/artifacts/$t" log="$build/logs/$t.log"
   [[ "${CABLEFIT_FUZZ_FRESH:-0}" == 1 ]] && rm -rf "$corpus"
   mkdir -p "$corpus" "$artifacts" "$build/logs" "$build/tmp/$t"
   cp "$root/fuzz/corpus/$t/"* "$corpus/"
   # Artifacts of earlier runs stay; only new ones count as this run's findings.
+  local before status=0 start=$SECONDS
   before="$(ls "$artifacts")"
-  status=0
-  start=$SECONDS
   TMPDIR="$build/tmp/$t" "$build/fuzz/fuzz_$t" "$corpus" \
     -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
     -dict="$root/fuzz/$t.dict" -artifact_prefix="$artifacts/" -print_final_stats=1 \
     >"$log" 2>&1 || status=$?
-  elapsed=$((SECONDS - start))
+  local elapsed=$((SECONDS - start))
+  local new
   new="$(comm -13 <(echo "$before") <(ls "$artifacts") | grep -v '^slow-unit-' |
     sed "s|^|$artifacts/|" || true)"
   stat() { sed -n "s/^stat::$1: *//p" "$log" | tail -n 1; }
+  local final cov ft
   final="$(grep -E '^#[0-9]+[[:space:]]+(DONE|pulse|NEW|REDUCE|INITED)' "$log" | tail -n 1 || true)"
   cov="$(sed -n 's/.* cov: \([0-9]*\).*/\1/p' <<<"$final")"
   ft="$(sed -n 's/.* ft: \([0-9]*\).*/\1/p' <<<"$final")"
@@ -58,13 +60,29 @@ for t in "${targets[@]}"; do
     "${cov:-?}" "${ft:-?}" "$(ls "$corpus" | wc -l)" "$(stat peak_rss_mb)"
   if [[ $status -eq 0 && -z "$new" ]]; then
     echo "no findings"
-  else
-    failed=1
-    echo "FOUND (exit $status): ${new:-no artifact written}" | tr '\n' ' '
-    echo
-    echo "---- end of $log (reproduce: $build/fuzz/fuzz_$t ARTIFACT)"
-    grep -v -E '^#[0-9]+[[:space:]]|NEW_FUNC|^[[:space:]]+#[0-9]+ 0x' "$log" | tail -n 25
-    echo "----"
+    return 0
   fi
+  echo "FOUND (exit $status): ${new:-no artifact written}" | tr '\n' ' '
+  echo
+  echo "---- end of $log (reproduce: $build/fuzz/fuzz_$t ARTIFACT)"
+  grep -v -E '^#[0-9]+[[:space:]]|NEW_FUNC|^[[:space:]]+#[0-9]+ 0x' "$log" | tail -n 25
+  echo "----"
+  return 1
+}
+
+parallel="${FUZZ_JOBS:-${JOBS:-1}}"
+[[ "$parallel" =~ ^[1-9][0-9]*$ ]] || parallel=1
+mkdir -p "$build/logs"
+failed=0
+for t in "${targets[@]}"; do
+  rm -f "$build/logs/$t.status"
+  ( code=0; fuzz_one "$t" >"$build/logs/$t.summary" 2>&1 || code=$?; echo "$code" >"$build/logs/$t.status" ) &
+  # At most `parallel` at once: wait for one to end before starting the next.
+  while (($(jobs -rp | wc -l) >= parallel)); do wait -n || true; done
+done
+wait
+for t in "${targets[@]}"; do
+  cat "$build/logs/$t.summary"
+  [[ "$(cat "$build/logs/$t.status" 2>/dev/null)" == 0 ]] || failed=1
 done
 exit $failed
