@@ -15,7 +15,9 @@
 #include <ostream>
 
 #include "fit/experiment.h"
+#include "src/integrator_common.h"
 #include "src/model_sampler.h"
+#include "src/spectral_mesh.h"
 #include "reports/handbook.h"
 #include "reports/reynolds.h"
 #include "src/error.h"
@@ -328,6 +330,10 @@ void ApplyFitNumerics(const json& je, const std::string& where, Experiment* expe
   numerics.step_s = OptionalNumber(n, "step_s", at);
   numerics.elements = Count(n, "elements", at);
   numerics.degree = Count(n, "degree", at);
+  if (numerics.elements < 1 || numerics.elements > kMaxMeshNodes - 1 || numerics.degree < kMinNodes - 1 ||
+      numerics.degree > kMaxNodes - 1)
+    throw InputError(at + ": elements = " + std::to_string(numerics.elements) + ", degree = " +
+                     std::to_string(numerics.degree) + " is not a mesh cablefit makes");
   numerics.nodes = numerics.elements * numerics.degree + 1;
   numerics.safety = FiniteNumber(n, "safety", at);
   numerics.rtol = FiniteNumber(n, "rtol", at);

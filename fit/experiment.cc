@@ -23,7 +23,6 @@
 
 #include "fit/history_csv.h"
 #include "src/case_file.h"
-#include "src/collocation.h"
 #include "src/error.h"
 #include "src/input_limits.h"
 #include "src/toml_section.h"

@@ -7,12 +7,15 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
+#include <stdexcept>
 #include <sstream>
 #include <system_error>
 
 #include "src/model_sampler.h"
 #include "src/atomic_file.h"
 #include "src/error.h"
+#include "src/integrator_common.h"
 #include "src/result_writer.h"
 #include "src/sha256.h"
 #include "src/simulation.h"
@@ -192,14 +195,20 @@ void WriteFitOutputs(const std::string& dir, const FitResult& result, const std:
   CheckOutputPath(h5_path);
   // Each experiment's fitted run as the fit integrated it (its model case), and beside it,
   // per history, the model values the final residuals were computed from.
+  if (result.model_cases.size() != experiments.size())
+    throw std::invalid_argument("WriteFitOutputs: the fit result does not belong to these experiments");
   std::vector<ResultGroup> results;
   for (size_t e = 0; e < experiments.size(); ++e) {
     ResultGroup group{experiments[e].name, Simulate(result.model_cases[e]), {}};
+    std::set<std::string> used;  // group names of this experiment's histories
     for (const HistoryFit& h : result.histories) {
       if (h.experiment != experiments[e].name || h.model_value.empty()) continue;
       const MeasuredHistory* measured = nullptr;
       for (const MeasuredHistory& m : experiments[e].histories) measured = m.label == h.label ? &m : measured;
-      const std::string where = "histories/" + HistoryGroupName(h.label);
+      if (measured == nullptr) continue;
+      std::string name = HistoryGroupName(h.label);
+      for (int k = 2; !used.insert(name).second; ++k) name = HistoryGroupName(h.label) + " (" + std::to_string(k) + ")";
+      const std::string where = "histories/" + name;
       const std::string unit = SiUnit(h.quantity);
       group.extra.push_back({where, "data_time_s", measured->time_s, "s", "measurement time"});
       group.extra.push_back({where, "data_value", measured->value, unit, std::string("measured ") + QuantityName(h.quantity)});

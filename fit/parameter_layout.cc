@@ -25,8 +25,10 @@ std::string SphereGroup(const Experiment& e) {
 }
 
 double CoefficientOf(const CaseSpec& spec, int k) {
-  const double values[kNumCoefficients] = {spec.cable.EA_N, spec.cable.Cn, spec.cable.Ct,
-                                           spec.cable.Cm,   spec.sphere.CD, spec.sphere.CLm};
+  // An anchored end has no sphere: its coefficients are 0 there, as in the simulator.
+  const bool sphere = spec.end0 == EndKind::kSphere;
+  const double values[kNumCoefficients] = {spec.cable.EA_N, spec.cable.Cn, spec.cable.Ct, spec.cable.Cm,
+                                           sphere ? spec.sphere.CD : 0.0, sphere ? spec.sphere.CLm : 0.0};
   return values[k];
 }
 
@@ -47,7 +49,12 @@ Layout MakeLayout(const std::vector<Experiment>& experiments, const FitSettings&
         p.group = group;
         p.unit = kCoefficients[k].unit;
         p.start = start;
-        p.free = settings.free[k];
+        // A sphere coefficient of an experiment without a sphere has nothing to act on.
+        const bool exists = !kCoefficients[k].sphere || e.spec.end0 == EndKind::kSphere;
+        p.free = settings.free[k] && exists;
+        if (settings.free[k] && !exists)
+          layout.warnings.push_back(std::string(kCoefficientNames[k]) + " [" + group + "]: " + e.name +
+                                    " has an anchored end and no sphere: held at 0, not fitted");
         p.bounds = settings.bounds[k];
         it = index.emplace(key, static_cast<int>(layout.parameters.size())).first;
         layout.parameters.push_back(p);

@@ -10,6 +10,7 @@
 #include <functional>
 #include <iomanip>
 #include <ostream>
+#include <utility>
 #include <vector>
 
 #include "fit/fit.h"

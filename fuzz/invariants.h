@@ -54,10 +54,17 @@ inline void CheckCaseSpec(const CaseSpec& s) {
           "cable diameter, mass or EA not a positive finite number");
   Require(PositiveOrNotGiven(c.saturated_fibre_density_kg_m3), "cable fibre density");
   Require(NonNegative(c.Cn) && NonNegative(c.Ct) && NonNegative(c.Cm), "cable Cn, Ct or Cm");
-  const SphereSpec& p = s.sphere;
-  Require(Positive(p.diameter_m) && Positive(p.mass_kg), "sphere diameter or mass");
-  Require(Finite(p.weight_in_water_N), "sphere weight in water not finite");
-  Require(NonNegative(p.CD) && NonNegative(p.CLm), "sphere CD or CLm");
+  if (s.end0 == EndKind::kSphere) {
+    const SphereSpec& p = s.sphere;
+    Require(Positive(p.diameter_m) && Positive(p.mass_kg), "sphere diameter or mass");
+    Require(Finite(p.weight_in_water_N), "sphere weight in water not finite");
+    Require(NonNegative(p.CD) && NonNegative(p.CLm), "sphere CD or CLm");
+  } else {
+    Require(Finite(s.anchor.position_m), "anchor position");
+    Require(s.anchor.position_m != s.top.position_m, "anchor at the top's position");
+    Require(s.initial.kind == InitialKind::kStatic || s.initial.kind == InitialKind::kStraight,
+            "an anchored case with a sphere's initial kind");
+  }
   Require(Positive(s.water.density_kg_m3) && Positive(s.water.gravity_m_s2) &&
               Finite(s.water.current_m_s),
           "water density, gravity or current");
@@ -82,7 +89,7 @@ inline void CheckCaseSpec(const CaseSpec& s) {
             "top table");
   }
   const InitialSpec& i = s.initial;
-  if (i.kind == InitialKind::kPinnedStatic || i.kind == InitialKind::kStraight) {
+  if (s.end0 == EndKind::kSphere && (i.kind == InitialKind::kPinnedStatic || i.kind == InitialKind::kStraight)) {
     Require(Finite(i.sphere_position_m), "initial sphere position");
   }
   if (i.kind == InitialKind::kHeldStatic) Require(Finite(i.sphere_x_m), "initial sphere x");
@@ -91,7 +98,10 @@ inline void CheckCaseSpec(const CaseSpec& s) {
               NonNegative(s.model.axial_damping_Ns),
           "model smooth strain scale or damping");
   const NumericsSpec& n = s.numerics;
-  Require(n.nodes >= 3 && n.nodes <= 64, "numerics nodes");
+  // One element of 3..64 nodes, or K >= 1 elements of degree 2..63, at most 321 nodes.
+  Require(n.elements >= 1 && n.Degree() >= 2 && n.Degree() <= 63 &&
+              n.nodes == n.elements * n.Degree() + 1 && n.nodes <= 321 && (n.elements > 1 || n.nodes <= 64),
+          "numerics mesh (nodes, elements, degree)");
   Require(Positive(n.duration_s), "numerics duration");
   Require(!IsGiven(n.step_s) || (Positive(n.step_s) && n.step_s <= n.duration_s),
           "numerics step_s not in (0, duration_s]");

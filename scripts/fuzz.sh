@@ -36,12 +36,14 @@ cmake --build "$build" -j"${JOBS:-1}" --target "${targets[@]/#/fuzz_}" >"$build/
 fuzz_one() {
   local t="$1"
   local corpus="$build/corpus/$t" artifacts="$build/artifacts/$t" log="$build/logs/$t.log"
-  [[ "${CABLEFIT_FUZZ_FRESH:-0}" == 1 ]] && rm -rf "$corpus"
-  mkdir -p "$corpus" "$artifacts" "$build/logs" "$build/tmp/$t"
-  cp "$root/fuzz/corpus/$t/"* "$corpus/"
+  # Called as `fuzz_one ... || code=$?`, where set -e does not act: each setup step says
+  # itself that it failed (2, like a finding, fails the stage).
+  if [[ "${CABLEFIT_FUZZ_FRESH:-0}" == 1 ]]; then rm -rf "$corpus" || return 2; fi
+  mkdir -p "$corpus" "$artifacts" "$build/logs" "$build/tmp/$t" || return 2
+  cp "$root/fuzz/corpus/$t/"* "$corpus/" || { echo "fuzz_$t: cannot copy the seed corpus"; return 2; }
   # Artifacts of earlier runs stay; only new ones count as this run's findings.
   local before status=0 start=$SECONDS
-  before="$(ls "$artifacts")"
+  before="$(ls "$artifacts")" || return 2
   TMPDIR="$build/tmp/$t" "$build/fuzz/fuzz_$t" "$corpus" \
     -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
     -dict="$root/fuzz/$t.dict" -artifact_prefix="$artifacts/" -print_final_stats=1 \
@@ -74,6 +76,8 @@ parallel="${FUZZ_JOBS:-${JOBS:-1}}"
 [[ "$parallel" =~ ^[1-9][0-9]*$ ]] || parallel=1
 mkdir -p "$build/logs"
 failed=0
+# An interrupted stage takes its fuzzers with it.
+trap 'kill $(jobs -p) 2>/dev/null || true' INT TERM EXIT
 for t in "${targets[@]}"; do
   rm -f "$build/logs/$t.status"
   ( code=0; fuzz_one "$t" >"$build/logs/$t.summary" 2>&1 || code=$?; echo "$code" >"$build/logs/$t.status" ) &

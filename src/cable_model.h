@@ -217,12 +217,17 @@ class CableModel {
     return nl.share_left * local[nl.k_left] + nl.share_right * local[nl.k];
   }
 
-  // sum_k row[k] values[k], in that order (the order K = 1 has always summed in).
+  // sum_k row[k] x[k] and sum_k row[k] y[k] in one pass, in that order (the order K = 1
+  // has always summed in; one pass over both keeps the Jet kernels as fast as before).
   template <typename S>
-  static S RowTimes(const double* row, const S* values, int count) {
-    S sum(0.0);
-    for (int k = 0; k < count; ++k) sum += row[k] * values[k];
-    return sum;
+  static void RowTimes(const double* row, const S* x, const S* y, int count, S* sx, S* sy) {
+    S a(0.0), b(0.0);
+    for (int k = 0; k < count; ++k) {
+      a += row[k] * x[k];
+      b += row[k] * y[k];
+    }
+    *sx = a;
+    *sy = b;
   }
 
   // A node's position from the state, or the anchor's (the top is the caller's).
@@ -291,8 +296,10 @@ class CableModel {
       for (int l = 0; l < points; ++l) {
         const double* row = d + l * points;
         const int k = el * points + l;
-        lqx[k] = RowTimes(row, &w.px[base], points) * inv_lambda;
-        lqy[k] = RowTimes(row, &w.py[base], points) * inv_lambda;
+        S qx, qy;
+        RowTimes(row, &w.px[base], &w.py[base], points, &qx, &qy);
+        lqx[k] = qx * inv_lambda;
+        lqy[k] = qy * inv_lambda;
         Tangent(t, base + l, lqx[k], lqy[k], &le[k], &ltx[k], &lty[k]);
       }
     }
@@ -331,7 +338,8 @@ class CableModel {
       const int base = el * p;
       for (int l = 0; l < points; ++l) {
         const double* row = d + l * points;
-        const S dvx = RowTimes(row, &w.vx[base], points), dvy = RowTimes(row, &w.vy[base], points);
+        S dvx, dvy;
+        RowTimes(row, &w.vx[base], &w.vy[base], points, &dvx, &dvy);
         const int k = el * points + l;
         ldvx[k] = dvx;
         ldvy[k] = dvy;
@@ -357,22 +365,21 @@ class CableModel {
     for (int j = first; j < n; ++j) {
       const NodeLocal& nl = local_[j];
       // Row l of D_el times the element's local flux values.
-      const auto derivative = [&](int el, int l, const S* f) {
-        return RowTimes(mesh_.d[el].data() + l * points, f + el * points, points);
+      const auto derivative = [&](int el, int l, S* sx, S* sy) {
+        RowTimes(mesh_.d[el].data() + l * points, lfx + el * points, lfy + el * points, points, sx, sy);
       };
       if (nl.k_left < 0) {
-        const double* row = mesh_.d[nl.element].data() + nl.point * points;
-        const int base = nl.element * points;
-        w.dfx[j] = RowTimes(row, lfx + base, points) * inv_lambda;
-        w.dfy[j] = RowTimes(row, lfy + base, points) * inv_lambda;
+        S sx, sy;
+        derivative(nl.element, nl.point, &sx, &sy);
+        w.dfx[j] = sx * inv_lambda;
+        w.dfy[j] = sy * inv_lambda;
       } else {
         const double inv_w = 1.0 / mesh_.weight[j];
-        w.dfx[j] = (nl.share_left * derivative(nl.element - 1, p, lfx) +
-                    nl.share_right * derivative(nl.element, 0, lfx) + (lfx[nl.k] - lfx[nl.k_left]) * inv_w) *
-                   inv_lambda;
-        w.dfy[j] = (nl.share_left * derivative(nl.element - 1, p, lfy) +
-                    nl.share_right * derivative(nl.element, 0, lfy) + (lfy[nl.k] - lfy[nl.k_left]) * inv_w) *
-                   inv_lambda;
+        S lx, ly, rx, ry;
+        derivative(nl.element - 1, p, &lx, &ly);
+        derivative(nl.element, 0, &rx, &ry);
+        w.dfx[j] = (nl.share_left * lx + nl.share_right * rx + (lfx[nl.k] - lfx[nl.k_left]) * inv_w) * inv_lambda;
+        w.dfy[j] = (nl.share_left * ly + nl.share_right * ry + (lfy[nl.k] - lfy[nl.k_left]) * inv_w) * inv_lambda;
       }
     }
     // 4-6. Forces and accelerations at the nodes with state.

@@ -40,6 +40,11 @@ InitialState ShapeFor(const CaseSpec& spec, const CableSystem& sys, const Spectr
   CableModel<double> model(sys, sys.coefficients, mesh, lambda0);
 
   const bool anchored = sys.end0 == EndKind::kAnchor;
+  // The case reader refuses these; a case built in code gets the same words.
+  if (anchored && (init.kind == InitialKind::kPinnedStatic || init.kind == InitialKind::kHeldStatic))
+    throw InputError("initial.kind: pinned_static and held_static need a sphere at s = 0, not an anchor");
+  if (anchored && IsGiven(init.tension_N))
+    throw InputError("initial.tension_N: a straight line to an anchor has the stretch of its distance");
   if (init.kind == InitialKind::kStraight) {
     // To the sphere's given position, or to the anchor (where the line's stretch follows
     // from the distance: the case reader refuses a tension there).
@@ -134,6 +139,9 @@ InitialState MakeInitialState(const CaseSpec& spec, const CableSystem& sys, cons
   if (spec.winch.length_reference == LengthReference::kUnstretched) {
     state = ShapeFor(spec, sys, mesh, length);
   } else {
+    if (kind == InitialKind::kStraight && sys.end0 == EndKind::kAnchor)
+      throw InputError("winch.length_reference = \"stretched\" with initial.kind = \"straight\" to an anchor: the "
+                       "straight line's length is the distance to the anchor; give the unstretched length instead");
     if (kind == InitialKind::kStraight && !IsGiven(spec.initial.tension_N))
       throw InputError("winch.length_reference = \"stretched\" with initial.kind = \"straight\" needs "
                        "initial.tension_N (the stretch of the line)");
@@ -153,7 +161,8 @@ InitialState MakeInitialState(const CaseSpec& spec, const CableSystem& sys, cons
   for (int j = layout.first_free_node(); j <= layout.last_free_node(); ++j)
     if (state.y[layout.Position(j, 1)] > 1e-9) {
       state.warnings.push_back("the initial shape has node " + std::to_string(j) + " at y = " +
-                               FormatNumber(state.y[2 * j + 1]) + " m, above the water surface: the model assumes y <= 0");
+                               FormatNumber(state.y[layout.Position(j, 1)]) +
+                               " m, above the water surface: the model assumes y <= 0");
       break;
     }
   return state;

@@ -17,12 +17,14 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <type_traits>
 #include <vector>
 
 #include "src/cable_model.h"
 #include "src/cable_system.h"
 #include "src/error.h"
 #include "src/initial_state.h"
+#include "src/integrator_sdirk3.h"
 #include "src/model_integration.h"
 #include "src/quantity.h"
 #include "src/spectral_mesh.h"

@@ -7,10 +7,11 @@
 //   /time_s                                         (samples,)
 //   /top/tension_N, /top/wall_tension_N             (samples,)
 //   /sphere/tension_N, /sphere/wall_tension_N, /sphere/x_m, /sphere/y_m,
-//   /sphere/vx_m_s, /sphere/vy_m_s                  (samples,)
+//   /sphere/vx_m_s, /sphere/vy_m_s                  (samples,)   /anchor/... for an anchored end
+//                                                   (root attribute end0: "sphere" or "anchor")
 //   /winch/unstretched_length_m, /winch/payout_rate_m_s          (samples,)
 //   /cable/stretched_length_m, /cable/min_tension_N              (samples,)
-//   /nodes/sigma                                    (nodes,)   node 0 = sphere
+//   /nodes/sigma                                    (nodes,)   node 0 = the s = 0 end
 //   /nodes/x_m, y_m, vx_m_s, vy_m_s, tension_N      (samples, nodes), C order
 //   /integrator  group; attributes name, steps, rejected_steps, rhs_evaluations,
 //                jacobian_evaluations, lu_factorizations, newton_iterations,
@@ -64,7 +65,8 @@ void WriteResultsHdf5(const std::vector<ResultGroup>& results, const std::string
                       const std::vector<std::pair<std::string, std::string>>& root_attributes = {});
 
 // A label as an HDF5 link name: '/' (the path separator) becomes '_', and an empty or "."
-// name becomes "_".
+// name becomes "_". Two labels that map to one name (a/b and a_b) are told apart by the
+// caller (fit/fit_output.cc appends " (2)", ...).
 std::string HistoryGroupName(const std::string& label);
 
 // One row per sample, header

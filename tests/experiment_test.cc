@@ -20,6 +20,8 @@
 
 #include "fit/fit.h"
 #include "fit/history_csv.h"
+#include "fit/parameter_layout.h"
+#include "src/case_file.h"
 #include "src/error.h"
 
 namespace cablefit {
@@ -931,6 +933,40 @@ TEST(FitInputs, TwoExperimentsWithOneNameAreRefusedByFit) {
   } catch (const InputError& error) {
     EXPECT_NE(std::string(error.what()).find("experiment name '" + e.name + "' is also used by"), std::string::npos)
         << error.what();
+  }
+}
+
+}  // namespace
+}  // namespace cablefit
+
+namespace cablefit {
+namespace {
+
+// An experiment whose case has an anchor instead of a sphere: CD and CLm have nothing to
+// act on, so the layout holds them at 0 (not NaN from an absent [sphere]) and says why.
+TEST(FitInputs, AnAnchoredExperimentHoldsTheSphereCoefficientsAtZero) {
+  Experiment e;
+  e.name = "anchored";
+  e.spec = ReadCaseFile(std::string(CABLEFIT_SOURCE_DIR) + "/tests/data/verification/two_fixed_points.toml");
+  ASSERT_EQ(e.spec.end0, EndKind::kAnchor);
+  MeasuredHistory h;
+  h.label = "top tension";
+  h.time_s = {0.0, 0.05};
+  h.value = {5.68, 5.68};
+  e.histories = {h};
+  const Layout layout = MakeLayout({e}, FitSettings{});  // default: EA, Cn, Ct, Cm, CD free
+  int warned = 0;
+  for (const Parameter& p : layout.parameters) {
+    if (p.coefficient != "CD" && p.coefficient != "CLm") continue;
+    EXPECT_FALSE(p.free) << p.Name();
+    EXPECT_EQ(p.start, 0.0) << p.Name();
+  }
+  for (const std::string& w : layout.warnings) warned += w.find("has an anchored end and no sphere") != std::string::npos;
+  EXPECT_EQ(warned, 1);  // CD only: CLm is not free by default
+  for (const Parameter& p : layout.parameters) {
+    if (p.coefficient == "EA") {
+      EXPECT_TRUE(p.free);
+    }
   }
 }
 
