@@ -278,7 +278,8 @@ TEST(AnchoredEnd, StaticsConvergeInPAndK) {
 
 // Dynamic K- and p-convergence on the payout, with BS3 at rtol 1e-10 so that the time
 // error (1e-9) is far below the spatial one: the top tension over the run against one
-// element of degree 32 (whose own error, against degree 39, is ~1e-7 of the peak). The
+// element of degree 32 (whose own error, against degree 39, is 9e-7 of the peak, a
+// third of the finest error compared here, 3e-6; the bounds' margins absorb it). The
 // cosine speed ramp has a jump in its jerk, so convergence is algebraic even on one
 // element; the bounds are the observed factors with a margin: K doubling at p = 3
 // (observed 4.1, 4.0, 5.4), p + 2 at K = 2 (observed 2.8, 3.1, 3.2).
