@@ -13,24 +13,19 @@ option(CABLEFIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 option(CABLEFIT_BUILD_TESTS "Build the GTest suite" ON)
 option(CABLEFIT_BUILD_BENCH "Build the benchmarks" ON)
 # libFuzzer targets for the three input readers (fuzz/, docs/reliability.md "Fuzzing"):
-# Clang only; everything is instrumented for coverage and built with ASan and UBSan; the
-# tests, benchmarks, reports and command line are left out. scripts/fuzz.sh drives it.
-option(CABLEFIT_FUZZ "Build the libFuzzer targets in fuzz/ (Clang; implies ASan+UBSan)" OFF)
+# Clang only, in the sanitizer tree (the option turns CABLEFIT_SANITIZE on), so that one
+# build serves the sanitized tests and the fuzzers (scripts/sanitizer-tree.sh). Only the
+# readers (cablefit_case, cablefit_experiment) and the targets carry libFuzzer's coverage
+# instrumentation (cablefit_fuzz_coverage); scripts/fuzz.sh drives them.
+option(CABLEFIT_FUZZ "Also build the libFuzzer targets in fuzz/ (Clang; implies CABLEFIT_SANITIZE)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(CABLEFIT_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "CABLEFIT_FUZZ needs Clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}: "
-                        "configure with CC=clang CXX=clang++ (scripts/fuzz.sh does)")
+                        "configure with CC=clang CXX=clang++ (scripts/sanitizer-tree.sh does)")
   endif()
-  if(CABLEFIT_SANITIZE)
-    message(FATAL_ERROR "CABLEFIT_FUZZ already builds with ASan and UBSan; leave CABLEFIT_SANITIZE off")
-  endif()
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
-                      -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
-  # The sources silence GCC-only warnings (-Wstringop-truncation) that Clang does not know.
-  add_compile_options(-Wno-unknown-warning-option)
+  set(CABLEFIT_SANITIZE ON)
 endif()
 if(CABLEFIT_SANITIZE)
   # -O1 -g1, the usual level for ASan: half the build time of -O3 on the Jet-heavy
@@ -39,6 +34,18 @@ if(CABLEFIT_SANITIZE)
                       -O1 -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  # The sources silence GCC-only warnings (-Wstringop-truncation) that Clang does not know.
+  add_compile_options(-Wno-unknown-warning-option)
+endif()
+# Coverage instrumentation for libFuzzer on one target's own sources (the readers and the
+# fuzz targets); a no-op without CABLEFIT_FUZZ. The sanitizer runtime provides the hooks,
+# so the tests linking an instrumented reader run as before.
+function(cablefit_fuzz_coverage target)
+  if(CABLEFIT_FUZZ)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
+  endif()
+endfunction()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)
@@ -66,16 +73,15 @@ add_custom_target(cablefit_version
 set(CABLEFIT_SOURCE_DIR ${PROJECT_SOURCE_DIR})
 add_subdirectory(src)
 add_subdirectory(fit)
+add_subdirectory(reports)
+add_subdirectory(apps)
+if(CABLEFIT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(CABLEFIT_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
 if(CABLEFIT_FUZZ)
-  add_subdirectory(fuzz)  # the readers only: no reports, command line, tests or benchmarks
-else()
-  add_subdirectory(reports)
-  add_subdirectory(apps)
-  if(CABLEFIT_BUILD_TESTS)
-    enable_testing()
-    add_subdirectory(tests)
-  endif()
-  if(CABLEFIT_BUILD_BENCH)
-    add_subdirectory(bench)
-  endif()
+  add_subdirectory(fuzz)
 endif()

@@ -5,7 +5,7 @@
 #include <benchmark/benchmark.h>
 #include <ceres/jet.h>
 
-#include "src/cable_model.h"
+#include "src/cable_model_impl.h"
 #include "src/case_file.h"
 #include "src/initial_state.h"
 

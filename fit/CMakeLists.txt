@@ -1,9 +1,10 @@
 # cablefit_experiment: the readers of experiment files and measured histories
-# (experiment.cc, history_csv.cc) on their own, without Ceres, so that the fuzz build
-# (fuzz/, CABLEFIT_FUZZ) compiles only what it fuzzes.
+# (experiment.cc, history_csv.cc) on their own, without Ceres, so that the fuzzers
+# (fuzz/, CABLEFIT_FUZZ) build and cover only what they fuzz.
 add_library(cablefit_experiment history_csv.cc experiment.cc)
 target_include_directories(cablefit_experiment PUBLIC ${CABLEFIT_SOURCE_DIR})
 target_link_libraries(cablefit_experiment PUBLIC cablefit_case PRIVATE tomlplusplus::tomlplusplus)
+cablefit_fuzz_coverage(cablefit_experiment)
 
 # cablefit_fit: parameter identification; depends on the readers, the simulator library
 # and Ceres.

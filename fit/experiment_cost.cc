@@ -7,6 +7,8 @@
 #include <future>
 #include <system_error>
 
+#include "src/model_sampler_impl.h"
+
 namespace cablefit {
 
 ExperimentCost::ExperimentCost(const Experiment& experiment, std::vector<double> sigma, std::vector<double> scales,

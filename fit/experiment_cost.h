@@ -11,7 +11,7 @@
 // as an unsuccessful step, and its message is kept for the report.
 #pragma once
 
-#include <ceres/ceres.h>
+#include <ceres/cost_function.h>
 
 #include <algorithm>
 #include <array>

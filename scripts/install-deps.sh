@@ -5,6 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config
+  ninja-build           # builds: starts a test's objects before the libraries it links are done
   libceres-dev          # nonlinear least squares and Jets (fit/, Jet tests)
   libeigen3-dev         # dense linear algebra (implicit integrator, statics)
   libhdf5-dev           # simulation results readable by h5py
@@ -19,7 +20,7 @@ packages=(
   nettle-dev            # SHA-256 of case and data files in report provenance
   chromium              # the report test opens index.html in headless Chromium
   python3-jsonschema    # the report test checks metrics.json against docs/metrics.schema.json
-  clang                 # scripts/fuzz.sh: the fuzz build (fuzz/) needs Clang for libFuzzer
+  clang                 # the sanitizer tree (scripts/sanitizer-tree.sh): twice as fast as GCC there, and libFuzzer
   libclang-rt-14-dev    # libFuzzer, ASan and UBSan runtimes (libclang_rt.fuzzer-x86_64.a)
 )
 

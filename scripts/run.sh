@@ -7,7 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 jobs=$(nproc 2>/dev/null || echo 2)
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCABLEFIT_BUILD_TESTS=OFF -DCABLEFIT_BUILD_BENCH=OFF
+bash scripts/cmake-tree.sh build -DCMAKE_BUILD_TYPE=Release -DCABLEFIT_BUILD_TESTS=OFF -DCABLEFIT_BUILD_BENCH=OFF
 cmake --build build -j"$jobs" --target cablefit
 mkdir -p out
 for case_file in data/cases/ward_rubber_payout.toml data/cases/ward_nylon_reelin.toml \

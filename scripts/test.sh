@@ -3,10 +3,10 @@
 # (docs/reliability.md):
 #   1. Release build in build/, the whole test suite;
 #   2. the library, command line and fast tests again under AddressSanitizer and
-#      UndefinedBehaviorSanitizer in build-asan/ (-O1; the slow fits and the browser test
-#      are left out there: CABLEFIT_SLOW_TESTS=OFF);
-#   3. each libFuzzer target for 30 s (scripts/fuzz.sh; clang, in build-fuzz/), so that a
-#      reader regression that crashes shows here.
+#      UndefinedBehaviorSanitizer in build-asan/ (clang -O1, scripts/sanitizer-tree.sh; the
+#      slow fits and the browser test are left out there: CABLEFIT_SLOW_TESTS=OFF);
+#   3. each libFuzzer target for 30 s (scripts/fuzz.sh), built in that same tree, so that
+#      a reader regression that crashes shows here.
 # Any failure stops it with a non-zero exit. ~13 minutes on this 2-core machine with the
 # packages installed (docs/performance.md), builds included.
 set -euo pipefail
@@ -15,13 +15,12 @@ bash scripts/install-deps.sh
 jobs=$(nproc 2>/dev/null || echo 2)
 
 echo "== 1/3 Release build and the whole test suite"
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+bash scripts/cmake-tree.sh build -DCMAKE_BUILD_TYPE=Release -DCABLEFIT_BUILD_TESTS=ON -DCABLEFIT_BUILD_BENCH=ON
 cmake --build build -j"$jobs"
 ctest --test-dir build --output-on-failure -j"$jobs"
 
-echo "== 2/3 AddressSanitizer + UndefinedBehaviorSanitizer build and the fast tests"
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCABLEFIT_SANITIZE=ON \
-  -DCABLEFIT_BUILD_BENCH=OFF -DCABLEFIT_SLOW_TESTS=OFF
+echo "== 2/3 AddressSanitizer + UndefinedBehaviorSanitizer build (clang) and the fast tests"
+bash scripts/sanitizer-tree.sh
 cmake --build build-asan -j"$jobs"
 # Leaks are reported too (LeakSanitizer is part of ASan); any report fails its test. Exit
 # code 99 for a report, so that it cannot pass for one of cablefit's own (1 is usage).

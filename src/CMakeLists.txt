@@ -3,17 +3,20 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)
 
 # cablefit_case: the case-file reader on its own (TOML with line and column in every
-# message, its CSV tables, the inputs' SHA-256), so that the fuzz build (fuzz/,
-# CABLEFIT_FUZZ) compiles only what it fuzzes.
+# message, its CSV tables, the inputs' SHA-256), so that the fuzzers (fuzz/,
+# CABLEFIT_FUZZ) build and cover only what they fuzz.
 add_library(cablefit_case case_file.cc toml_section.cc sha256.cc)
 target_include_directories(cablefit_case PUBLIC ${CABLEFIT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(cablefit_case
   PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus  # toml++: src/toml_section.h includes it
   PRIVATE PkgConfig::NETTLE)
+cablefit_fuzz_coverage(cablefit_case)
 
 # cablefit_sim: the forward simulator. Never links or includes Ceres.
 add_library(cablefit_sim
   collocation.cc
+  cable_model.cc
+  model_sampler.cc
   spectral_mesh.cc
   schedules.cc
   cable_system.cc

@@ -21,22 +21,20 @@
 //
 // Templated on the scalar T of the coefficients and state (double or ceres::Jet, which
 // arrives only through the parameter). A model holds scratch space: use one per thread.
+// The member definitions are in src/cable_model_impl.h: CableModel<double> is compiled
+// once (src/cable_model.cc) and every other file links to it; a file that needs another
+// scalar (the fit's Jets) includes the definitions itself.
 #pragma once
 
 #include <Eigen/Core>
-#include <algorithm>
-#include <cmath>
-#include <numbers>
 #include <string>
-#include <unsupported/Eigen/AutoDiff>
+#include <type_traits>
 #include <vector>
 
 #include "src/cable_system.h"
+#include "src/ode.h"
 #include "src/spectral_mesh.h"
 #include "src/state_layout.h"
-#include "src/constitutive.h"
-#include "src/error.h"
-#include "src/ode.h"
 
 namespace cablefit {
 
@@ -64,28 +62,7 @@ class CableModel {
   // lambda0: the unstretched length at t = 0 (the schedule's displacement is added to it,
   // or it is the initial value of the lambda state).
   CableModel(const CableSystem& system, const Coefficients<T>& coefficients, const SpectralMesh& mesh,
-             double lambda0)
-      : sys_(system), c_(coefficients), mesh_(mesh), lambda0_(lambda0),
-        stretched_speed_(system.speed_reference == LengthReference::kStretched),
-        layout_(mesh.n, system.end0 == EndKind::kSphere, stretched_speed_) {
-    ws_.Resize(mesh_.num_nodes(), mesh_.elements * mesh_.points_per_element());
-    // Per node: its element and local point (the first element that holds it), and at an
-    // interface the two elements' shares of the lumped weight.
-    const int p = mesh_.degree, points = p + 1;
-    local_.resize(mesh_.num_nodes());
-    for (int j = 0; j <= mesh_.n; ++j) {
-      const int e = std::min(j / p, mesh_.elements - 1);
-      NodeLocal& nl = local_[j];
-      nl.element = e;
-      nl.point = j - e * p;
-      nl.k = e * points + nl.point;
-      if (mesh_.IsInterface(j)) {
-        nl.k_left = (e - 1) * points + p;
-        nl.share_left = mesh_.element_length[e - 1] * mesh_.reference.weight[p] / mesh_.weight[j];
-        nl.share_right = mesh_.element_length[e] * mesh_.reference.weight[0] / mesh_.weight[j];
-      }
-    }
-  }
+             double lambda0);
 
   int num_nodes() const { return mesh_.num_nodes(); }
   int Size() const { return layout_.size(); }
@@ -96,24 +73,17 @@ class CableModel {
   const Coefficients<T>& coefficients() const { return c_; }
   double lambda0() const { return lambda0_; }
 
-  void Rhs(double t, const T* y, T* dydt) const { Kernel<T>(t, y, dydt, ws_); }
+  void Rhs(double t, const T* y, T* dydt) const;
 
   // Evaluates the RHS and leaves the per-node quantities (tensions, stretches, positions
   // including the prescribed and anchored nodes) in the returned workspace.
-  const CableWorkspace<T>& Evaluate(double t, const T* y, T* dydt) const {
-    Kernel<T>(t, y, dydt, ws_);
-    return ws_;
-  }
+  const CableWorkspace<T>& Evaluate(double t, const T* y, T* dydt) const;
 
-  std::vector<double> Breakpoints() const {
-    std::vector<double> b = sys_.winch.Breakpoints();
-    const std::vector<double> top = sys_.top.Breakpoints();
-    b.insert(b.end(), top.begin(), top.end());
-    std::sort(b.begin(), b.end());
-    return b;
-  }
+  // The times where the winch or the top motion has a kink or a jump, sorted.
+  std::vector<double> Breakpoints() const;
 
-  std::string DescribeComponent(int i) const { return layout_.Describe(i, EndName(sys_.end0)); }
+  // "node 3 velocity y": names state component i for messages.
+  std::string DescribeComponent(int i) const;
 
   // Estimate of the spectral radius of the Jacobian (model.md §4.1): the fastest axial
   // mode, omega ~ c kappa / lambda with c = sqrt(K/m) at the stiffest node, plus the rate
@@ -122,84 +92,17 @@ class CableModel {
   // radius on the bundled cases, and the step every earlier result was computed with);
   // otherwise the mesh's held-ends wavenumber (src/spectral_mesh.h), which an anchor
   // makes exact and interfaces need (twice 1.2 / (J sigma_1)).
-  double MaxFrequency(double t, const T* y) const {
-    const int points = mesh_.points_per_element();
-    const Vec2 u = sys_.top.Position(t);
-    const double lambda =
-        ValueOf(stretched_speed_ ? y[layout_.Length()] : T(lambda0_ + sys_.winch.Displacement(t)));
-    // A compressed node is stiff under law P (K = EA/e^2) only if compression is allowed;
-    // under zero/smooth handling it carries nothing.
-    const double floor = sys_.options.compression == Compression::kAllow ? 1e-3 : 1.0;
-    double k_max = 0.0;
-    for (int el = 0; el < mesh_.elements; ++el) {
-      const double* d = mesh_.d[el].data();
-      for (int i = 0; i < points; ++i) {
-        double qx = 0, qy = 0;
-        for (int m = 0; m < points; ++m) {
-          const int j = mesh_.Node(el, m);
-          const Vec2 pos = j == mesh_.n ? u : NodePositionValue(j, y);
-          qx += d[i * points + m] * pos[0];
-          qy += d[i * points + m] * pos[1];
-        }
-        const double e = std::max(std::hypot(qx, qy) / lambda, floor);
-        k_max = std::max(k_max, AxialStiffness(e, ValueOf(c_.EA), sys_.options.law));
-      }
-    }
-    const bool calibrated = mesh_.elements == 1 && sys_.end0 == EndKind::kSphere;
-    const double wavenumber = calibrated ? 1.2 / (mesh_.reference.sigma[1] * lambda) : mesh_.held_ends_wavenumber / lambda;
-    const double c = std::sqrt(k_max / sys_.m);
-    return c * wavenumber + sys_.options.axial_damping_Ns * wavenumber * wavenumber / sys_.m;
-  }
+  double MaxFrequency(double t, const T* y) const;
 
   // df/dy by forward-mode differentiation (Eigen's AutoDiffScalar, 8 directions a pass).
   void Jacobian(double t, const double* y, Eigen::MatrixXd* jacobian) const
-    requires std::is_same_v<T, double>
-  {
-    using Ad = Eigen::AutoDiffScalar<Eigen::Matrix<double, 8, 1>>;
-    const int size = Size();
-    jacobian->resize(size, size);
-    CableWorkspace<Ad> ws;
-    ws.Resize(num_nodes(), mesh_.elements * mesh_.points_per_element());
-    std::vector<Ad> ya(size), fa(size);
-    for (int start = 0; start < size; start += 8) {
-      for (int i = 0; i < size; ++i) {
-        ya[i] = Ad(y[i]);
-        ya[i].derivatives().setZero();
-        if (i >= start && i < start + 8) ya[i].derivatives()[i - start] = 1.0;
-      }
-      Kernel<Ad>(t, ya.data(), fa.data(), ws);
-      for (int i = 0; i < size; ++i)
-        for (int k = 0; k < 8 && start + k < size; ++k) (*jacobian)(i, start + k) = fa[i].derivatives()[k];
-    }
-  }
+    requires std::is_same_v<T, double>;
 
   // The discrete energy of model.md §3.3 (fixed lambda and top, no current), double only:
   // kinetic and gravity energy on the lumped nodal weights, strain energy by each element's
   // quadrature of its own (one-sided) stretch.
   double Energy(double t, const double* y) const
-    requires std::is_same_v<T, double>
-  {
-    std::vector<double> f(Size());
-    Kernel<double>(t, y, f.data(), ws_);
-    const int n = mesh_.n, points = mesh_.points_per_element();
-    const double lambda = ws_.lambda, ma = c_.Cm * sys_.rho * sys_.a;
-    const double mx = sys_.mass + c_.CLm * sys_.rho * sys_.volume;
-    double sum = 0;
-    for (int j = 0; j <= n; ++j) {
-      const double nx = ws_.ty[j], ny = -ws_.tx[j];
-      const double vn = ws_.vx[j] * nx + ws_.vy[j] * ny;
-      const double kinetic = 0.5 * sys_.m * (ws_.vx[j] * ws_.vx[j] + ws_.vy[j] * ws_.vy[j]) + 0.5 * ma * vn * vn;
-      sum += mesh_.weight[j] * (kinetic + sys_.CableWetWeight() * ws_.py[j]);
-    }
-    for (int el = 0; el < mesh_.elements; ++el)
-      for (int l = 0; l < points; ++l)
-        sum += mesh_.element_length[el] * mesh_.reference.weight[l] *
-               StrainEnergy((mesh_.elements == 1 ? ws_.e : ws_.le)[el * points + l], c_.EA, sys_.options.law);
-    double energy = lambda * sum;
-    if (sys_.end0 == EndKind::kSphere)
-      energy += 0.5 * mx * (ws_.vx[0] * ws_.vx[0] + ws_.vy[0] * ws_.vy[0]) + sys_.SphereWetWeight() * ws_.py[0];
-    return energy;
-  }
+    requires std::is_same_v<T, double>;
 
  private:
   struct NodeLocal {
@@ -208,259 +111,22 @@ class CableModel {
     double share_left = 0.0, share_right = 0.0;  // J w / W of the left and right element
   };
 
-  // The value at node j from the local values: the element's own, or at an interface the
-  // weight-average of the two one-sided values.
   template <typename S>
-  S Gather(const S* local, int j) const {
-    const NodeLocal& nl = local_[j];
-    if (nl.k_left < 0) return local[nl.k];
-    return nl.share_left * local[nl.k_left] + nl.share_right * local[nl.k];
-  }
-
-  // sum_k row[k] x[k] and sum_k row[k] y[k] in one pass, in that order (the order K = 1
-  // has always summed in; one pass over both keeps the Jet kernels as fast as before).
+  S Gather(const S* local, int j) const;
   template <typename S>
-  static void RowTimes(const double* row, const S* x, const S* y, int count, S* sx, S* sy) {
-    S a(0.0), b(0.0);
-    for (int k = 0; k < count; ++k) {
-      a += row[k] * x[k];
-      b += row[k] * y[k];
-    }
-    *sx = a;
-    *sy = b;
-  }
-
-  // A node's position from the state, or the anchor's (the top is the caller's).
-  Vec2 NodePositionValue(int j, const T* y) const {
-    if (!layout_.HasState(j)) return sys_.anchor;
-    return {ValueOf(y[layout_.Position(j, 0)]), ValueOf(y[layout_.Position(j, 1)])};
-  }
-
-  // Strain, unit tangent: from Q = dr/ds, with the stretch floored at 1e-8.
+  static void RowTimes(const double* row, const S* x, const S* y, int count, S* sx, S* sy);
+  Vec2 NodePositionValue(int j, const T* y) const;
   template <typename S>
-  void Tangent(double t, int node, const S& qx, const S& qy, S* e, S* tx, S* ty) const {
-    using std::sqrt;
-    S stretch = sqrt(qx * qx + qy * qy);
-    if (ValueOf(stretch) < 1e-8) stretch = S(1e-8);
-    // No cable stretches a hundredfold: such a node means the integration has lost
-    // stability (law P keeps Te < EA, so a blow-up stays bounded and would go unseen).
-    if (!(ValueOf(stretch) < kMaxStretch)) ThrowUnphysicalStretch(t, node, ValueOf(stretch));
-    *e = stretch;
-    *tx = qx / stretch;
-    *ty = qy / stretch;
-  }
-
+  void Tangent(double t, int node, const S& qx, const S& qy, S* e, S* tx, S* ty) const;
   template <typename S>
-  void Kernel(double t, const S* y, S* dydt, CableWorkspace<S>& w) const {
-    using std::abs;
-    using std::sqrt;
-    const int n = mesh_.n, p = mesh_.degree, points = p + 1, elements = mesh_.elements;
-    const ModelOptions& opt = sys_.options;
-    const double rho = sys_.rho, a = sys_.a, m = sys_.m;
-    const Vec2 top = sys_.top.Position(t), top_velocity = sys_.top.Velocity(t);
-    const double cx = sys_.current[0], cy = sys_.current[1];
-    const int first = layout_.first_free_node();
-    const bool sphere = sys_.end0 == EndKind::kSphere;
-    // One element: its local values are the nodal ones, so they are written there directly
-    // (no gathering: the single-element kernel costs what it always did).
-    const bool single = elements == 1;
-    S* lqx = single ? w.qx.data() : w.lqx.data();
-    S* lqy = single ? w.qy.data() : w.lqy.data();
-    S* le = single ? w.e.data() : w.le.data();
-    S* ltx = single ? w.tx.data() : w.ltx.data();
-    S* lty = single ? w.ty.data() : w.lty.data();
-    S* ldvx = single ? w.dvx.data() : w.ldvx.data();
-    S* ldvy = single ? w.dvy.data() : w.ldvy.data();
-    S* lte = single ? w.te.data() : w.lte.data();
-    S* lfx = single ? w.fx.data() : w.lfx.data();
-    S* lfy = single ? w.fy.data() : w.lfy.data();
-
-    // 1. Positions, lambda; per element Q = D_e P / lambda, stretch and unit tangent.
-    for (int j = first; j < n; ++j) {
-      const int i = layout_.Position(j, 0);
-      w.px[j] = y[i];
-      w.py[j] = y[i + 1];
-    }
-    if (!sphere) {
-      w.px[0] = S(sys_.anchor[0]);
-      w.py[0] = S(sys_.anchor[1]);
-    }
-    w.px[n] = S(top[0]);
-    w.py[n] = S(top[1]);
-    w.lambda = stretched_speed_ ? y[layout_.Length()] : S(lambda0_ + sys_.winch.Displacement(t));
-    if (!(ValueOf(w.lambda) > 0.02 * lambda0_)) ThrowCableUsedUp(t, ValueOf(w.lambda));
-    const S inv_lambda = 1.0 / w.lambda;
-    for (int el = 0; el < elements; ++el) {
-      const double* d = mesh_.d[el].data();
-      const int base = el * p;
-      for (int l = 0; l < points; ++l) {
-        const double* row = d + l * points;
-        const int k = el * points + l;
-        S qx, qy;
-        RowTimes(row, &w.px[base], &w.py[base], points, &qx, &qy);
-        lqx[k] = qx * inv_lambda;
-        lqy[k] = qy * inv_lambda;
-        Tangent(t, base + l, lqx[k], lqy[k], &le[k], &ltx[k], &lty[k]);
-      }
-    }
-    for (int j = 0; j <= n && !single; ++j) {
-      if (local_[j].k_left < 0) {
-        const int k = local_[j].k;
-        w.qx[j] = lqx[k];
-        w.qy[j] = lqy[k];
-        w.e[j] = le[k];
-        w.tx[j] = ltx[k];
-        w.ty[j] = lty[k];
-      } else {  // interface: the tangent of the weight-averaged derivative
-        w.qx[j] = Gather(lqx, j);
-        w.qy[j] = Gather(lqy, j);
-        Tangent(t, j, w.qx[j], w.qy[j], &w.e[j], &w.tx[j], &w.ty[j]);
-      }
-    }
-    // 2. Pay-out rate and the velocity of the material at the ends.
-    const double speed = sys_.winch.Speed(t);
-    w.lambda_dot = stretched_speed_ ? S(speed / w.e[n]) : S(speed);
-    for (int j = first; j < n; ++j) {
-      const int i = layout_.Velocity(j, 0);
-      w.vx[j] = y[i];
-      w.vy[j] = y[i + 1];
-    }
-    if (!sphere) {  // the anchor holds the material at s = 0 (sigma_0 = 0: no transport)
-      w.vx[0] = S(0.0);
-      w.vy[0] = S(0.0);
-    }
-    w.vx[n] = top_velocity[0] - w.lambda_dot * w.qx[n];
-    w.vy[n] = top_velocity[1] - w.lambda_dot * w.qy[n];
-    // 3. Per element D V, tension (with Kelvin–Voigt damping on de/dt = t . D V / lambda),
-    //    F = Te t; their nodal values.
-    for (int el = 0; el < elements; ++el) {
-      const double* d = mesh_.d[el].data();
-      const int base = el * p;
-      for (int l = 0; l < points; ++l) {
-        const double* row = d + l * points;
-        S dvx, dvy;
-        RowTimes(row, &w.vx[base], &w.vy[base], points, &dvx, &dvy);
-        const int k = el * points + l;
-        ldvx[k] = dvx;
-        ldvy[k] = dvy;
-        S eps = LawStrain<S>(le[k], opt.law);
-        if (opt.axial_damping_Ns > 0)  // Kelvin–Voigt: c_v de/dt, de/dt = t . D V / lambda
-          eps += (opt.axial_damping_Ns / c_.EA) * (ltx[k] * dvx + lty[k] * dvy) * inv_lambda;
-        const S te = c_.EA * CompressionHandled<S>(eps, opt.compression, sys_.smooth_delta);
-        lte[k] = te;
-        lfx[k] = te * ltx[k];
-        lfy[k] = te * lty[k];
-      }
-    }
-    for (int j = 0; j <= n && !single; ++j) {
-      w.dvx[j] = Gather(ldvx, j);
-      w.dvy[j] = Gather(ldvy, j);
-      w.te[j] = Gather(lte, j);
-      w.fx[j] = Gather(lfx, j);
-      w.fy[j] = Gather(lfy, j);
-    }
-    // d/ds F at the nodes with an equation: the strong derivative inside an element; at an
-    // interface the assembled weak divergence, the weight-averaged one-sided derivatives
-    // plus the jump of the flux over the lumped weight.
-    for (int j = first; j < n; ++j) {
-      const NodeLocal& nl = local_[j];
-      // Row l of D_el times the element's local flux values.
-      const auto derivative = [&](int el, int l, S* sx, S* sy) {
-        RowTimes(mesh_.d[el].data() + l * points, lfx + el * points, lfy + el * points, points, sx, sy);
-      };
-      if (nl.k_left < 0) {
-        S sx, sy;
-        derivative(nl.element, nl.point, &sx, &sy);
-        w.dfx[j] = sx * inv_lambda;
-        w.dfy[j] = sy * inv_lambda;
-      } else {
-        const double inv_w = 1.0 / mesh_.weight[j];
-        S lx, ly, rx, ry;
-        derivative(nl.element - 1, p, &lx, &ly);
-        derivative(nl.element, 0, &rx, &ry);
-        w.dfx[j] = (nl.share_left * lx + nl.share_right * rx + (lfx[nl.k] - lfx[nl.k_left]) * inv_w) * inv_lambda;
-        w.dfy[j] = (nl.share_left * ly + nl.share_right * ry + (lfy[nl.k] - lfy[nl.k_left]) * inv_w) * inv_lambda;
-      }
-    }
-    // 4-6. Forces and accelerations at the nodes with state.
-    const T ma = c_.Cm * (rho * a);
-    const double buoyancy = (rho * a - m) * sys_.g;
-    const double normal_drag_scale = rho * std::sqrt(a / std::numbers::pi);
-    const double tangential_drag_scale = rho * std::sqrt(std::numbers::pi * a);
-    for (int j = first; j < n; ++j) {
-      const S& tx = w.tx[j];
-      const S& ty = w.ty[j];
-      const S nx = ty, ny = -tx;
-      const S ux = cx - w.vx[j], uy = cy - w.vy[j];
-      const S un = ux * nx + uy * ny, ut = ux * tx + uy * ty;
-      const S sqrt_e = sqrt(w.e[j]);
-      S normal = (c_.Cn * normal_drag_scale) * sqrt_e * abs(un) * un;
-      if (opt.rotation_term) {
-        const S tdot_n = (nx * w.dvx[j] + ny * w.dvy[j]) * inv_lambda / w.e[j];
-        normal -= ma * tdot_n * ut;
-      }
-      const S tangential = (c_.Ct * tangential_drag_scale) * sqrt_e * abs(ut) * ut;
-      const S fx = w.dfx[j] + normal * nx + tangential * tx;
-      const S fy = w.dfy[j] + buoyancy + normal * ny + tangential * ty;
-      S ax, ay;
-      if (j > 0) {
-        const S ft = fx * tx + fy * ty, fn = fx * nx + fy * ny;
-        const S at = ft / m, an = fn / (m + ma);
-        ax = at * tx + an * nx;
-        ay = at * ty + an * ny;
-      } else {
-        SphereAcceleration(w, fx, fy, nx, ny, ma, &ax, &ay);
-      }
-      // 7. Moving-coordinate transport terms.
-      const S transport = mesh_.sigma[j] * w.lambda_dot;
-      const int ip = layout_.Position(j, 0), iv = layout_.Velocity(j, 0);
-      dydt[ip] = w.vx[j] + transport * w.qx[j];
-      dydt[ip + 1] = w.vy[j] + transport * w.qy[j];
-      dydt[iv] = ax + transport * inv_lambda * w.dvx[j];
-      dydt[iv + 1] = ay + transport * inv_lambda * w.dvy[j];
-    }
-    if (stretched_speed_) dydt[layout_.Length()] = w.lambda_dot;
-  }
+  void Kernel(double t, const S* y, S* dydt, CableWorkspace<S>& w) const;
+  template <typename S>
+  void SphereAcceleration(const CableWorkspace<S>& w, const S& f0x, const S& f0y, const S& nx, const S& ny,
+                          const T& ma, S* ax, S* ay) const;
+  [[noreturn]] void ThrowUnphysicalStretch(double t, int node, double e) const;
+  [[noreturn]] void ThrowCableUsedUp(double t, double lambda) const;
 
   static constexpr double kMaxStretch = 100.0;
-
-  [[noreturn]] void ThrowUnphysicalStretch(double t, int node, double e) const {
-    throw NumericalError("integration diverged at t = " + FormatNumber(t) + " s: node " + std::to_string(node) +
-                         " is stretched to e = " + FormatNumber(e) +
-                         " (unphysical: the scheme has lost stability; reduce numerics.step_s or safety)");
-  }
-  [[noreturn]] void ThrowCableUsedUp(double t, double lambda) const {
-    throw NumericalError("at t = " + FormatNumber(t) + " s the winch has reeled in all but " +
-                         FormatNumber(lambda) + " m of the " + FormatNumber(lambda0_) +
-                         " m of cable (less than 2% left): shorten numerics.duration_s or the schedule");
-  }
-
-  // Sphere node: weak form (E3) + w0 (E1), or the paper's strong form (E3) alone.
-  template <typename S>
-  void SphereAcceleration(const CableWorkspace<S>& w, const S& f0x, const S& f0y, const S& nx,
-                          const S& ny, const T& ma, S* ax, S* ay) const {
-    using std::sqrt;
-    const double rho = sys_.rho, vs = sys_.volume, mass = sys_.mass;
-    const T mx = mass + c_.CLm * (rho * vs);
-    const T kd = 0.5 * c_.CD * rho * std::numbers::pi * sys_.radius * sys_.radius;
-    const S ux = sys_.current[0] - w.vx[0], uy = sys_.current[1] - w.vy[0];
-    const S uu = ux * ux + uy * uy;
-    // |u| has an infinite derivative at u = 0 while |u| u does not: branch on the value.
-    const S speed = ValueOf(uu) > 0.0 ? S(sqrt(uu)) : S(0.0);
-    S fsx = w.fx[0] + kd * speed * ux;
-    S fsy = w.fy[0] + (rho * vs - mass) * sys_.g + kd * speed * uy;
-    if (sys_.options.sphere_node == SphereNode::kStrong) {
-      *ax = fsx / mx;
-      *ay = fsy / mx;
-      return;
-    }
-    const S omega0 = w.lambda * mesh_.weight[0];
-    const S alpha = mx + omega0 * sys_.m, beta = omega0 * ma;
-    const S rx = fsx + omega0 * f0x, ry = fsy + omega0 * f0y;
-    const S rn = (rx * nx + ry * ny) * (beta / (alpha + beta));
-    *ax = (rx - rn * nx) / alpha;
-    *ay = (ry - rn * ny) / alpha;
-  }
 
   CableSystem sys_;
   Coefficients<T> c_;
@@ -471,5 +137,8 @@ class CableModel {
   std::vector<NodeLocal> local_;
   mutable CableWorkspace<T> ws_;
 };
+
+// Compiled once, in src/cable_model.cc.
+extern template class CableModel<double>;
 
 }  // namespace cablefit

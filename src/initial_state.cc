@@ -6,7 +6,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "src/cable_model.h"
+#include "src/cable_model_impl.h"  // also CableModel<AutoDiffScalar> for dA/dc
 #include "src/constitutive.h"
 #include "src/error.h"
 #include "src/statics.h"

@@ -12,22 +12,17 @@
 // output at the requested time; its time derivative (for per-history time shifts) is the
 // central difference of the same cubic, which is exact up to O(delta^2 y''') = 1e-8
 // relative with delta = 1e-4 of the step.
+//
+// The definition of SampleModel is in src/model_sampler_impl.h: the double instantiation
+// is compiled once (src/model_sampler.cc); the fit's Jet passes include the definition.
 #pragma once
 
-#include <algorithm>
-#include <cmath>
-#include <numeric>
-#include <type_traits>
 #include <vector>
 
-#include "src/cable_model.h"
 #include "src/cable_system.h"
-#include "src/error.h"
-#include "src/initial_state.h"
-#include "src/integrator_sdirk3.h"
-#include "src/model_integration.h"
+#include "src/case_spec.h"
+#include "src/ode.h"
 #include "src/quantity.h"
-#include "src/spectral_mesh.h"
 
 namespace cablefit {
 
@@ -43,32 +38,9 @@ struct ModelSamples {
   IntegratorStats stats;                // of the run that produced them
 };
 
-// The quantity of a request from a model evaluation's workspace.
-template <typename S>
-S QuantityOf(const CableWorkspace<S>& w, Quantity q) {
-  const int n = static_cast<int>(w.te.size()) - 1;
-  switch (q) {
-    case Quantity::kTopTension: return w.te[n];
-    case Quantity::kSphereTension: return w.te[0];
-    case Quantity::kSphereX: return w.px[0];
-    case Quantity::kSphereY: return w.py[0];
-    case Quantity::kSphereVx: return w.vx[0];
-    case Quantity::kSphereVy: return w.vy[0];
-  }
-  return w.te[n];
-}
-
 // The case with the coefficient values c written into it (so that every derived
 // quantity and check sees them).
-inline CaseSpec WithCoefficients(CaseSpec spec, const Coefficients<double>& c) {
-  spec.cable.EA_N = c.EA;
-  spec.cable.Cn = c.Cn;
-  spec.cable.Ct = c.Ct;
-  spec.cable.Cm = c.Cm;
-  spec.sphere.CD = c.CD;
-  spec.sphere.CLm = c.CLm;
-  return spec;
-}
+CaseSpec WithCoefficients(CaseSpec spec, const Coefficients<double>& c);
 
 // The case the model of a fit integrates for coefficients c up to model time
 // `last_time_s`: the coefficients written in; the smooth compression law's automatic delta
@@ -77,21 +49,7 @@ inline CaseSpec WithCoefficients(CaseSpec spec, const Coefficients<double>& c) {
 // disagree with them in slack phases); the duration reaching the last sample; and an
 // SDIRK3 run on its fixed grid, with the grid's default step written out (1e-3 s). It is
 // what fit.json records, so that the fitted curve can be re-simulated from it.
-inline CaseSpec ModelCase(const CaseSpec& spec_in, const Coefficients<double>& c, double last_time_s) {
-  CaseSpec spec = WithCoefficients(spec_in, c);
-  if (spec.model.compression == Compression::kSmooth && !IsGiven(spec.model.smooth_strain_scale))
-    spec.model.smooth_strain_scale = MakeCableSystem(spec_in).smooth_delta;
-  spec.numerics.duration_s = std::max(spec.numerics.duration_s, last_time_s);
-  if (spec.numerics.integrator == IntegratorKind::kSdirk3 && !IsGiven(spec.numerics.step_s))
-    spec.numerics.step_s = internal::kSdirk3DefaultStep;
-  return spec;
-}
-
-inline double ValuePart(double x) { return x; }
-template <typename T>
-double ValuePart(const T& x) {
-  return x.a;
-}
+CaseSpec ModelCase(const CaseSpec& spec_in, const Coefficients<double>& c, double last_time_s);
 
 // Simulates spec with coefficients c up to the last request and samples every request.
 // T is double or a ceres::Jet whose derivative components the caller seeded in the
@@ -99,87 +57,9 @@ double ValuePart(const T& x) {
 // InputError / NumericalError as Simulate does.
 template <typename T>
 ModelSamples<T> SampleModel(const CaseSpec& spec_in, const Coefficients<T>& c,
-                            const std::vector<SampleRequest>& requests) {
-  constexpr bool kJet = !std::is_same_v<T, double>;
-  const Coefficients<double> values{ValuePart(c.EA), ValuePart(c.Cn), ValuePart(c.Ct),
-                                    ValuePart(c.Cm), ValuePart(c.CD), ValuePart(c.CLm)};
-  double last = 0.0;
-  for (const SampleRequest& r : requests) last = std::max(last, r.time_s);
-  const CaseSpec spec = ModelCase(spec_in, values, last);
-  const CableSystem sys = MakeCableSystem(spec);
-  const SpectralMesh mesh = MakeSpectralMesh(spec.numerics);
-  const InitialState init = MakeInitialState(spec, sys, mesh);
+                            const std::vector<SampleRequest>& requests);
 
-  CableModel<T> model(sys, c, mesh, init.lambda0);
-  CableModel<double> value_model(sys, values, mesh, init.lambda0);
-  VectorX<T> y(init.y.size());
-  if constexpr (kJet) {
-    const Eigen::MatrixXd dy0 = InitialStateSensitivity(spec, sys, mesh, init);
-    for (int i = 0; i < y.size(); ++i) {
-      y[i] = T(init.y[i]);
-      for (int k = 0; k < 6; ++k) {
-        const T* ck[6] = {&c.EA, &c.Cn, &c.Ct, &c.Cm, &c.CD, &c.CLm};
-        y[i].v += dy0(i, k) * ck[k]->v;
-      }
-    }
-  } else {
-    y = init.y;
-  }
-
-  // Requests in time order.
-  std::vector<size_t> order(requests.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](size_t a, size_t b) { return requests[a].time_s < requests[b].time_s; });
-  ModelSamples<T> out;
-  out.value.assign(requests.size(), T(0.0));
-  out.time_derivative.assign(requests.size(), 0.0);
-  size_t next = 0;
-  VectorX<T> state(y.size()), slope(y.size());
-  VectorX<double> yd(y.size()), fd(y.size());
-
-  // Before t = 0 the system is at rest in its initial state.
-  {
-    const CableWorkspace<T>& w = model.Evaluate(0.0, y.data(), slope.data());
-    while (next < order.size() && requests[order[next]].time_s <= 0.0) {
-      out.value[order[next]] = QuantityOf(w, requests[order[next]].quantity);
-      ++next;
-    }
-  }
-  const IntegratorOptions options = IntegratorOptionsFor(spec.numerics);
-
-  // The time derivative of a quantity on a step's dense output, by the central difference
-  // of the cubic (one-sided at the step's ends).
-  auto value_at = [&](const DenseStep<T>& step, double t, Quantity q) {
-    const double tt = std::clamp(t, step.t0, step.t1);
-    const double s = step.t1 > step.t0 ? (tt - step.t0) / (step.t1 - step.t0) : 1.0;
-    const double h = step.t1 - step.t0;
-    const double s2 = s * s, s3 = s2 * s;
-    const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
-    for (int i = 0; i < yd.size(); ++i)
-      yd[i] = h00 * ValuePart((*step.y0)[i]) + h10 * h * ValuePart((*step.f0)[i]) + h01 * ValuePart((*step.y1)[i]) +
-              h11 * h * ValuePart((*step.f1)[i]);
-    return QuantityOf(value_model.Evaluate(tt, yd.data(), fd.data()), q);
-  };
-
-  auto observer = [&](const DenseStep<T>& step) {
-      while (next < order.size() && requests[order[next]].time_s <= step.t1) {
-        const SampleRequest& r = requests[order[next]];
-        step.Evaluate(r.time_s, &state);
-        const CableWorkspace<T>& w = model.Evaluate(r.time_s, state.data(), slope.data());
-        out.value[order[next]] = QuantityOf(w, r.quantity);
-        const double delta = 1e-4 * (step.t1 - step.t0);
-        const double lo = std::max(step.t0, r.time_s - delta), hi = std::min(step.t1, r.time_s + delta);
-        if (hi > lo) out.time_derivative[order[next]] = (value_at(step, hi, r.quantity) - value_at(step, lo, r.quantity)) / (hi - lo);
-        ++next;
-      }
-  };
-  // The implicit scheme carries the Jets through its own Newton iteration (exact
-  // sensitivities with stiffness-free steps), and runs the same iteration and grid on
-  // double for residual-only evaluations.
-  if (next < order.size())
-    out.stats = IntegrateModel(model, value_model, 0.0, spec.numerics.duration_s, &y, options, observer);
-  return out;
-}
+extern template ModelSamples<double> SampleModel(const CaseSpec&, const Coefficients<double>&,
+                                                 const std::vector<SampleRequest>&);
 
 }  // namespace cablefit

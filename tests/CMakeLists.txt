@@ -1,4 +1,4 @@
-# One GTest binary per test file; cablefit_test(NAME [LIBS...] [SLOW]) adds tests/NAME.cc.
+# One GTest binary per test file; cablefit_test(NAME [LIBS...] [SLOW] [NUMERIC]) adds tests/NAME.cc.
 # Each test is labelled with its binary's name, SLOW ones (fits that take seconds in
 # Release, minutes under the sanitizers) with NAME_slow (`ctest -LE slow` leaves them out;
 # one label each, as gtest_discover_tests cannot pass a list). scripts/test.sh runs
@@ -14,6 +14,21 @@ set(CABLEFIT_TEST_DEFINES
   CABLEFIT_SOURCE_DIR="${CABLEFIT_SOURCE_DIR}"
   CABLEFIT_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
+# Helpers compiled once for every test (the template-heavy ones: tests/eigenvalues.h).
+add_library(cablefit_test_support STATIC eigenvalues.cc)
+target_link_libraries(cablefit_test_support PUBLIC cablefit_sim)
+
+# A test file holds test logic; the numerics it exercises are the libraries', compiled at
+# the tree's level (-O3, or -O1 under the sanitizers). So test files compile at -O1 in
+# Release and -O0 under the sanitizers, which halves their build there; the files that
+# instantiate heavy numerics themselves (the kernel on Jets, the integrators on the
+# cable model) are marked NUMERIC and keep the tree's level.
+if(CABLEFIT_SANITIZE)
+  set(CABLEFIT_TEST_OPT -O0)
+else()
+  set(CABLEFIT_TEST_OPT -O1)
+endif()
+
 function(cablefit_test name)
   set(libraries ${ARGN})
   set(label ${name})
@@ -25,7 +40,12 @@ function(cablefit_test name)
     set(label ${name}_slow)
   endif()
   add_executable(${name} ${name}.cc)
-  target_link_libraries(${name} PRIVATE cablefit_sim GTest::gtest_main ${libraries})
+  if("NUMERIC" IN_LIST libraries)
+    list(REMOVE_ITEM libraries NUMERIC)
+  else()
+    target_compile_options(${name} PRIVATE ${CABLEFIT_TEST_OPT})
+  endif()
+  target_link_libraries(${name} PRIVATE cablefit_sim cablefit_test_support GTest::gtest_main ${libraries})
   target_compile_definitions(${name} PRIVATE ${CABLEFIT_TEST_DEFINES})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
 endfunction()
@@ -37,8 +57,8 @@ cablefit_test(statics_test)
 # Spectral elements, the state layout, the anchored end; K = 1 against the replaced kernel.
 cablefit_test(sem_test)
 cablefit_test(modes_test)
-cablefit_test(dynamics_test)
-cablefit_test(jet_test Ceres::ceres)
+cablefit_test(dynamics_test NUMERIC)
+cablefit_test(jet_test Ceres::ceres NUMERIC)
 cablefit_test(reference_data_test nlohmann_json::nlohmann_json)
 cablefit_test(cli_test nlohmann_json::nlohmann_json)
 add_dependencies(cli_test cablefit)

@@ -13,6 +13,7 @@
 #include "fit/fit.h"
 #include "src/model_sampler.h"
 #include "src/case_file.h"
+#include "src/error.h"
 #include "tests/test_support.h"
 
 namespace cablefit {

@@ -8,7 +8,7 @@
 
 #include <cmath>
 
-#include "src/cable_model.h"
+#include "src/cable_model_impl.h"
 #include "src/initial_state.h"
 #include "src/integrate.h"
 #include "src/integrator_sdirk3_jet.h"

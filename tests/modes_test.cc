@@ -10,13 +10,13 @@
 // x block the transverse ones.
 #include <gtest/gtest.h>
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
 #include "src/cable_model.h"
 #include "src/initial_state.h"
+#include "tests/eigenvalues.h"
 #include "tests/test_support.h"
 
 namespace cablefit {
@@ -39,11 +39,11 @@ std::vector<double> ModeFrequencies(const CaseSpec& spec, int axis, double* max_
   Eigen::MatrixXd block(idx.size(), idx.size());
   for (size_t i = 0; i < idx.size(); ++i)
     for (size_t k = 0; k < idx.size(); ++k) block(i, k) = jac(idx[i], idx[k]);
-  Eigen::EigenSolver<Eigen::MatrixXd> solver(block);
+  const Eigen::VectorXcd eigenvalues = testing::Eigenvalues(block);
   std::vector<double> omega;
   double max_re = 0;
-  for (int i = 0; i < solver.eigenvalues().size(); ++i) {
-    const auto ev = solver.eigenvalues()[i];
+  for (int i = 0; i < eigenvalues.size(); ++i) {
+    const auto ev = eigenvalues[i];
     max_re = std::max(max_re, std::fabs(ev.real()));
     if (ev.imag() > 0) omega.push_back(ev.imag());
   }

@@ -12,7 +12,6 @@
 //   the anchored end, at one element and at four, and K- and p-convergence of a dynamic run.
 #include <gtest/gtest.h>
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -22,11 +21,13 @@
 #include <vector>
 
 #include "src/cable_model.h"
+#include "src/error.h"
 #include "src/cable_system.h"
 #include "src/case_file.h"
 #include "src/initial_state.h"
 #include "src/simulation.h"
 #include "src/spectral_mesh.h"
+#include "tests/eigenvalues.h"
 #include "tests/test_support.h"
 
 namespace cablefit {
@@ -189,7 +190,7 @@ TEST(SpectralMesh, FrequencyEstimateBoundsTheSpectralRadius) {
     const CableModel<double> model(sys, sys.coefficients, mesh, init.lambda0);
     Eigen::MatrixXd jacobian;
     model.Jacobian(0.0, init.y.data(), &jacobian);
-    const double radius = Eigen::EigenSolver<Eigen::MatrixXd>(jacobian, false).eigenvalues().cwiseAbs().maxCoeff();
+    const double radius = testing::Eigenvalues(jacobian).cwiseAbs().maxCoeff();
     const double estimate = model.MaxFrequency(0.0, init.y.data());
     EXPECT_GE(estimate, 0.98 * radius) << elements << " x " << degree;
     EXPECT_LE(estimate, 1.3 * radius) << elements << " x " << degree;
