@@ -12,10 +12,11 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <ostream>
 
 #include "fit/experiment.h"
-#include "src/integrator_common.h"
+#include "src/enum_names.h"
 #include "src/model_sampler.h"
 #include "src/spectral_mesh.h"
 #include "reports/handbook.h"
@@ -215,7 +216,8 @@ std::vector<HandbookComparison> HandbookFor(const Handbook& handbook, const std:
       c.high = entry->kind == "range" ? entry->high : v.value;
     }
     // cablefit's Ct is per pi d (surface area): a value per d is divided by pi.
-    if (kind == HandbookCoefficient::kCt && entry->convention == "diameter") {
+    if (kind == HandbookCoefficient::kCt &&
+        ParseName(kCtConventionNames, entry->convention) == CtConvention::kDiameter) {
       c.value /= M_PI;
       c.low /= M_PI;
       c.high /= M_PI;
@@ -320,13 +322,9 @@ void ApplyFitNumerics(const json& je, const std::string& where, Experiment* expe
   const std::string at = where + ": numerics";
   NumericsSpec& numerics = experiment->spec.numerics;
   const std::string integrator = String(n, "integrator", at);
-  bool known = false;
-  for (IntegratorKind kind : {IntegratorKind::kRk4, IntegratorKind::kBs3, IntegratorKind::kAbm4, IntegratorKind::kSdirk3})
-    if (integrator == internal::SchemeName(kind)) {
-      numerics.integrator = kind;
-      known = true;
-    }
-  if (!known) throw InputError(at + ".integrator = \"" + Excerpt(integrator) + "\": not an integrator");
+  const std::optional<IntegratorKind> kind = ParseName(kIntegratorNames, integrator);
+  if (!kind) throw InputError(at + ".integrator = \"" + Excerpt(integrator) + "\": not an integrator");
+  numerics.integrator = *kind;
   numerics.step_s = OptionalNumber(n, "step_s", at);
   numerics.elements = Count(n, "elements", at);
   numerics.degree = Count(n, "degree", at);

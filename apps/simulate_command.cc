@@ -1,13 +1,13 @@
 // cablefit simulate: read a case, run it, print the summary, write HDF5 (and CSV).
 #include <filesystem>
 #include <iostream>
-#include <map>
 #include <string>
 
 #include "apps/command_line.h"
 #include "apps/commands.h"
 #include "src/atomic_file.h"
 #include "src/case_file.h"
+#include "src/enum_names.h"
 #include "src/error.h"
 #include "src/result_writer.h"
 #include "src/simulation.h"
@@ -45,7 +45,7 @@ CLI::App* AddSimulateCommand(CLI::App* app, SimulateOptions* options) {
       ->check(CLI::Range(2, 63))
       ->excludes(nodes);
   command->add_option("--integrator", options->integrator, "Override numerics.integrator")
-      ->check(CLI::IsMember({"rk4", "bs3", "abm4", "sdirk3"}));
+      ->check(CLI::IsMember(Spellings(kIntegratorNames)));
   command->add_option("--step-s", options->step_s, "Override numerics.step_s (fixed step, s)")
       ->check(CLI::PositiveNumber);
   command->add_option("--rtol", options->rtol, "Override numerics.rtol (adaptive schemes)")
@@ -69,13 +69,9 @@ void ApplyNumericsOverrides(const SimulateOptions& options, CaseSpec* spec) {
     numerics.degree = degree;
     numerics.nodes = numerics.elements * numerics.degree + 1;
   }
-  if (!options.integrator.empty()) {
-    const std::map<std::string, IntegratorKind> kinds = {{"rk4", IntegratorKind::kRk4},
-                                                         {"bs3", IntegratorKind::kBs3},
-                                                         {"abm4", IntegratorKind::kAbm4},
-                                                         {"sdirk3", IntegratorKind::kSdirk3}};
-    spec->numerics.integrator = kinds.at(options.integrator);
-  }
+  // CLI11 has checked the spelling (IsMember above).
+  if (!options.integrator.empty())
+    spec->numerics.integrator = ParseName(kIntegratorNames, options.integrator).value();
   if (options.step_s > 0) spec->numerics.step_s = options.step_s;
   if (options.rtol > 0) spec->numerics.rtol = options.rtol;
 }

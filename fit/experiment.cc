@@ -23,6 +23,7 @@
 
 #include "fit/history_csv.h"
 #include "src/case_file.h"
+#include "src/enum_names.h"
 #include "src/error.h"
 #include "src/input_limits.h"
 #include "src/toml_section.h"
@@ -79,11 +80,6 @@ struct Context {
   const CaseSpec* spec;
 };
 
-const std::initializer_list<std::pair<std::string_view, Quantity>> kQuantities = {
-    {"top_tension", Quantity::kTopTension}, {"sphere_tension", Quantity::kSphereTension},
-    {"sphere_x", Quantity::kSphereX},       {"sphere_y", Quantity::kSphereY},
-    {"sphere_vx", Quantity::kSphereVx},     {"sphere_vy", Quantity::kSphereVy}};
-
 const std::vector<std::string_view> kHistoryKeys = {
     "label",       "file",     "quantity", "column", "time_column", "headerless",   "time_units",
     "value_units", "window_s", "sigma",    "sort",   "time_shift",  "time_shift_s", "time_shift_range_s",
@@ -109,8 +105,7 @@ std::pair<double, double> IncreasingPair(const TomlSection& s, std::string_view 
 MeasuredHistory ReadHistory(const Context& context, const toml::table& table, std::size_t index) {
   const TomlSection s(context.file, "history[" + std::to_string(index) + "]", &table, kHistoryKeys);
   MeasuredHistory history;
-  history.quantity =
-      s.Enum<Quantity>("quantity", kQuantities, "", {.required = true, .suggest = true});
+  history.quantity = s.Enum("quantity", kQuantityNames, "", {.required = true, .suggest = true});
   const Dimension dimension = DimensionOf(history.quantity);
   const std::string quantity_text =
       std::string("quantity \"") + QuantityName(history.quantity) + "\"";
@@ -254,12 +249,7 @@ MeasuredHistory ReadHistory(const Context& context, const toml::table& table, st
 
 const char* SiUnit(Quantity q) { return SiUnitName(DimensionOf(q)); }
 
-const char* QuantityName(Quantity q) {
-  for (const auto& [name, value] : kQuantities) {
-    if (value == q) return name.data();
-  }
-  return "?";
-}
+const char* QuantityName(Quantity q) { return NameOf(kQuantityNames, q); }
 
 Experiment ReadExperimentFile(const std::string& path) {
   return ParseExperimentText(ReadInputFile(path, "experiment file"), path);
@@ -303,12 +293,7 @@ Experiment ParseExperimentText(const std::string& text, const std::string& path)
     NumericsSpec& numerics = experiment.spec.numerics;
     ReadMesh(n, &numerics);
     if (n.Has("integrator")) {
-      numerics.integrator = n.Enum<IntegratorKind>("integrator",
-                                                   {{"rk4", IntegratorKind::kRk4},
-                                                    {"bs3", IntegratorKind::kBs3},
-                                                    {"abm4", IntegratorKind::kAbm4},
-                                                    {"sdirk3", IntegratorKind::kSdirk3}},
-                                                   "rk4", {});
+      numerics.integrator = n.Enum("integrator", kIntegratorNames, "rk4");
     }
     numerics.step_s = n.OptionalNumber("step_s", TomlSection::Range::kPositive, numerics.step_s);
     // As in the case file (docs/case-format.md): a step longer than the run is a mistake.

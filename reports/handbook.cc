@@ -29,6 +29,7 @@
 #include <utility>
 #include <vector>
 
+#include "src/enum_names.h"
 #include "src/error.h"
 #include "src/toml_section.h"
 
@@ -237,9 +238,8 @@ HandbookEntry ReadEntry(const std::string& path, const toml::table& table, std::
 
   // Ct differs by a factor pi between the two conventions, so every Ct states its own.
   if (entry.coefficient == HandbookCoefficient::kCt) {
-    entry.convention =
-        s.Enum<std::string_view>("convention", {{"surface_area", "surface_area"}, {"diameter", "diameter"}},
-                                 "", {.required = true, .suggest = true});
+    entry.convention = NameOf(kCtConventionNames, s.Enum("convention", kCtConventionNames, "",
+                                                         {.required = true, .suggest = true}));
   } else if (s.Has("convention")) {
     s.Fail("convention", "only Ct entries have a convention (force per pi d or per d)");
   }

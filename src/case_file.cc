@@ -29,6 +29,7 @@
 #include <toml++/toml.h>
 
 #include "src/collocation.h"
+#include "src/enum_names.h"
 #include "src/error.h"
 #include "src/input_limits.h"
 #include "src/sha256.h"
@@ -214,10 +215,7 @@ void ReadCable(const Context& context, const toml::table& root, CableSpec* cable
   cable->EA_N = s.RequiredNumber("EA_N", Range::kPositive);
   cable->Cn = s.RequiredNumber("Cn", Range::kNonNegative);
   const double ct = s.RequiredNumber("Ct", Range::kNonNegative);
-  cable->ct_convention_in_file = s.Enum<CtConvention>(
-      "Ct_convention",
-      {{"surface_area", CtConvention::kSurfaceArea}, {"diameter", CtConvention::kDiameter}},
-      "surface_area");
+  cable->ct_convention_in_file = s.Enum("Ct_convention", kCtConventionNames, "surface_area");
   // CaseSpec keeps the surface-area convention, 1/2 rho Ct pi d |u_t| u_t.
   cable->Ct = cable->ct_convention_in_file == CtConvention::kDiameter ? ct / kPi : ct;
   cable->Cm = s.RequiredNumber("Cm", Range::kNonNegative);
@@ -449,12 +447,7 @@ void ReadNumericsAndOutput(const Context& context, const toml::table& root, Nume
   const TomlSection s = OpenSection(context.file, root, "numerics", true,
                    {"nodes", "elements", "degree", "integrator", "duration_s", "step_s", "safety", "rtol", "atol"});
   ReadMesh(s, numerics);
-  numerics->integrator = s.Enum<IntegratorKind>("integrator",
-                                                {{"rk4", IntegratorKind::kRk4},
-                                                 {"bs3", IntegratorKind::kBs3},
-                                                 {"abm4", IntegratorKind::kAbm4},
-                                                 {"sdirk3", IntegratorKind::kSdirk3}},
-                                                "rk4");
+  numerics->integrator = s.Enum("integrator", kIntegratorNames, "rk4");
   numerics->duration_s = s.RequiredNumber("duration_s", Range::kPositive);
   numerics->step_s = s.OptionalNumber("step_s", Range::kPositive, kNotGiven);
   if (IsGiven(numerics->step_s) && numerics->step_s > numerics->duration_s) {

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "src/enum_names.h"
 #include "src/error.h"
 #include "src/ode.h"
 
@@ -28,19 +29,7 @@ inline constexpr double kDivergenceBound = 1e12;
 // An adaptive step below this fraction of t1 - t0 is an underflow.
 inline constexpr double kMinRelativeStep = 1e-14;
 
-inline const char* SchemeName(IntegratorKind kind) {
-  switch (kind) {
-    case IntegratorKind::kRk4:
-      return "rk4";
-    case IntegratorKind::kBs3:
-      return "bs3";
-    case IntegratorKind::kAbm4:
-      return "abm4";
-    case IntegratorKind::kSdirk3:
-      return "sdirk3";
-  }
-  return "unknown";
-}
+inline const char* SchemeName(IntegratorKind kind) { return NameOf(kIntegratorNames, kind, "unknown"); }
 
 // "%.10g", enough to tell neighbouring steps apart in a message.
 inline std::string FormatNumber(double x) {

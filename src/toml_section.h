@@ -141,10 +141,13 @@ class TomlSection {
   template <typename E>
   E Enum(std::string_view key, std::initializer_list<std::pair<std::string_view, E>> names,
          std::string_view fallback, const EnumOptions& options = {}) const {
-    std::vector<std::string_view> spellings;
-    spellings.reserve(names.size());
-    for (const auto& name : names) spellings.push_back(name.first);
-    return names.begin()[Choose(key, spellings, fallback, options)].second;
+    return Chosen(key, names, fallback, options);
+  }
+  // The same with a shared table (src/enum_names.h).
+  template <typename E, std::size_t N>
+  E Enum(std::string_view key, const std::array<std::pair<std::string_view, E>, N>& names,
+         std::string_view fallback, const EnumOptions& options = {}) const {
+    return Chosen(key, names, fallback, options);
   }
 
   // Known keys that are present but were never read belong to another kind or option: an
@@ -162,6 +165,15 @@ class TomlSection {
   static bool Before(const Entry& a, const Entry& b);
   void RejectUnknownKeys() const;
   double CheckedNumber(std::string_view key, const toml::node& node, Range range) const;
+
+  template <typename Names>
+  auto Chosen(std::string_view key, const Names& names, std::string_view fallback,
+              const EnumOptions& options) const {
+    std::vector<std::string_view> spellings;
+    spellings.reserve(names.size());
+    for (const auto& name : names) spellings.push_back(name.first);
+    return names.begin()[Choose(key, spellings, fallback, options)].second;
+  }
 
   // The index in `spellings` of the value of `key` (Enum without its template).
   std::size_t Choose(std::string_view key, const std::vector<std::string_view>& spellings,

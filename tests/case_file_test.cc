@@ -13,7 +13,9 @@
 #include <string>
 #include <vector>
 
+#include "src/enum_names.h"
 #include "src/error.h"
+#include "src/integrator_common.h"
 
 namespace cablefit {
 namespace {
@@ -443,6 +445,21 @@ TEST(CaseFile, CtInDiameterConventionIsDividedByPi) {
   const CaseSpec spec = ParseCaseText(text, "ct.toml");
   EXPECT_NEAR(spec.cable.Ct, 0.01, 1e-15);
   EXPECT_EQ(spec.cable.ct_convention_in_file, CtConvention::kDiameter);
+}
+
+// One spelling table per enum (src/enum_names.h): every integrator the table names reads
+// back as its kind, and the name outputs give it (SchemeName) is the one it was read by.
+TEST(CaseFile, EveryIntegratorSpellingReadsAsItsKind) {
+  std::vector<IntegratorKind> seen;
+  for (const auto& [name, kind] : kIntegratorNames) {
+    const std::string text = AddLine(kBase, "numerics", "integrator = \"" + std::string(name) + "\"");
+    EXPECT_EQ(ParseCaseText(text, "integrator.toml").numerics.integrator, kind) << name;
+    EXPECT_EQ(internal::SchemeName(kind), name);
+    EXPECT_EQ(ParseName(kIntegratorNames, name), kind);
+    EXPECT_EQ(std::count(seen.begin(), seen.end(), kind), 0) << name << " repeats a kind";
+    seen.push_back(kind);
+  }
+  EXPECT_EQ(ParseName(kIntegratorNames, "euler"), std::nullopt);
 }
 
 TEST(CaseFile, MassGivesWeightInWater) {
