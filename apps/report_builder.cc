@@ -5,20 +5,17 @@
 // drag-weighted Reynolds numbers (reports/reynolds.h).
 #include "apps/report_builder.h"
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <optional>
 #include <ostream>
 
 #include "fit/experiment.h"
+#include "fit/fit_json.h"
 #include "src/enum_names.h"
 #include "src/model_sampler.h"
-#include "src/spectral_mesh.h"
 #include "reports/handbook.h"
 #include "reports/reynolds.h"
 #include "src/error.h"
@@ -31,70 +28,12 @@ namespace cablefit {
 
 namespace {
 
-using nlohmann::json;
-
 // Samples per history on the comparison grid: fine against every feature of the tests
 // (the sharpest, the buoy's release transient, lasts ~0.1 s of an 8 s record).
 constexpr int kGridSamples = 4000;
 // Figures draw every 4th grid point (1000 intervals on 720 points of width): the page
 // stays small (a few hundred kB per history) with no visible difference.
 constexpr size_t kPlotStride = 4;
-
-json ReadJsonFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot be read (is it a `cablefit fit` output directory?)");
-  try {
-    return json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw InputError(path + ": not valid JSON: " + e.what());
-  }
-}
-
-// Checked access to fit.json: every error names the file and the field.
-const json& Field(const json& j, const char* key, const std::string& where) {
-  if (!j.is_object() || !j.contains(key)) throw InputError(where + ": missing '" + key + "'");
-  return j[key];
-}
-std::string String(const json& j, const char* key, const std::string& where) {
-  const json& v = Field(j, key, where);
-  if (!v.is_string()) throw InputError(where + ": '" + key + "' must be a string");
-  return v.get<std::string>();
-}
-bool Bool(const json& j, const char* key, const std::string& where) {
-  const json& v = Field(j, key, where);
-  if (!v.is_boolean()) throw InputError(where + ": '" + key + "' must be true or false");
-  return v.get<bool>();
-}
-int Count(const json& j, const char* key, const std::string& where) {
-  const json& v = Field(j, key, where);
-  if (!v.is_number_integer() || v.get<long long>() < 0 || v.get<long long>() > 1000000000)
-    throw InputError(where + ": '" + key + "' must be a count (a non-negative integer)");
-  return static_cast<int>(v.get<long long>());
-}
-// A number, or NaN where fit.json wrote null (a value it could not give) or left it out.
-double OptionalNumber(const json& j, const char* key, const std::string& where) {
-  if (!j.is_object() || !j.contains(key) || j[key].is_null()) return std::nan("");
-  if (!j[key].is_number()) throw InputError(where + ": '" + key + "' must be a number or null");
-  return j[key].get<double>();
-}
-double FiniteNumber(const json& j, const char* key, const std::string& where) {
-  const double x = OptionalNumber(j, key, where);
-  if (!std::isfinite(x)) throw InputError(where + ": '" + key + "' must be a finite number");
-  return x;
-}
-const json& Array(const json& j, const char* key, const std::string& where) {
-  const json& v = Field(j, key, where);
-  if (!v.is_array()) throw InputError(where + ": '" + key + "' must be an array");
-  return v;
-}
-std::vector<std::string> Strings(const json& j, const char* key, const std::string& where) {
-  std::vector<std::string> out;
-  for (const json& v : Array(j, key, where)) {
-    if (!v.is_string()) throw InputError(where + ": '" + key + "' must hold strings");
-    out.push_back(v.get<std::string>());
-  }
-  return out;
-}
 
 bool IsTension(Quantity q) { return q == Quantity::kTopTension || q == Quantity::kSphereTension; }
 
@@ -112,13 +51,6 @@ std::string QuantityLabel(Quantity q) {
 
 Coefficients<double> CaseCoefficients(const CaseSpec& s) {
   return {s.cable.EA_N, s.cable.Cn, s.cable.Ct, s.cable.Cm, s.sphere.CD, s.sphere.CLm};
-}
-
-Coefficients<double> FittedCoefficients(const json& e, const std::string& where) {
-  const json& c = Field(e, "coefficients", where);
-  const std::string at = where + ": coefficients";
-  return {FiniteNumber(c, "EA", at), FiniteNumber(c, "Cn", at), FiniteNumber(c, "Ct", at),
-          FiniteNumber(c, "Cm", at), FiniteNumber(c, "CD", at), FiniteNumber(c, "CLm", at)};
 }
 
 // One history's comparison grid.
@@ -270,19 +202,19 @@ Figure ResidualFigure(const HistoryReport& h, const UniformSignal& data, const U
 
 // Digests of the experiment's inputs as fitted (fit.json) and now; a changed file is a
 // warning, since the report re-reads it.
-std::vector<FileProvenance> InputFiles(const json& je, const Experiment& experiment, const std::string& where,
+std::vector<FileProvenance> InputFiles(const RecordedExperiment& recorded, const Experiment& experiment,
                                        std::vector<std::string>* warnings) {
   std::vector<FileProvenance> files;
-  if (je.contains("files")) {
-    for (const json& f : Array(je, "files", where)) {
-      FileProvenance p{String(f, "role", where + ": files"), String(f, "path", where + ": files"), ""};
-      if (f.contains("sha256") && f["sha256"].is_null()) {
+  if (recorded.files) {
+    for (const RecordedInput& f : *recorded.files) {
+      FileProvenance p{f.role, f.path, ""};
+      if (!f.sha256) {
         warnings->push_back(experiment.name + ": " + p.path + " had no SHA-256 at the fit (it was unreadable then)");
         p.sha256 = Sha256File(p.path);
         files.push_back(p);
         continue;
       }
-      p.sha256 = String(f, "sha256", where + ": files");
+      p.sha256 = *f.sha256;
       std::string now;
       try {
         now = Sha256File(p.path);
@@ -311,40 +243,30 @@ std::vector<FileProvenance> InputFiles(const json& je, const Experiment& experim
 // The numerics the fit integrated the experiment with (fit.json "numerics", ModelCase), so
 // that the report's runs are the fitted model's, step for step. A fit.json from before
 // they were recorded: the experiment's own, said in a warning.
-void ApplyFitNumerics(const json& je, const std::string& where, Experiment* experiment,
+void ApplyFitNumerics(const RecordedExperiment& recorded, Experiment* experiment,
                       std::vector<std::string>* warnings) {
-  if (!je.contains("numerics") || je["numerics"].is_null()) {
+  if (!recorded.numerics) {
     warnings->push_back(experiment->name + ": fit.json records no numerics; the report integrates with the "
                         "experiment's, which may differ from the fit's (a frozen explicit step)");
     return;
   }
-  const json& n = Field(je, "numerics", where);
-  const std::string at = where + ": numerics";
+  const RecordedNumerics& n = *recorded.numerics;
   NumericsSpec& numerics = experiment->spec.numerics;
-  const std::string integrator = String(n, "integrator", at);
-  const std::optional<IntegratorKind> kind = ParseName(kIntegratorNames, integrator);
-  if (!kind) throw InputError(at + ".integrator = \"" + Excerpt(integrator) + "\": not an integrator");
-  numerics.integrator = *kind;
-  numerics.step_s = OptionalNumber(n, "step_s", at);
-  numerics.elements = Count(n, "elements", at);
-  numerics.degree = Count(n, "degree", at);
-  if (numerics.elements < 1 || numerics.elements > kMaxMeshNodes - 1 || numerics.degree < kMinNodes - 1 ||
-      numerics.degree > kMaxNodes - 1)
-    throw InputError(at + ": elements = " + std::to_string(numerics.elements) + ", degree = " +
-                     std::to_string(numerics.degree) + " is not a mesh cablefit makes");
+  numerics.integrator = n.integrator;
+  numerics.step_s = n.step_s;
+  numerics.elements = n.elements;
+  numerics.degree = n.degree;
   numerics.nodes = numerics.elements * numerics.degree + 1;
-  numerics.safety = FiniteNumber(n, "safety", at);
-  numerics.rtol = FiniteNumber(n, "rtol", at);
-  numerics.atol = FiniteNumber(n, "atol", at);
-  experiment->spec.model.smooth_strain_scale = OptionalNumber(n, "smooth_strain_scale", at);
+  numerics.safety = n.safety;
+  numerics.rtol = n.rtol;
+  numerics.atol = n.atol;
+  experiment->spec.model.smooth_strain_scale = n.smooth_strain_scale;
 }
 
-ExperimentReport BuildExperiment(const json& je, const std::string& fit_json_path, const Handbook& handbook,
+ExperimentReport BuildExperiment(const RecordedExperiment& recorded, const Handbook& handbook,
                                  std::ostream* progress, std::vector<std::string>* warnings) {
-  const std::string where = fit_json_path + ": experiment";
-  Experiment experiment = ReadExperimentFile(String(je, "path", where));
-  const std::string here = where + " " + experiment.name;
-  ApplyFitNumerics(je, here, &experiment, warnings);
+  Experiment experiment = ReadExperimentFile(recorded.path);
+  ApplyFitNumerics(recorded, &experiment, warnings);
   ExperimentReport er;
   er.name = experiment.name;
   er.description = experiment.description;
@@ -353,12 +275,10 @@ ExperimentReport BuildExperiment(const json& je, const std::string& fit_json_pat
   // "Handbook" model: the case file's coefficients, which are the paper's handbook
   // constants (data/handbook.toml cites them) and the fit's start.
   const Coefficients<double> start = CaseCoefficients(experiment.spec);
-  const Coefficients<double> fitted = FittedCoefficients(je, here);
+  const Coefficients<double> fitted = recorded.coefficients;
   std::map<std::string, double> shifts;
-  for (const json& h : Array(je, "histories", here)) {
-    const double shift = OptionalNumber(h, "time_shift_s", here + ": histories");
-    shifts[String(h, "label", here + ": histories")] = std::isfinite(shift) ? shift : 0.0;
-  }
+  for (const RecordedHistory& h : recorded.histories)
+    shifts[h.label] = std::isfinite(h.time_shift_s) ? h.time_shift_s : 0.0;
 
   // All histories' grids in one request list per coefficient set. Both models are read
   // at the fitted time shifts: the shift belongs to the data (its time origin).
@@ -398,8 +318,8 @@ ExperimentReport BuildExperiment(const json& je, const std::string& fit_json_pat
     // The measurement's sigma (the fit's estimate where it was estimated) sets the noise
     // level below which extrema and settling do not count.
     double sigma = h.sigma;
-    for (const json& jh : Array(je, "histories", here))
-      if (jh.contains("label") && jh["label"] == h.label) sigma = OptionalNumber(jh, "sigma", here + ": histories");
+    for (const RecordedHistory& rh : recorded.histories)
+      if (rh.label == h.label) sigma = rh.sigma;
     // A history the metrics cannot judge (a model with no dynamic part, a constant data
     // record) keeps NaN metrics and says why, rather than losing the whole report.
     auto compare = [&](const UniformSignal& model, const char* which, ComparisonMetrics* out) {
@@ -427,81 +347,35 @@ ExperimentReport BuildExperiment(const json& je, const std::string& fit_json_pat
     hr.residual_svg = RenderSvg(ResidualFigure(hr, data, model_handbook, model_fitted, h.quantity));
     er.histories.push_back(std::move(hr));
   }
-  er.files = InputFiles(je, experiment, here, warnings);
+  er.files = InputFiles(recorded, experiment, warnings);
   return er;
 }
 
 FitReport BuildFit(const std::string& dir, const Handbook& handbook, std::ostream* progress) {
-  const std::string path = (std::filesystem::path(dir) / "fit.json").string();
-  const json doc = ReadJsonFile(path);
-  if (!doc.is_object() || !doc.contains("format") || doc["format"] != "cablefit-fit")
-    throw InputError(path + ": not a cablefit fit.json (no \"format\": \"cablefit-fit\")");
+  const FitRecord record = ReadFitJson((std::filesystem::path(dir) / "fit.json").string());
   FitReport f;
   f.fit_dir = dir;
-  const json& solver = Field(doc, "solver", path);
-  const std::string at_solver = path + ": solver";
-  f.converged = Bool(solver, "converged", at_solver);
-  f.iterations = Count(solver, "iterations", at_solver);
-  f.initial_cost = OptionalNumber(solver, "initial_cost", at_solver);
-  f.final_cost = OptionalNumber(solver, "final_cost", at_solver);
-  f.wall_time_s = OptionalNumber(solver, "wall_time_s", at_solver);
-  f.termination = String(solver, "termination", at_solver);
-  f.warnings = Strings(doc, "warnings", path);
-  if (doc.contains("correlation")) {
-    const std::string at = path + ": correlation";
-    const json& correlation = Field(doc, "correlation", path);
-    f.correlation_names = Strings(correlation, "parameters", at);
-    const json& matrix = Array(correlation, "matrix", at);
-    if (matrix.size() != f.correlation_names.size())
-      throw InputError(at + ": the matrix has " + std::to_string(matrix.size()) + " rows for " +
-                       std::to_string(f.correlation_names.size()) + " parameters");
-    for (const json& row : matrix) {
-      if (!row.is_array() || row.size() != f.correlation_names.size())
-        throw InputError(at + ": every row of the matrix must have " + std::to_string(f.correlation_names.size()) +
-                         " entries");
-      std::vector<double> r;
-      for (const json& v : row) {
-        if (!v.is_number() && !v.is_null()) throw InputError(at + ": matrix entries must be numbers or null");
-        r.push_back(v.is_number() ? v.get<double>() : std::nan(""));
-      }
-      f.correlation.push_back(r);
-    }
-  }
-  const json& experiments = Array(doc, "experiments", path);
-  if (experiments.empty()) throw InputError(path + ": no experiments");
-  for (const json& je : experiments)
-    f.experiments.push_back(BuildExperiment(je, path, handbook, progress, &f.warnings));
+  f.converged = record.solver.converged;
+  f.iterations = record.solver.iterations;
+  f.initial_cost = record.solver.initial_cost;
+  f.final_cost = record.solver.final_cost;
+  f.wall_time_s = record.solver.wall_time_s;
+  f.termination = record.solver.termination;
+  f.warnings = record.warnings;
+  f.correlation_names = record.correlation_names;
+  f.correlation = record.correlation;
+  for (const RecordedExperiment& e : record.experiments)
+    f.experiments.push_back(BuildExperiment(e, handbook, progress, &f.warnings));
   f.title = f.experiments.size() == 1 ? f.experiments[0].name
                                       : std::to_string(f.experiments.size()) + " experiments jointly (" +
                                             std::filesystem::path(dir).filename().string() + ")";
-  for (const json& p : Array(doc, "parameters", path)) {
-    CoefficientRow c;
-    const std::string where = path + ": parameter";
-    c.name = String(p, "name", where);
-    c.coefficient = String(p, "coefficient", where);
-    c.group = String(p, "group", where);
-    c.unit = String(p, "unit", where);
-    c.free = Bool(p, "free", where);
-    c.identifiable = Bool(p, "identifiable", where);
-    c.start = OptionalNumber(p, "start", where);
-    c.value = OptionalNumber(p, "value", where);
-    c.std_error = OptionalNumber(p, "std_error", where);
-    c.ci95_low = c.ci95_high = std::nan("");
-    if (p.contains("ci95")) {
-      const json& ci = p["ci95"];
-      if (!ci.is_array() || ci.size() != 2 || !(ci[0].is_number() || ci[0].is_null()) ||
-          !(ci[1].is_number() || ci[1].is_null()))
-        throw InputError(where + " " + c.name + ": 'ci95' must be [low, high] (numbers or null)");
-      if (ci[0].is_number() && ci[1].is_number()) {
-        c.ci95_low = ci[0].get<double>();
-        c.ci95_high = ci[1].get<double>();
-      }
-    }
+  for (const FittedParameter& p : record.parameters) {
+    CoefficientRow c{p.name, p.coefficient, p.group, p.unit, p.free, p.identifiable, p.start, p.value,
+                     p.std_error, p.ci95_low, p.ci95_high, {}};
     // Handbook values at the Reynolds numbers of the first experiment the parameter
     // belongs to (a shared cable coefficient: the first of its experiments).
-    const std::vector<std::string> owners = Strings(p, "experiments", where);
     for (const ExperimentReport& e : f.experiments)
-      if (!owners.empty() && e.name == owners.front()) {
+      if (!p.experiments.empty() && e.name == p.experiments.front()) {
         c.handbook = HandbookFor(handbook, c.coefficient, e.reynolds);
         break;
       }
@@ -524,11 +398,7 @@ Report BuildReport(const ReportInputs& inputs) {
   r.kinematic_viscosity_m2_s = handbook.kinematic_viscosity_m2_s;
   r.water_temperature_C = handbook.water_temperature_C;
   for (const std::string& dir : inputs.fit_dirs) {
-    try {
-      r.fits.push_back(BuildFit(dir, handbook, inputs.progress));
-    } catch (const nlohmann::json::exception& e) {  // a shape the checks above missed
-      throw InputError((std::filesystem::path(dir) / "fit.json").string() + ": " + e.what());
-    }
+    r.fits.push_back(BuildFit(dir, handbook, inputs.progress));
     const std::string fit_json = (std::filesystem::path(dir) / "fit.json").string();
     r.files.push_back({"fit", fit_json, Sha256File(fit_json)});
   }

@@ -74,3 +74,5 @@ cablefit_test(fit_bounds_test cablefit_fit)
 cablefit_test(student_t_test cablefit_fit)
 # One model path: fit.h5 and the report's runs are the fitted model's numbers.
 cablefit_test(model_path_test cablefit_fit)
+# fit.json written by the fit and read back by fit/fit_json.h, field for field.
+cablefit_test(fit_json_test cablefit_fit nlohmann_json::nlohmann_json)

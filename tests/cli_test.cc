@@ -22,6 +22,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <nlohmann/json.hpp>
 
@@ -187,6 +188,16 @@ class CliTest : public ::testing::Test {
 
   void WriteText(const fs::path& path, const std::string& text) {
     std::ofstream(path, std::ios::binary) << text;
+  }
+
+  // `cablefit fit` of the rubber payout (0.1 s) into dir_/out: its fit.json, null if it failed.
+  json FitRubberPayout(const std::string& out) {
+    const std::string experiment = CABLEFIT_SOURCE_DIR "/data/experiments/ward_rubber_payout_synthetic.toml";
+    const CommandResult r =
+        RunCablefit("fit " + ShellQuote(experiment) + " --quiet --out " + ShellQuote(out));
+    EXPECT_EQ(r.exit_code, kExitOk) << r.err;
+    std::ifstream in(dir_ / out / "fit.json");
+    return r.exit_code == kExitOk && in ? json::parse(in) : json();
   }
 
   // Runs h5_check.py on path; returns its JSON and sets *ok.
@@ -690,11 +701,9 @@ TEST_F(CliTest, ReportAndValidateBadInputs) {
 TEST_F(CliTest, ReportRejectsMalformedFitJson) {
   REQUIRE_BINARY();
   const std::string handbook = ShellQuote(CABLEFIT_SOURCE_DIR "/data/handbook.toml");
-  const std::string experiment = ShellQuote(CABLEFIT_SOURCE_DIR "/data/experiments/ward_rubber_payout_synthetic.toml");
-  CommandResult r = RunCablefit("fit " + experiment + " --quiet --out good");
-  ASSERT_EQ(r.exit_code, kExitOk) << r.err;
-  std::ifstream in(dir_ / "good" / "fit.json");
-  const json good = json::parse(in);
+  const json good = FitRubberPayout("good");
+  ASSERT_FALSE(good.is_null());
+  CommandResult r;
   struct Case {
     const char* what;
     std::function<void(json&)> edit;
@@ -725,6 +734,26 @@ TEST_F(CliTest, ReportRejectsMalformedFitJson) {
   r = RunCablefit("report good --quiet --handbook " + handbook + " --out rep");
   EXPECT_EQ(r.exit_code, kExitOk) << r.err;
   EXPECT_TRUE(fs::exists(dir_ / "rep" / "index.html"));
+}
+
+// A fit.json of a version that recorded neither numerics nor input digests still
+// reports, and the report says what it had to do without them (fit/fit_json.h reads
+// both as absent). Reference: the warnings' wording in apps/report_builder.cc.
+TEST_F(CliTest, ReportOfAnEarlierFitJsonSaysWhatItLacks) {
+  REQUIRE_BINARY();
+  const std::string handbook = ShellQuote(CABLEFIT_SOURCE_DIR "/data/handbook.toml");
+  json older = FitRubberPayout("fit");
+  ASSERT_FALSE(older.is_null());
+  older["experiments"][0].erase("numerics");
+  older["experiments"][0].erase("files");
+  fs::create_directories(dir_ / "older");
+  WriteText(dir_ / "older" / "fit.json", older.dump());
+  const CommandResult r = RunCablefit("report older --quiet --handbook " + handbook + " --out rep");
+  ASSERT_EQ(r.exit_code, kExitOk) << r.err;
+  std::ifstream markdown(dir_ / "rep" / "report.md");
+  const std::string report((std::istreambuf_iterator<char>(markdown)), std::istreambuf_iterator<char>());
+  EXPECT_NE(report.find("fit.json records no numerics"), std::string::npos) << report;
+  EXPECT_NE(report.find("fit.json records no input digests"), std::string::npos) << report;
 }
 
 // The same fit on one and on two threads gives the same numbers, bit for bit: two threads

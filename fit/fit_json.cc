@@ -1,0 +1,261 @@
+// ReadFitJson (fit_json.h): fit.json -> FitRecord, every field checked, every error
+// naming the file and the field ("<file>: experiment X: coefficients: 'CD' must be a
+// finite number").
+#include "fit/fit_json.h"
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <utility>
+
+#include "src/collocation.h"
+#include "src/enum_names.h"
+#include "src/error.h"
+#include "src/spectral_mesh.h"
+
+namespace cablefit {
+namespace {
+
+using nlohmann::json;
+
+bool Has(const json& j, const char* key) { return j.is_object() && j.contains(key); }
+
+const json& Field(const json& j, const char* key, const std::string& where) {
+  if (!Has(j, key)) throw InputError(where + ": missing '" + key + "'");
+  return j[key];
+}
+std::string String(const json& j, const char* key, const std::string& where) {
+  const json& v = Field(j, key, where);
+  if (!v.is_string()) throw InputError(where + ": '" + key + "' must be a string");
+  return v.get<std::string>();
+}
+bool Bool(const json& j, const char* key, const std::string& where) {
+  const json& v = Field(j, key, where);
+  if (!v.is_boolean()) throw InputError(where + ": '" + key + "' must be true or false");
+  return v.get<bool>();
+}
+int Count(const json& j, const char* key, const std::string& where) {
+  const json& v = Field(j, key, where);
+  if (!v.is_number_integer() || v.get<long long>() < 0 || v.get<long long>() > 1000000000)
+    throw InputError(where + ": '" + key + "' must be a count (a non-negative integer)");
+  return static_cast<int>(v.get<long long>());
+}
+// The fields the report never needed, and those of later versions: absent is no value.
+std::string OptionalString(const json& j, const char* key, const std::string& where) {
+  return Has(j, key) ? String(j, key, where) : std::string();
+}
+std::optional<bool> OptionalBool(const json& j, const char* key, const std::string& where) {
+  return Has(j, key) ? std::optional<bool>(Bool(j, key, where)) : std::nullopt;
+}
+std::optional<int> OptionalCount(const json& j, const char* key, const std::string& where) {
+  return Has(j, key) ? std::optional<int>(Count(j, key, where)) : std::nullopt;
+}
+// A number, or NaN where fit.json wrote null (a value it could not give) or left it out.
+double OptionalNumber(const json& j, const char* key, const std::string& where) {
+  if (!Has(j, key) || j[key].is_null()) return kNotGiven;
+  if (!j[key].is_number()) throw InputError(where + ": '" + key + "' must be a number or null");
+  return j[key].get<double>();
+}
+double FiniteNumber(const json& j, const char* key, const std::string& where) {
+  const double x = OptionalNumber(j, key, where);
+  if (!std::isfinite(x)) throw InputError(where + ": '" + key + "' must be a finite number");
+  return x;
+}
+const json& Array(const json& j, const char* key, const std::string& where) {
+  const json& v = Field(j, key, where);
+  if (!v.is_array()) throw InputError(where + ": '" + key + "' must be an array");
+  return v;
+}
+std::vector<std::string> Strings(const json& j, const char* key, const std::string& where) {
+  std::vector<std::string> out;
+  for (const json& v : Array(j, key, where)) {
+    if (!v.is_string()) throw InputError(where + ": '" + key + "' must hold strings");
+    out.push_back(v.get<std::string>());
+  }
+  return out;
+}
+// [low, high] of numbers or nulls (ci95, bounds); NaN, NaN if absent.
+std::pair<double, double> NumberPair(const json& j, const char* key, const std::string& where) {
+  if (!Has(j, key)) return {kNotGiven, kNotGiven};
+  const json& v = j[key];
+  auto entry = [](const json& x) { return x.is_number() || x.is_null(); };
+  if (!v.is_array() || v.size() != 2 || !entry(v[0]) || !entry(v[1]))
+    throw InputError(where + ": '" + key + "' must be [low, high] (numbers or null)");
+  auto number = [](const json& x) { return x.is_number() ? x.get<double>() : kNotGiven; };
+  return {number(v[0]), number(v[1])};
+}
+
+json ParseFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot be read (is it a `cablefit fit` output directory?)");
+  try {
+    return json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw InputError(path + ": not valid JSON: " + e.what());
+  }
+}
+
+FittedParameter ReadParameter(const json& p, const std::string& path) {
+  const std::string where = path + ": parameter";
+  FittedParameter c;
+  c.name = String(p, "name", where);
+  const std::string here = where + " " + c.name;
+  c.coefficient = String(p, "coefficient", where);
+  c.group = String(p, "group", where);
+  c.experiments = Strings(p, "experiments", where);
+  c.unit = String(p, "unit", where);
+  c.free = Bool(p, "free", where);
+  c.identifiable = Bool(p, "identifiable", where);
+  c.start = OptionalNumber(p, "start", where);
+  c.value = OptionalNumber(p, "value", where);
+  c.std_error = OptionalNumber(p, "std_error", where);
+  std::tie(c.ci95_low, c.ci95_high) = NumberPair(p, "ci95", here);
+  std::tie(c.lower, c.upper) = NumberPair(p, "bounds", here);
+  return c;
+}
+
+void ReadCorrelation(const json& doc, const std::string& path, FitRecord* record) {
+  if (!Has(doc, "correlation")) return;
+  const std::string at = path + ": correlation";
+  const json& correlation = doc["correlation"];
+  record->correlation_names = Strings(correlation, "parameters", at);
+  const size_t n = record->correlation_names.size();
+  const json& matrix = Array(correlation, "matrix", at);
+  if (matrix.size() != n)
+    throw InputError(at + ": the matrix has " + std::to_string(matrix.size()) + " rows for " +
+                     std::to_string(n) + " parameters");
+  for (const json& row : matrix) {
+    if (!row.is_array() || row.size() != n)
+      throw InputError(at + ": every row of the matrix must have " + std::to_string(n) + " entries");
+    std::vector<double> r;
+    for (const json& v : row) {
+      if (!v.is_number() && !v.is_null()) throw InputError(at + ": matrix entries must be numbers or null");
+      r.push_back(v.is_number() ? v.get<double>() : kNotGiven);
+    }
+    record->correlation.push_back(std::move(r));
+  }
+}
+
+RecordedNumerics ReadNumerics(const json& n, const std::string& at) {
+  RecordedNumerics numerics;
+  const std::string integrator = String(n, "integrator", at);
+  const std::optional<IntegratorKind> kind = ParseName(kIntegratorNames, integrator);
+  if (!kind) throw InputError(at + ".integrator = \"" + Excerpt(integrator) + "\": not an integrator");
+  numerics.integrator = *kind;
+  numerics.step_s = OptionalNumber(n, "step_s", at);
+  numerics.elements = Count(n, "elements", at);
+  numerics.degree = Count(n, "degree", at);
+  // Checked here, before a report builds a mesh of it (nodes follows from the two).
+  if (numerics.elements < 1 || numerics.elements > kMaxMeshNodes - 1 || numerics.degree < kMinNodes - 1 ||
+      numerics.degree > kMaxNodes - 1)
+    throw InputError(at + ": elements = " + std::to_string(numerics.elements) +
+                     ", degree = " + std::to_string(numerics.degree) + " is not a mesh cablefit makes");
+  numerics.duration_s = OptionalNumber(n, "duration_s", at);
+  numerics.safety = FiniteNumber(n, "safety", at);
+  numerics.rtol = FiniteNumber(n, "rtol", at);
+  numerics.atol = FiniteNumber(n, "atol", at);
+  numerics.smooth_strain_scale = OptionalNumber(n, "smooth_strain_scale", at);
+  return numerics;
+}
+
+RecordedHistory ReadHistory(const json& h, const std::string& at) {
+  RecordedHistory history;
+  history.label = String(h, "label", at);
+  history.file = OptionalString(h, "file", at);
+  if (Has(h, "quantity")) {
+    const std::string quantity = String(h, "quantity", at);
+    history.quantity = ParseName(kQuantityNames, quantity);
+    if (!history.quantity)
+      throw InputError(at + ": 'quantity' = \"" + Excerpt(quantity) + "\" is not a measured quantity");
+  }
+  history.unit = OptionalString(h, "unit", at);
+  history.samples = OptionalCount(h, "samples", at);
+  history.sigma = OptionalNumber(h, "sigma", at);
+  history.sigma_estimated = OptionalBool(h, "sigma_estimated", at);
+  history.rms_residual = OptionalNumber(h, "rms_residual", at);
+  history.rms_normalised_residual = OptionalNumber(h, "rms_normalised_residual", at);
+  history.time_shift_s = OptionalNumber(h, "time_shift_s", at);
+  return history;
+}
+
+std::vector<RecordedInput> ReadFiles(const json& je, const std::string& where) {
+  const std::string at = where + ": files";
+  std::vector<RecordedInput> files;
+  for (const json& f : Array(je, "files", where)) {
+    RecordedInput input{String(f, "role", at), String(f, "path", at), std::nullopt};
+    if (!(Has(f, "sha256") && f["sha256"].is_null())) input.sha256 = String(f, "sha256", at);
+    files.push_back(std::move(input));
+  }
+  return files;
+}
+
+RecordedExperiment ReadExperiment(const json& je, const std::string& path, size_t index) {
+  RecordedExperiment e;
+  e.name = OptionalString(je, "name", path + ": experiment");
+  const std::string where = path + ": experiment " + (e.name.empty() ? std::to_string(index + 1) : e.name);
+  e.path = String(je, "path", where);
+  e.case_path = OptionalString(je, "case_path", where);
+  const json& c = Field(je, "coefficients", where);
+  const std::string at = where + ": coefficients";
+  e.coefficients = {FiniteNumber(c, "EA", at), FiniteNumber(c, "Cn", at), FiniteNumber(c, "Ct", at),
+                    FiniteNumber(c, "Cm", at), FiniteNumber(c, "CD", at), FiniteNumber(c, "CLm", at)};
+  if (Has(je, "numerics") && !je["numerics"].is_null())
+    e.numerics = ReadNumerics(je["numerics"], where + ": numerics");
+  for (const json& h : Array(je, "histories", where))
+    e.histories.push_back(ReadHistory(h, where + ": histories"));
+  if (Has(je, "files")) e.files = ReadFiles(je, where);
+  return e;
+}
+
+FitRecord ReadDocument(const json& doc, const std::string& path) {
+  if (!Has(doc, "format") || doc["format"] != "cablefit-fit")
+    throw InputError(path + ": not a cablefit fit.json (no \"format\": \"cablefit-fit\")");
+  FitRecord record;
+  record.path = path;
+  record.format_version = OptionalCount(doc, "format_version", path);
+  record.cablefit_version = OptionalString(doc, "cablefit_version", path);
+  record.git_commit = OptionalString(doc, "git_commit", path);
+  record.command_line = OptionalString(doc, "command_line", path);
+  record.created_utc = OptionalString(doc, "created_utc", path);
+
+  const json& solver = Field(doc, "solver", path);
+  const std::string at_solver = path + ": solver";
+  record.solver.converged = Bool(solver, "converged", at_solver);
+  record.solver.interrupted = OptionalBool(solver, "interrupted", at_solver);
+  record.solver.iterations = Count(solver, "iterations", at_solver);
+  record.solver.initial_cost = OptionalNumber(solver, "initial_cost", at_solver);
+  record.solver.final_cost = OptionalNumber(solver, "final_cost", at_solver);
+  record.solver.wall_time_s = OptionalNumber(solver, "wall_time_s", at_solver);
+  record.solver.termination = String(solver, "termination", at_solver);
+  record.warnings = Strings(doc, "warnings", path);
+
+  ReadCorrelation(doc, path, &record);
+  if (Has(doc, "interval")) {
+    const json& interval = doc["interval"];
+    const std::string at = path + ": interval";
+    if (!interval.is_object()) throw InputError(path + ": 'interval' must be an object");
+    record.interval =
+        RecordedInterval{OptionalNumber(interval, "level", at), OptionalString(interval, "distribution", at),
+                         OptionalNumber(interval, "dof", at), OptionalNumber(interval, "factor", at)};
+  }
+
+  const json& experiments = Array(doc, "experiments", path);
+  if (experiments.empty()) throw InputError(path + ": no experiments");
+  for (size_t i = 0; i < experiments.size(); ++i)
+    record.experiments.push_back(ReadExperiment(experiments[i], path, i));
+  for (const json& p : Array(doc, "parameters", path)) record.parameters.push_back(ReadParameter(p, path));
+  return record;
+}
+
+}  // namespace
+
+FitRecord ReadFitJson(const std::string& path) {
+  const json doc = ParseFile(path);
+  try {
+    return ReadDocument(doc, path);
+  } catch (const json::exception& e) {  // a shape the checks above missed
+    throw InputError(path + ": " + e.what());
+  }
+}
+
+}  // namespace cablefit
