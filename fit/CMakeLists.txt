@@ -7,7 +7,7 @@ target_link_libraries(cablefit_experiment PUBLIC cablefit_case PRIVATE tomlplusp
 
 # cablefit_fit: parameter identification; depends on the readers, the simulator library
 # and Ceres.
-add_library(cablefit_fit experiment_cost.cc fit.cc fit_output.cc numeric_experiment_cost.cc parameter_layout.cc
-            student_t.cc)
+add_library(cablefit_fit active_set.cc experiment_cost.cc fit.cc fit_output.cc fit_problem.cc
+            numeric_experiment_cost.cc parameter_layout.cc sigma_estimate.cc student_t.cc uncertainty.cc)
 target_include_directories(cablefit_fit PUBLIC ${CABLEFIT_SOURCE_DIR})
 target_link_libraries(cablefit_fit PUBLIC cablefit_experiment cablefit_sim Ceres::ceres PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)

@@ -1,5 +1,5 @@
-// Ceres iteration callbacks of a fit (fit/fit.cc): the bound-touch watcher of the active
-// set, the stop request (Ctrl-C) and the per-iteration progress line.
+// Ceres iteration callbacks of a fit (fit/fit.cc, fit/active_set.cc): the bound-touch
+// watcher of the active set, the stop request (Ctrl-C) and the per-iteration progress line.
 #pragma once
 
 #include <ceres/ceres.h>

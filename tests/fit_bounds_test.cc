@@ -1,4 +1,4 @@
-// Bounds in the fit (fit/fit.cc). The active set: a parameter on its bound that the data
+// Bounds in the fit (fit/active_set.h). The active set: a parameter on its bound that the data
 // push outward is held there, one that the data pull back inward is released, and the
 // result meets the bound-constrained optimality conditions (KKT): for a parameter held at
 // its lower bound the cost's gradient is positive, and no Gauss-Newton step on the others

@@ -225,7 +225,7 @@ void CheckJacobian(CaseSpec spec, Quantity q, double step_s) {
   const Coefficients<double> c{spec.cable.EA_N, spec.cable.Cn, std::max(spec.cable.Ct, 0.01), spec.cable.Cm,
                                spec.sphere.CD, spec.sphere.CLm};
   e.histories.push_back(Simulated(spec, c, q, 40, 0.01, &rng, "h"));
-  // The solver's variables are scaled, p = scale u (fit/fit.cc): check the Jacobian in u
+  // The solver's variables are scaled, p = scale u (fit/fit_problem.h): check the Jacobian in u
   // with non-trivial scales, so that the scaling of values and columns is covered too.
   const std::vector<double> scales = {c.EA, c.Cn, c.Ct, c.Cm, c.CD, c.CLm, 0.01};
   ExperimentCost cost(e, {e.histories[0].sigma}, scales);
