@@ -49,7 +49,9 @@ cablefit_test(experiment_errors_test cablefit_fit)
 cablefit_test(fit_test cablefit_fit SLOW)
 cablefit_test(fit_numeric_test cablefit_fit)
 cablefit_test(fit_synthetic_test cablefit_fit nlohmann_json::nlohmann_json SLOW)
+# The validation metrics one by one, and CompareHistories, which combines them.
 cablefit_test(metrics_test cablefit_metrics)
+cablefit_test(compare_histories_test cablefit_metrics)
 cablefit_test(handbook_test cablefit_handbook)
 # The report end to end: validate one bundled experiment, check metrics.json against its
 # schema and open index.html in headless Chromium (tests/report_browser_check.py).
