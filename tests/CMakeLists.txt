@@ -40,8 +40,11 @@ cablefit_test(modes_test)
 cablefit_test(dynamics_test)
 cablefit_test(jet_test Ceres::ceres)
 cablefit_test(reference_data_test nlohmann_json::nlohmann_json)
+# The cablefit binary (cli_test) and the result files it writes (result_files_test).
 cablefit_test(cli_test nlohmann_json::nlohmann_json)
 add_dependencies(cli_test cablefit)
+cablefit_test(result_files_test nlohmann_json::nlohmann_json)
+add_dependencies(result_files_test cablefit)
 # The experiment-file and CSV readers: bundled files, CSV forms, bad inputs.
 cablefit_test(experiment_test cablefit_fit)
 cablefit_test(history_csv_test cablefit_fit)

@@ -9,7 +9,7 @@ str and matches the unit in the dataset's name; the root attributes and the /int
 group. On success prints one JSON object with every dataset's shape, units and values
 (nested lists, C order as h5py returns them; NaN and infinities as null) and every
 attribute, and exits 0. On any failure prints the reason to stderr and exits 1.
-Run by tests/cli_test.cc.
+Run by tests/result_files_test.cc and tests/cli_test.cc.
 """
 
 import json
