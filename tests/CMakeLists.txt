@@ -60,13 +60,21 @@ cablefit_test(modes_test)
 cablefit_test(dynamics_test NUMERIC)
 cablefit_test(jet_test Ceres::ceres NUMERIC)
 cablefit_test(reference_data_test nlohmann_json::nlohmann_json)
+# The cablefit binary (cli_test) and the result files it writes (result_files_test).
 cablefit_test(cli_test nlohmann_json::nlohmann_json)
 add_dependencies(cli_test cablefit)
+cablefit_test(result_files_test nlohmann_json::nlohmann_json)
+add_dependencies(result_files_test cablefit)
+# The experiment-file and CSV readers: bundled files, CSV forms, bad inputs.
 cablefit_test(experiment_test cablefit_fit)
+cablefit_test(history_csv_test cablefit_fit)
+cablefit_test(experiment_errors_test cablefit_fit)
 cablefit_test(fit_test cablefit_fit SLOW)
 cablefit_test(fit_numeric_test cablefit_fit)
 cablefit_test(fit_synthetic_test cablefit_fit nlohmann_json::nlohmann_json SLOW)
+# The validation metrics one by one, and CompareHistories, which combines them.
 cablefit_test(metrics_test cablefit_metrics)
+cablefit_test(compare_histories_test cablefit_metrics)
 cablefit_test(handbook_test cablefit_handbook)
 # The report end to end: validate one bundled experiment, check metrics.json against its
 # schema and open index.html in headless Chromium (tests/report_browser_check.py).

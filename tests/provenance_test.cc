@@ -98,6 +98,17 @@ TEST_F(ProvenanceTest, FitIsBitIdenticalAcrossThreadCountsAndRecordsItsInputs) {
   const json one = Digest(dir_ / "t1/fit.h5"), two = Digest(dir_ / "t2/fit.h5");
   ASSERT_FALSE(one.empty());
   EXPECT_EQ(one, two) << "fit.h5 differs between 1 and 2 threads";
+  // and fit.json's fitted values, standard errors, final cost and iterations (two threads
+  // split each Jacobian's directions, fit/experiment_cost.h, which must not change them).
+  const json fit_one = json::parse(ReadWholeFile(dir_ / "t1/fit.json"));
+  const json fit_two = json::parse(ReadWholeFile(dir_ / "t2/fit.json"));
+  ASSERT_EQ(fit_one["parameters"].size(), fit_two["parameters"].size());
+  for (size_t k = 0; k < fit_one["parameters"].size(); ++k) {
+    EXPECT_EQ(fit_one["parameters"][k]["value"], fit_two["parameters"][k]["value"]) << k;
+    EXPECT_EQ(fit_one["parameters"][k]["std_error"], fit_two["parameters"][k]["std_error"]) << k;
+  }
+  EXPECT_EQ(fit_one["solver"]["final_cost"], fit_two["solver"]["final_cost"]);
+  EXPECT_EQ(fit_one["solver"]["iterations"], fit_two["solver"]["iterations"]);
 
   // fit.h5: the experiment and data files at the root, each case in its group.
   const std::string inputs = one["/"]["attrs"]["input_sha256sum"].get<std::string>();
