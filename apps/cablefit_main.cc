@@ -1,5 +1,7 @@
-// The `cablefit` command line, a thin layer over the libraries: the parser and the
-// dispatch to the subcommands of apps/commands.h. Exit codes (src/error.h): 0 ok,
+// The `cablefit` command line, a thin layer over the libraries: the parser, every
+// subcommand's options, and the dispatch to the subcommands of apps/commands.h. The only
+// file that includes CLI11 (header-only, and a tenth of the build wherever it is
+// included), so the subcommands' files see only their option structs. Exit codes (src/error.h): 0 ok,
 // kExitUsage (bad arguments, CLI11's messages), kExitInput (InputError), kExitNumerical
 // (NumericalError), kExitIo (IoError and other system errors); fit and validate also
 // 128 + signal (130 for Ctrl-C, 143 for SIGTERM: the best parameters so far are written).
@@ -13,9 +15,106 @@
 
 #include "apps/command_line.h"
 #include "apps/commands.h"
+#include "src/enum_names.h"
 #include "src/error.h"
 
 namespace cablefit::app {
+namespace {
+
+CLI::App* AddSimulateCommand(CLI::App* app, SimulateOptions* options) {
+  CLI::App* command = app->add_subcommand(
+      "simulate", "Simulate the case file CASE and write the result (HDF5, optionally CSV)");
+  command->add_option("CASE", options->case_path, "Case file (TOML, docs/case-format.md)")
+      ->required();
+  command->add_option("--out,-o", options->out_path,
+                      "HDF5 result file (default: <CASE stem>.h5 in the current directory)");
+  command->add_option("--csv", options->csv_path,
+                      "Also write the per-sample scalars to this CSV file");
+  command->add_flag("--quiet,-q", options->quiet,
+                    "Print nothing but errors and warnings (no summary)");
+  CLI::Option* nodes =
+      command->add_option("--nodes", options->nodes, "Override numerics.nodes (one element of LGL nodes, ends included)")
+          ->check(CLI::Range(3, 64));
+  command->add_option("--elements", options->elements,
+                      "Override numerics.elements (spectral elements; with --degree, or the case's degree)")
+      ->check(CLI::Range(1, 320))
+      ->excludes(nodes);
+  command->add_option("--degree", options->degree, "Override numerics.degree (polynomial degree per element)")
+      ->check(CLI::Range(2, 63))
+      ->excludes(nodes);
+  command->add_option("--integrator", options->integrator, "Override numerics.integrator")
+      ->check(CLI::IsMember(Spellings(kIntegratorNames)));
+  command->add_option("--step-s", options->step_s, "Override numerics.step_s (fixed step, s)")
+      ->check(CLI::PositiveNumber);
+  command->add_option("--rtol", options->rtol, "Override numerics.rtol (adaptive schemes)")
+      ->check(CLI::Range(1e-14, 0.1));
+  command->footer("Exit codes: 0 ok, 1 usage, 2 input (case file), 3 numerical, 4 output I/O.");
+  return command;
+}
+
+CLI::App* AddFitCommand(CLI::App* app, FitOptions* options) {
+  CLI::App* command = app->add_subcommand(
+      "fit", "Fit EA, Cn, Ct, Cm, CD (and optionally CLm, time shifts) to one or more experiments jointly");
+  command->add_option("EXPERIMENT", options->experiment_paths, "Experiment files (docs/experiment-format.md)")
+      ->required();
+  command->add_option("--free", options->free, "Coefficients to fit, comma-separated (EA,Cn,Ct,Cm,CD,CLm)")
+      ->delimiter(',');
+  command->add_option("--fix", options->fix, "Coefficients to hold at the case file's values")->delimiter(',');
+  command->add_option("--bound", options->bounds, "Bounds NAME=LOWER:UPPER, e.g. --bound CD=0.3:0.8");
+  command->add_option("--out,-o", options->out_dir, "Output directory for fit.json and fit.h5 (default fit_out)");
+  command->add_option("--max-iterations", options->max_iterations, "Solver iterations at most (default 50)")
+      ->check(CLI::Range(1, 10000));
+  command->add_option("--threads", options->threads, "Threads evaluating the experiments (default 2)")
+      ->check(CLI::Range(1, 64));
+  command->add_flag("--quiet,-q", options->quiet, "No per-iteration progress");
+  // Hidden from --help (an empty group): Jacobians by central differences instead of the
+  // exact ones, for cross-checks and bench/fit_bench.py only (fit/numeric_experiment_cost.h).
+  command->add_flag("--numeric-jacobian", options->numeric_jacobian,
+                    "Central-difference Jacobians instead of exact ones (benchmark only)")
+      ->group("");
+  command->footer(
+      "Default: EA, Cn, Ct, Cm, CD free, CLm fixed, each from its case file's value, all >= 0.\n"
+      "Exit codes: 0 converged, 1 usage, 2 input, 3 numerical (also: did not converge; the\n"
+      "outputs are still written), 4 output I/O, 130 interrupted by Ctrl-C (143 by SIGTERM;\n"
+      "the best parameters so far are written, marked \"interrupted\": true).");
+  return command;
+}
+
+CLI::App* AddReportCommand(CLI::App* app, ReportOptions* options) {
+  CLI::App* command = app->add_subcommand(
+      "report", "Write a validation report (index.html, report.md, metrics.json) for one or more fit directories");
+  command->add_option("FIT_DIR", options->fit_dirs, "Output directories of `cablefit fit` (with fit.json)")->required();
+  command->add_option("--out,-o", options->out_dir, "Report directory (default reports/out)");
+  command->add_option("--handbook", options->handbook, "Handbook coefficients (default: the bundled data/handbook.toml)")
+      ->capture_default_str();
+  command->add_flag("--quiet,-q", options->quiet, "No progress lines");
+  command->footer("Exit codes: 0 written, 1 usage, 2 input, 3 numerical, 4 output I/O.");
+  return command;
+}
+
+CLI::App* AddValidateCommand(CLI::App* app, ValidateOptions* options) {
+  CLI::App* command = app->add_subcommand(
+      "validate", "Fit the bundled experiments one by one and jointly, and write the validation report");
+  command->add_option("--experiments", options->experiments_dir,
+                      "Directory of experiment files (default: the bundled data/experiments)")
+      ->capture_default_str();
+  command->add_option("--only", options->only, "Only these experiments (names), comma-separated")->delimiter(',');
+  command->add_option("--out,-o", options->out_dir, "Report directory; fits go to its fits/ (default reports/out)");
+  command->add_option("--handbook", options->handbook, "Handbook coefficients (default: the bundled data/handbook.toml)")
+      ->capture_default_str();
+  command->add_option("--threads", options->threads, "Threads evaluating the experiments (default 2)")
+      ->check(CLI::Range(1, 64));
+  command->add_flag("--quiet,-q", options->quiet, "No progress lines");
+  command->footer(
+      "Experiments are grouped by the last word of their names (synthetic, moordyn): each is\n"
+      "fitted alone, and every group of two or more jointly. Exit codes: 0 all fits converged,\n"
+      "3 some did not (the report is still written and says so), 1/2/4 as for fit, 130\n"
+      "interrupted by Ctrl-C, 143 by SIGTERM (the report covers the fits done).");
+  return command;
+}
+
+}  // namespace
+
 
 int Main(int argc, char** argv) {
   const std::string command_line = JoinCommandLine(argc, argv);

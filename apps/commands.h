@@ -1,12 +1,11 @@
-// The subcommands of `cablefit`: for each an options struct, a function that adds it to
-// the parser and one that runs it (and throws; Main reports through RunReportingErrors).
+// The subcommands of `cablefit`: for each an options struct (filled by the parser in
+// apps/cablefit_main.cc) and a function that runs it (and throws; Main reports through
+// RunReportingErrors).
 //   cablefit simulate CASE [--out RESULT.h5] [--csv RESULT.csv] [--quiet]  (simulate_command.cc)
 //   cablefit fit EXPERIMENT... [--free ...] [--fix ...] [--out DIR]           (fit_command.cc)
 //   cablefit report FIT_DIR... [--out DIR] [--handbook FILE]                  (report_command.cc)
 //   cablefit validate [--experiments DIR] [--only NAME...] [--out DIR]        (report_command.cc)
 #pragma once
-
-#include <CLI/CLI.hpp>
 
 #include <string>
 #include <vector>
@@ -29,7 +28,6 @@ struct SimulateOptions {
   double rtol = 0.0;
 };
 
-CLI::App* AddSimulateCommand(CLI::App* app, SimulateOptions* options);
 void RunSimulate(const SimulateOptions& options, const std::string& command_line);
 
 struct FitOptions {
@@ -44,7 +42,6 @@ struct FitOptions {
   bool numeric_jacobian = false;  // hidden: central-difference Jacobians (bench/fit_bench.py)
 };
 
-CLI::App* AddFitCommand(CLI::App* app, FitOptions* options);
 // The exit code: 0, kExitNumerical (no convergence, outputs written) or 128 + signal.
 int RunFit(const FitOptions& options, const std::string& command_line);
 
@@ -55,7 +52,6 @@ struct ReportOptions {
   bool quiet = false;
 };
 
-CLI::App* AddReportCommand(CLI::App* app, ReportOptions* options);
 void RunReport(const ReportOptions& options, const std::string& command_line,
                const std::vector<std::string>& notes = {});
 
@@ -68,7 +64,6 @@ struct ValidateOptions {
   bool quiet = false;
 };
 
-CLI::App* AddValidateCommand(CLI::App* app, ValidateOptions* options);
 int RunValidate(const ValidateOptions& options, const std::string& command_line);
 
 }  // namespace cablefit::app

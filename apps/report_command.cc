@@ -19,18 +19,6 @@
 
 namespace cablefit::app {
 
-CLI::App* AddReportCommand(CLI::App* app, ReportOptions* options) {
-  CLI::App* command = app->add_subcommand(
-      "report", "Write a validation report (index.html, report.md, metrics.json) for one or more fit directories");
-  command->add_option("FIT_DIR", options->fit_dirs, "Output directories of `cablefit fit` (with fit.json)")->required();
-  command->add_option("--out,-o", options->out_dir, "Report directory (default reports/out)");
-  command->add_option("--handbook", options->handbook, "Handbook coefficients (default: the bundled data/handbook.toml)")
-      ->capture_default_str();
-  command->add_flag("--quiet,-q", options->quiet, "No progress lines");
-  command->footer("Exit codes: 0 written, 1 usage, 2 input, 3 numerical, 4 output I/O.");
-  return command;
-}
-
 void RunReport(const ReportOptions& options, const std::string& command_line,
                const std::vector<std::string>& notes) {
   ReportInputs inputs;
@@ -44,27 +32,6 @@ void RunReport(const ReportOptions& options, const std::string& command_line,
   if (!options.quiet) std::cout << "wrote " << options.out_dir << "/index.html, report.md and metrics.json\n";
 }
 
-
-CLI::App* AddValidateCommand(CLI::App* app, ValidateOptions* options) {
-  CLI::App* command = app->add_subcommand(
-      "validate", "Fit the bundled experiments one by one and jointly, and write the validation report");
-  command->add_option("--experiments", options->experiments_dir,
-                      "Directory of experiment files (default: the bundled data/experiments)")
-      ->capture_default_str();
-  command->add_option("--only", options->only, "Only these experiments (names), comma-separated")->delimiter(',');
-  command->add_option("--out,-o", options->out_dir, "Report directory; fits go to its fits/ (default reports/out)");
-  command->add_option("--handbook", options->handbook, "Handbook coefficients (default: the bundled data/handbook.toml)")
-      ->capture_default_str();
-  command->add_option("--threads", options->threads, "Threads evaluating the experiments (default 2)")
-      ->check(CLI::Range(1, 64));
-  command->add_flag("--quiet,-q", options->quiet, "No progress lines");
-  command->footer(
-      "Experiments are grouped by the last word of their names (synthetic, moordyn): each is\n"
-      "fitted alone, and every group of two or more jointly. Exit codes: 0 all fits converged,\n"
-      "3 some did not (the report is still written and says so), 1/2/4 as for fit, 130\n"
-      "interrupted by Ctrl-C, 143 by SIGTERM (the report covers the fits done).");
-  return command;
-}
 
 int RunValidate(const ValidateOptions& options, const std::string& command_line) {
   std::vector<std::string> paths;

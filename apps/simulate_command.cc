@@ -23,37 +23,6 @@ std::string DefaultOutputPath(const std::string& case_path) {
 
 }  // namespace
 
-CLI::App* AddSimulateCommand(CLI::App* app, SimulateOptions* options) {
-  CLI::App* command = app->add_subcommand(
-      "simulate", "Simulate the case file CASE and write the result (HDF5, optionally CSV)");
-  command->add_option("CASE", options->case_path, "Case file (TOML, docs/case-format.md)")
-      ->required();
-  command->add_option("--out,-o", options->out_path,
-                      "HDF5 result file (default: <CASE stem>.h5 in the current directory)");
-  command->add_option("--csv", options->csv_path,
-                      "Also write the per-sample scalars to this CSV file");
-  command->add_flag("--quiet,-q", options->quiet,
-                    "Print nothing but errors and warnings (no summary)");
-  CLI::Option* nodes =
-      command->add_option("--nodes", options->nodes, "Override numerics.nodes (one element of LGL nodes, ends included)")
-          ->check(CLI::Range(3, 64));
-  command->add_option("--elements", options->elements,
-                      "Override numerics.elements (spectral elements; with --degree, or the case's degree)")
-      ->check(CLI::Range(1, 320))
-      ->excludes(nodes);
-  command->add_option("--degree", options->degree, "Override numerics.degree (polynomial degree per element)")
-      ->check(CLI::Range(2, 63))
-      ->excludes(nodes);
-  command->add_option("--integrator", options->integrator, "Override numerics.integrator")
-      ->check(CLI::IsMember(Spellings(kIntegratorNames)));
-  command->add_option("--step-s", options->step_s, "Override numerics.step_s (fixed step, s)")
-      ->check(CLI::PositiveNumber);
-  command->add_option("--rtol", options->rtol, "Override numerics.rtol (adaptive schemes)")
-      ->check(CLI::Range(1e-14, 0.1));
-  command->footer("Exit codes: 0 ok, 1 usage, 2 input (case file), 3 numerical, 4 output I/O.");
-  return command;
-}
-
 namespace {
 
 void ApplyNumericsOverrides(const SimulateOptions& options, CaseSpec* spec) {
@@ -69,7 +38,7 @@ void ApplyNumericsOverrides(const SimulateOptions& options, CaseSpec* spec) {
     numerics.degree = degree;
     numerics.nodes = numerics.elements * numerics.degree + 1;
   }
-  // CLI11 has checked the spelling (IsMember above).
+  // The parser has checked the spelling (CLI::IsMember, apps/cablefit_main.cc).
   if (!options.integrator.empty())
     spec->numerics.integrator = ParseName(kIntegratorNames, options.integrator).value();
   if (options.step_s > 0) spec->numerics.step_s = options.step_s;

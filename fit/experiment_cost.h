@@ -35,7 +35,7 @@ class ExperimentCost final : public ceres::CostFunction {
   // parallel_directions: compute the coefficient derivatives wanted in two chunks of
   // (nearly) equal size on two threads (for a fit with a thread to spare, e.g. one
   // experiment on two threads). The chunks give the same Jacobian, bit for bit, as one
-  // six-direction pass (src/integrator_sdirk3_jet.h says why), so results do not depend
+  // six-direction pass (src/integrator_sdirk3.h says why), so results do not depend
   // on it.
   ExperimentCost(const Experiment& experiment, std::vector<double> sigma, std::vector<double> scales = {},
                  bool parallel_directions = false);

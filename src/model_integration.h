@@ -1,13 +1,13 @@
 // The one choice of time integrator that every run of the model goes through: `simulate`,
 // the fit's residuals and Jacobians (src/model_sampler.h), fit.h5 and the report's runs.
-// A fixed-step SDIRK3 run (numerics.step_s given) takes the graded fixed grid and Newton
-// iteration of src/integrator_sdirk3_jet.h, on double as with Jets, so that a fitted
-// curve and its re-simulation are the same numbers; every other scheme (including the
-// adaptive SDIRK3 of src/integrator_sdirk3.h, without step_s) goes through Integrate.
+// A fixed-step SDIRK3 run (numerics.step_s given) takes the graded fixed grid of
+// src/integrator_sdirk3.h with the double model's Jacobian, on double as with Jets, so
+// that a fitted curve and its re-simulation are the same numbers; every other scheme
+// (including SDIRK3's adaptive driver, without step_s) goes through Integrate.
 #pragma once
 
 #include "src/integrate.h"
-#include "src/integrator_sdirk3_jet.h"
+#include "src/integrator_sdirk3.h"
 #include "src/ode.h"
 
 namespace cablefit {
@@ -30,7 +30,7 @@ IntegratorStats IntegrateModel(const Model& model, const ValueModel& value_model
                                VectorX<typename Model::Scalar>* y, const IntegratorOptions& options,
                                Observer&& observer) {
   if (options.kind == IntegratorKind::kSdirk3 && IsGiven(options.step_s))
-    return IntegrateSdirk3Jet(model, value_model, t0, t1, y, options, observer);
+    return IntegrateSdirk3Grid(model, value_model, t0, t1, y, options, observer);
   return Integrate(model, t0, t1, y, options, observer);
 }
 

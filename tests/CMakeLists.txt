@@ -14,9 +14,6 @@ set(CABLEFIT_TEST_DEFINES
   CABLEFIT_SOURCE_DIR="${CABLEFIT_SOURCE_DIR}"
   CABLEFIT_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
-# Helpers compiled once for every test (the template-heavy ones: tests/eigenvalues.h).
-add_library(cablefit_test_support STATIC eigenvalues.cc)
-target_link_libraries(cablefit_test_support PUBLIC cablefit_sim)
 
 # A test file holds test logic; the numerics it exercises are the libraries', compiled at
 # the tree's level (-O3, or -O1 under the sanitizers). So test files compile at -O1 in
@@ -28,6 +25,11 @@ if(CABLEFIT_SANITIZE)
 else()
   set(CABLEFIT_TEST_OPT -O1)
 endif()
+
+# Helpers compiled once for every test (the template-heavy ones: tests/eigenvalues.h).
+add_library(cablefit_test_support STATIC eigenvalues.cc)
+target_link_libraries(cablefit_test_support PUBLIC cablefit_sim)
+target_compile_options(cablefit_test_support PRIVATE ${CABLEFIT_TEST_OPT})
 
 function(cablefit_test name)
   set(libraries ${ARGN})
@@ -53,6 +55,7 @@ endfunction()
 cablefit_test(collocation_test)
 cablefit_test(case_file_test)
 cablefit_test(integrators_test Ceres::ceres)
+cablefit_test(integrator_limits_test Ceres::ceres)
 cablefit_test(statics_test)
 # Spectral elements, the state layout, the anchored end; K = 1 against the replaced kernel.
 cablefit_test(sem_test)

@@ -11,7 +11,7 @@
 #include "src/cable_model_impl.h"
 #include "src/initial_state.h"
 #include "src/integrate.h"
-#include "src/integrator_sdirk3_jet.h"
+#include "src/integrator_sdirk3.h"
 #include "tests/test_support.h"
 
 namespace cablefit {
@@ -159,7 +159,7 @@ TEST(JetThroughSdirk3, SensitivitiesMatchCentralDifferences) {
   auto run_double = [&](const Coefficients<double>& c) {
     CableModel<double> model(sys, c, col, init.lambda0);
     VectorX<double> y = init.y;
-    IntegrateSdirk3Jet(model, model, 0.0, kDuration, &y, options, [](const DenseStep<double>&) {});
+    IntegrateSdirk3Grid(model, model, 0.0, kDuration, &y, options, [](const DenseStep<double>&) {});
     return y;
   };
   Coefficients<double> c = sys.coefficients;
@@ -169,20 +169,9 @@ TEST(JetThroughSdirk3, SensitivitiesMatchCentralDifferences) {
   CableModel<double> value_model(sys, c, col, init.lambda0);
   VectorX<Jet6> y(init.y.size());
   for (int i = 0; i < y.size(); ++i) y[i] = Jet6(init.y[i]);
-  const IntegratorStats stats = IntegrateSdirk3Jet(model, value_model, 0.0, kDuration, &y, options, [](const DenseStep<Jet6>&) {});
+  const IntegratorStats stats = IntegrateSdirk3Grid(model, value_model, 0.0, kDuration, &y, options, [](const DenseStep<Jet6>&) {});
   // The grid: the graded start and equal steps, no step halved.
   EXPECT_EQ(stats.steps, static_cast<long>(internal::GradedSteps(kDuration, options.step_s).size()));
-  {  // and on double it reproduces the other SDIRK3 implementation to its Newton tolerance
-    CableModel<double> other(sys, c, col, init.lambda0);
-    VectorX<double> y_other = init.y;
-    IntegratorOptions fixed = options;
-    Integrate(other, 0.0, kDuration, &y_other, fixed, [](const DenseStep<double>&) {});
-    VectorX<double> y_this = init.y;
-    IntegrateSdirk3Jet(other, other, 0.0, kDuration, &y_this, options, [](const DenseStep<double>&) {});
-    // Different grids at the start (graded vs equal steps): third-order truncation
-    // differences of the released buoy's first 0.02 s, ~1e-6 m.
-    EXPECT_LT((y_other - y_this).lpNorm<Eigen::Infinity>(), 1e-4);
-  }
   const VectorX<double> base = run_double(c);
   for (int i = 0; i < y.size(); ++i) EXPECT_NEAR(y[i].a, base[i], 1e-7 * (1 + std::fabs(base[i])));
   for (int k = 0; k < 6; ++k) {

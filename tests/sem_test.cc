@@ -174,6 +174,32 @@ TEST(PreSemRegression, OneElementHistoriesOfEveryBundledCase) {
   }
 }
 
+// The held-ends wavenumber (src/spectral_mesh.cc: Lanczos and bisection) is the square
+// root of the largest eigenvalue of W^-1 S, S the assembled weak Laplacian on the nodes
+// between the ends. Reference: S assembled here from the mesh's own D and weights and
+// the eigenvalues of W^-1 S by Eigen's general eigensolver (tests/eigenvalues.h); agreement
+// to 1e-10 relative (both are round-off accurate; the solver's own error on these
+// matrices of up to 320 rows is ~1e-13).
+TEST(SpectralMesh, HeldEndsWavenumberIsTheLaplaciansLargestEigenvalue) {
+  for (auto [elements, degree] : {std::pair{1, 2}, {1, 9}, {1, 30}, {2, 5}, {4, 6}, {8, 4}, {3, 8}, {40, 8}, {80, 4}}) {
+    const SpectralMesh mesh = MakeSpectralMesh(elements, degree);
+    const int interior = mesh.n - 1, points = degree + 1;
+    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(interior, interior);
+    for (int e = 0; e < elements; ++e)
+      for (int q = 0; q < points; ++q)
+        for (int i = 0; i < points; ++i)
+          for (int j = 0; j < points; ++j) {
+            const int row = mesh.Node(e, i) - 1, col = mesh.Node(e, j) - 1;
+            if (row < 0 || row >= interior || col < 0 || col >= interior) continue;
+            a(row, col) += mesh.element_length[e] * mesh.reference.weight[q] * mesh.d[e][q * points + i] *
+                           mesh.d[e][q * points + j] / mesh.weight[row + 1];
+          }
+    const double largest = testing::Eigenvalues(a).real().maxCoeff();
+    EXPECT_NEAR(mesh.held_ends_wavenumber, std::sqrt(largest), 1e-10 * std::sqrt(largest))
+        << elements << " x " << degree;
+  }
+}
+
 // The explicit schemes' step rests on MaxFrequency: it must not fall below the Jacobian's
 // spectral radius (checked at the static state, where it is computed exactly), nor far
 // above it (steps would be needlessly small). Before the held-ends wavenumber, a
