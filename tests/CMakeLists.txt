@@ -31,6 +31,8 @@ add_library(cablefit_test_support STATIC eigenvalues.cc)
 target_link_libraries(cablefit_test_support PUBLIC cablefit_sim)
 target_compile_options(cablefit_test_support PRIVATE ${CABLEFIT_TEST_OPT})
 
+set(CABLEFIT_LONG_TESTS crash_safety_test provenance_test cli_test bad_inputs_test fit_bounds_test student_t_test)
+
 function(cablefit_test name)
   set(libraries ${ARGN})
   set(label ${name})
@@ -49,7 +51,13 @@ function(cablefit_test name)
   endif()
   target_link_libraries(${name} PRIVATE cablefit_sim cablefit_test_support GTest::gtest_main ${libraries})
   target_compile_definitions(${name} PRIVATE ${CABLEFIT_TEST_DEFINES})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
+  # The files whose tests run whole fits in subprocesses start first (COST: ctest -j runs
+  # the costliest first until it has measured them), so that no long test starts last.
+  set(cost 1)
+  if(name IN_LIST CABLEFIT_LONG_TESTS)
+    set(cost 100)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label} COST ${cost})
 endfunction()
 
 cablefit_test(collocation_test)
