@@ -17,6 +17,7 @@
 #include "src/enum_names.h"
 #include "src/model_sampler.h"
 #include "reports/handbook.h"
+#include "reports/handbook_comparison.h"
 #include "reports/reynolds.h"
 #include "src/error.h"
 #include "src/result_writer.h"
@@ -100,64 +101,6 @@ MetricOptions OptionsFor(Quantity q, const UniformSignal& data, const UniformSig
   o.amplitude_reference = IsTension(q) && plateau > 0.1 * range ? plateau : range;
   if (!(o.amplitude_reference > 0)) o.amplitude_reference = 1.0;
   return o;
-}
-
-HandbookCoefficient HandbookKind(const std::string& coefficient, bool* known) {
-  *known = true;
-  if (coefficient == "Cn") return HandbookCoefficient::kCn;
-  if (coefficient == "Ct") return HandbookCoefficient::kCt;
-  if (coefficient == "Cm") return HandbookCoefficient::kCm;
-  if (coefficient == "CD") return HandbookCoefficient::kCD;
-  if (coefficient == "CLm") return HandbookCoefficient::kCLm;
-  *known = false;
-  return HandbookCoefficient::kCn;
-}
-
-std::vector<HandbookComparison> HandbookFor(const Handbook& handbook, const std::string& coefficient,
-                                            const std::vector<ReynoldsRange>& reynolds) {
-  bool known = false;
-  const HandbookCoefficient kind = HandbookKind(coefficient, &known);
-  std::vector<HandbookComparison> out;
-  if (!known) return out;
-  double re = std::nan("");
-  for (const ReynoldsRange& r : reynolds)
-    if ((kind == HandbookCoefficient::kCD && r.what == "sphere") || (kind == HandbookCoefficient::kCn && r.what == "cable normal"))
-      re = r.typical;
-  for (const HandbookEntry* entry : EntriesFor(handbook, kind)) {
-    HandbookComparison c;
-    c.source = entry->name;
-    c.citation = entry->citation;
-    c.note = entry->note;
-    if (entry->kind == "correlation") {
-      if (!std::isfinite(re) || !(re > 0)) {
-        // Say so rather than drop it: e.g. a vertical line has no normal flow.
-        c.reynolds = c.value = c.low = c.high = std::nan("");
-        c.note = "not evaluated: the fitted run has no Reynolds number for it (no such flow)";
-        out.push_back(c);
-        continue;
-      }
-      const HandbookValue v = EvaluateEntry(*entry, re);
-      c.reynolds = re;
-      c.value = c.low = c.high = v.value;
-      c.outside_range = v.outside_range;
-    } else {
-      const HandbookValue v = EvaluateEntry(*entry, std::isfinite(re) && re > 0 ? re : 1.0);
-      c.reynolds = std::nan("");  // constants and ranges hold at any Re
-      c.value = v.value;
-      c.low = entry->kind == "range" ? entry->low : v.value;
-      c.high = entry->kind == "range" ? entry->high : v.value;
-    }
-    // cablefit's Ct is per pi d (surface area): a value per d is divided by pi.
-    if (kind == HandbookCoefficient::kCt &&
-        ParseName(kCtConventionNames, entry->convention) == CtConvention::kDiameter) {
-      c.value /= M_PI;
-      c.low /= M_PI;
-      c.high /= M_PI;
-      c.source += " (per d, divided by pi)";
-    }
-    out.push_back(c);
-  }
-  return out;
 }
 
 Figure ComparisonFigure(const HistoryReport& h, const MeasuredHistory& data, const UniformSignal& handbook,
@@ -376,7 +319,7 @@ FitReport BuildFit(const std::string& dir, const Handbook& handbook, std::ostrea
     // belongs to (a shared cable coefficient: the first of its experiments).
     for (const ExperimentReport& e : f.experiments)
       if (!p.experiments.empty() && e.name == p.experiments.front()) {
-        c.handbook = HandbookFor(handbook, c.coefficient, e.reynolds);
+        c.handbook = CompareWithHandbook(handbook, c.coefficient, e.reynolds);
         break;
       }
     f.coefficients.push_back(c);

@@ -14,9 +14,10 @@ pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++)
 add_library(cablefit_figures figures.cc)
 target_include_directories(cablefit_figures PUBLIC ${CABLEFIT_SOURCE_DIR})
 target_link_libraries(cablefit_figures PUBLIC cablefit_sim PRIVATE PkgConfig::PLPLOT)
-# cablefit_reports: the report's data, HTML / Markdown / JSON renderings (report.h), and
-# the Reynolds numbers of a run (reynolds.h).
-add_library(cablefit_reports report.cc reynolds.cc)
+# cablefit_reports: the report's data, HTML / Markdown / JSON renderings (report.h), the
+# Reynolds numbers of a run (reynolds.h) and the fitted-vs-handbook comparison with its Ct
+# convention (handbook_comparison.h).
+add_library(cablefit_reports report.cc reynolds.cc handbook_comparison.cc)
 target_include_directories(cablefit_reports PUBLIC ${CABLEFIT_SOURCE_DIR})
-target_link_libraries(cablefit_reports PUBLIC cablefit_metrics cablefit_figures cablefit_sim
+target_link_libraries(cablefit_reports PUBLIC cablefit_metrics cablefit_figures cablefit_handbook cablefit_sim
   PRIVATE nlohmann_json::nlohmann_json)

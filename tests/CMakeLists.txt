@@ -26,10 +26,11 @@ else()
   set(CABLEFIT_TEST_OPT -O1)
 endif()
 
-# Helpers compiled once for every test (the template-heavy ones: tests/eigenvalues.h).
+# Helpers compiled once for every test (the template-heavy ones: tests/eigenvalues.h), at
+# -O1 in both trees: numerics, which -O0 would make several times slower under ASan.
 add_library(cablefit_test_support STATIC eigenvalues.cc)
 target_link_libraries(cablefit_test_support PUBLIC cablefit_sim)
-target_compile_options(cablefit_test_support PRIVATE ${CABLEFIT_TEST_OPT})
+target_compile_options(cablefit_test_support PRIVATE -O1)
 
 set(CABLEFIT_LONG_TESTS crash_safety_test provenance_test cli_test bad_inputs_test fit_bounds_test student_t_test)
 

@@ -8,9 +8,11 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
 #include "reports/figures.h"
+#include "reports/handbook_comparison.h"
 #include "reports/report.h"
 #include "reports/reynolds.h"
 #include "src/collocation.h"
@@ -69,6 +71,48 @@ Figure SineFigure() {
 }
 
 // The SVG inlines: no XML prologue, scalable width, the drawn lines and the escaped title.
+// The handbook beside a fitted coefficient (reports/handbook_comparison.h). References:
+// a Ct given per diameter is cablefit's per-surface Ct times pi, so 0.03 per d is
+// 0.03 / pi here, said in the source; a per-surface one is as given; a correlation is
+// evaluated at the run's typical Reynolds number (Schiller-Naumann at Re = 1e4 is its
+// Newton regime, 0.44), and without one it is listed as not evaluated; a time shift has
+// no handbook value.
+TEST(HandbookComparisonTest, CtConventionReynoldsAndUnknownNames) {
+  Handbook handbook;
+  auto entry = [](HandbookCoefficient c, const std::string& kind, double value, const std::string& convention) {
+    HandbookEntry e;
+    e.coefficient = c;
+    e.kind = kind;
+    e.name = kind + " " + convention;
+    e.citation = "test";
+    e.value = value;
+    e.convention = convention;
+    return e;
+  };
+  handbook.entries = {entry(HandbookCoefficient::kCt, "constant", 0.03, "diameter"),
+                      entry(HandbookCoefficient::kCt, "constant", 0.01, "surface_area")};
+  HandbookEntry sphere = entry(HandbookCoefficient::kCD, "correlation", 0.0, "");
+  sphere.correlation = "schiller_naumann";
+  sphere.re_min = 0.1;
+  sphere.re_max = 2e5;
+  handbook.entries.push_back(sphere);
+  const std::vector<ReynoldsRange> reynolds = {{"sphere", 5e3, 1e4, 2e4}};
+  const std::vector<HandbookComparison> ct = CompareWithHandbook(handbook, "Ct", reynolds);
+  ASSERT_EQ(ct.size(), 2u);
+  EXPECT_DOUBLE_EQ(ct[0].value, 0.03 / std::numbers::pi);
+  EXPECT_NE(ct[0].source.find("divided by pi"), std::string::npos) << ct[0].source;
+  EXPECT_DOUBLE_EQ(ct[1].value, 0.01);
+  const std::vector<HandbookComparison> cd = CompareWithHandbook(handbook, "CD", reynolds);
+  ASSERT_EQ(cd.size(), 1u);
+  EXPECT_DOUBLE_EQ(cd[0].reynolds, 1e4);
+  EXPECT_NEAR(cd[0].value, 0.44, 1e-12);
+  const std::vector<HandbookComparison> no_flow = CompareWithHandbook(handbook, "CD", {});
+  ASSERT_EQ(no_flow.size(), 1u);
+  EXPECT_TRUE(std::isnan(no_flow[0].value));
+  EXPECT_NE(no_flow[0].note.find("not evaluated"), std::string::npos);
+  EXPECT_TRUE(CompareWithHandbook(handbook, "shift:top", reynolds).empty());
+}
+
 TEST(FigureTest, SvgIsInlinableAndDrawn) {
   const std::string svg = RenderSvg(SineFigure());
   EXPECT_EQ(svg.rfind("<svg", 0), 0u) << svg.substr(0, 80);

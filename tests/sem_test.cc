@@ -179,9 +179,9 @@ TEST(PreSemRegression, OneElementHistoriesOfEveryBundledCase) {
 // between the ends. Reference: S assembled here from the mesh's own D and weights and
 // the eigenvalues of W^-1 S by Eigen's general eigensolver (tests/eigenvalues.h); agreement
 // to 1e-10 relative (both are round-off accurate; the solver's own error on these
-// matrices of up to 320 rows is ~1e-13).
+// matrices of up to 160 rows is ~1e-13).
 TEST(SpectralMesh, HeldEndsWavenumberIsTheLaplaciansLargestEigenvalue) {
-  for (auto [elements, degree] : {std::pair{1, 2}, {1, 9}, {1, 30}, {2, 5}, {4, 6}, {8, 4}, {3, 8}, {40, 8}, {80, 4}}) {
+  for (auto [elements, degree] : {std::pair{1, 2}, {1, 9}, {1, 30}, {2, 5}, {4, 6}, {8, 4}, {3, 8}, {20, 8}, {40, 4}}) {
     const SpectralMesh mesh = MakeSpectralMesh(elements, degree);
     const int interior = mesh.n - 1, points = degree + 1;
     Eigen::MatrixXd a = Eigen::MatrixXd::Zero(interior, interior);

@@ -1,0 +1,72 @@
+// See reports/handbook_comparison.h.
+#include "reports/handbook_comparison.h"
+
+#include <cmath>
+#include <numbers>
+
+#include "src/enum_names.h"
+
+namespace cablefit {
+namespace {
+
+HandbookCoefficient HandbookKind(const std::string& coefficient, bool* known) {
+  *known = true;
+  if (coefficient == "Cn") return HandbookCoefficient::kCn;
+  if (coefficient == "Ct") return HandbookCoefficient::kCt;
+  if (coefficient == "Cm") return HandbookCoefficient::kCm;
+  if (coefficient == "CD") return HandbookCoefficient::kCD;
+  if (coefficient == "CLm") return HandbookCoefficient::kCLm;
+  *known = false;
+  return HandbookCoefficient::kCn;
+}
+
+}  // namespace
+
+std::vector<HandbookComparison> CompareWithHandbook(const Handbook& handbook, const std::string& coefficient,
+                                                    const std::vector<ReynoldsRange>& reynolds) {
+  bool known = false;
+  const HandbookCoefficient kind = HandbookKind(coefficient, &known);
+  std::vector<HandbookComparison> out;
+  if (!known) return out;
+  double re = std::nan("");
+  for (const ReynoldsRange& r : reynolds)
+    if ((kind == HandbookCoefficient::kCD && r.what == "sphere") || (kind == HandbookCoefficient::kCn && r.what == "cable normal"))
+      re = r.typical;
+  for (const HandbookEntry* entry : EntriesFor(handbook, kind)) {
+    HandbookComparison c;
+    c.source = entry->name;
+    c.citation = entry->citation;
+    c.note = entry->note;
+    if (entry->kind == "correlation") {
+      if (!std::isfinite(re) || !(re > 0)) {
+        // Say so rather than drop it: e.g. a vertical line has no normal flow.
+        c.reynolds = c.value = c.low = c.high = std::nan("");
+        c.note = "not evaluated: the fitted run has no Reynolds number for it (no such flow)";
+        out.push_back(c);
+        continue;
+      }
+      const HandbookValue v = EvaluateEntry(*entry, re);
+      c.reynolds = re;
+      c.value = c.low = c.high = v.value;
+      c.outside_range = v.outside_range;
+    } else {
+      const HandbookValue v = EvaluateEntry(*entry, std::isfinite(re) && re > 0 ? re : 1.0);
+      c.reynolds = std::nan("");  // constants and ranges hold at any Re
+      c.value = v.value;
+      c.low = entry->kind == "range" ? entry->low : v.value;
+      c.high = entry->kind == "range" ? entry->high : v.value;
+    }
+    // cablefit's Ct is per pi d (surface area): a value per d is divided by pi.
+    if (kind == HandbookCoefficient::kCt &&
+        ParseName(kCtConventionNames, entry->convention) == CtConvention::kDiameter) {
+      c.value /= std::numbers::pi;
+      c.low /= std::numbers::pi;
+      c.high /= std::numbers::pi;
+      c.source += " (per d, divided by pi)";
+    }
+    out.push_back(c);
+  }
+  return out;
+}
+
+}  // namespace cablefit
