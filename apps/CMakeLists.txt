@@ -1,4 +1,16 @@
-add_executable(cablefit cablefit_main.cc command_line.cc interrupt.cc simulate_command.cc fit_command.cc
-               report_command.cc report_builder.cc)
-target_link_libraries(cablefit PRIVATE cablefit_fit cablefit_reports cablefit_handbook cablefit_sim
-  CLI11::CLI11)
+# The command line. Two executables, so that `cablefit simulate` and `--version` load only
+# what they use (docs/performance.md, "Start-up"):
+#   cablefit-analysis  every subcommand in process (fit: Ceres; report: PLplot);
+#   cablefit           the same parser; simulate, --help and --version here, and fit,
+#                      report and validate by becoming cablefit-analysis (execv, same argv:
+#                      apps/analysis_exec.cc), which is built with it.
+# cablefit_cli: the parser and dispatch (the one file with CLI11) and simulate, compiled once.
+add_library(cablefit_cli OBJECT cablefit_main.cc command_line.cc simulate_command.cc)
+target_link_libraries(cablefit_cli PUBLIC cablefit_sim CLI11::CLI11)
+
+add_executable(cablefit-analysis fit_command.cc interrupt.cc report_command.cc report_builder.cc)
+target_link_libraries(cablefit-analysis PRIVATE cablefit_cli cablefit_fit cablefit_reports cablefit_handbook cablefit_sim)
+
+add_executable(cablefit analysis_exec.cc)
+target_link_libraries(cablefit PRIVATE cablefit_cli cablefit_sim)
+add_dependencies(cablefit cablefit-analysis)

@@ -117,6 +117,7 @@ CLI::App* AddValidateCommand(CLI::App* app, ValidateOptions* options) {
 
 
 int Main(int argc, char** argv) {
+  KeepArguments(argv);
   const std::string command_line = JoinCommandLine(argc, argv);
   CLI::App app(
       "cablefit: simulate an underwater cable with an end sphere and fit its "

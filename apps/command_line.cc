@@ -28,4 +28,11 @@ std::string JoinCommandLine(int argc, char** argv) {
   return line;
 }
 
+namespace {
+char** kept_arguments = nullptr;
+}  // namespace
+
+void KeepArguments(char** argv) { kept_arguments = argv; }
+char** KeptArguments() { return kept_arguments; }
+
 }  // namespace cablefit::app

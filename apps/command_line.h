@@ -28,6 +28,11 @@ std::string VersionString();
 // argv as one line that a POSIX shell would split back into the same words.
 std::string JoinCommandLine(int argc, char** argv);
 
+// The process's own argv, kept by Main for a subcommand that hands the whole command line
+// on to another executable (apps/analysis_exec.cc); null before Main.
+void KeepArguments(char** argv);
+char** KeptArguments();
+
 // Runs f; maps its exceptions to an exit code and one message on stderr.
 template <typename F>
 int RunReportingErrors(F&& f) {
