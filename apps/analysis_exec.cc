@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <iostream>
 #include <string>
@@ -33,8 +34,10 @@ namespace {
   if (argv == nullptr) throw IoError("cablefit-analysis: no command line to hand on");
   std::cout.flush();  // nothing written here may be lost with this process image
   std::cerr.flush();
+  std::fflush(nullptr);
   execv(path.c_str(), argv);
-  throw IoError("cannot start " + path + " (fit, report and validate run there): " + std::strerror(errno));
+  const int error = errno;  // before anything below can change it
+  throw IoError("cannot start " + path + " (fit, report and validate run there): " + std::strerror(error));
 }
 
 }  // namespace

@@ -125,9 +125,10 @@ class Sdirk3Stages {
   bool Step(double t, double t_new, const VectorX<T>& y, const VectorX<T>& f, VectorX<T>* y_new,
             VectorX<T>* f_new) {
     const double h = t_new - t;
+    last_failure_.clear();
     for (int attempt = 0; attempt < 3; ++attempt) {
       const bool full_newton = attempt == 2;
-      const bool new_step = std::fabs(h - lu_step_) > 1e-10 * h;
+      const bool new_step = std::fabs(h - lu_step_) > 1e-10 * h;  // after attempt 1's refresh: no
       if (attempt == 1 || steps_since_jacobian_ >= kJacobianEvery || (new_step && jacobian_with_step_))
         Refresh(t, y, h, true);
       else if (new_step)
@@ -246,7 +247,8 @@ class Sdirk3Stages {
       for (Eigen::Index r = 0; r < n; ++r) {
         DualParts<T>::Value(k[r]) -= correction_(r, 0);
         if constexpr (kDuals > 0) k[r].v -= correction_.row(r).tail(kDuals).transpose();
-        const double scale = atol_ + rtol_ * std::fabs(DualParts<T>::Value(y[r]));
+        const double scale =
+            std::max(atol_ + rtol_ * std::fabs(DualParts<T>::Value(y[r])), std::numeric_limits<double>::min());
         const double relative = h * kSdirk3Gamma * std::fabs(correction_(r, 0)) / scale;
         if (!(relative <= change)) worst_ = r;  // also a NaN
         change = std::max(change, relative);
@@ -292,7 +294,8 @@ IntegratorStats IntegrateSdirk3Adaptive(const System& system, double t0, double 
   IntegratorStats stats;
   const Eigen::Index n = y->size();
   const double rtol = options.rtol, atol = options.atol;
-  int failures = 0;  // consecutive steps whose stages failed
+  int failures = 0;          // consecutive steps not accepted since one was
+  std::string last_failure;  // why the stages of the last failed step failed
   const double span = t1 - t0;
   const double h_min = kMinRelativeStep * span;
   const double h_user_max =
@@ -328,28 +331,29 @@ IntegratorStats IntegrateSdirk3Adaptive(const System& system, double t0, double 
         ThrowMaxSteps(options.max_steps, t, t0, t1, h_try, kKind);
       if (h_try < h_min)
         throw NumericalError("integration step size underflow at t = " + FormatNumber(t) + " s: h = " +
-                             FormatNumber(h_try) + " s < 1e-14 (t1 - t0); last: " + full.last_failure() + " (" +
-                             SchemeName(kKind) + ")");
+                             FormatNumber(h_try) + " s < 1e-14 (t1 - t0); last: " +
+                             (last_failure.empty() ? std::string("an error estimate above the tolerances") : last_failure) +
+                             " (" + SchemeName(kKind) + ")");
       const double t_new = Advance(t, h_try, b);
       const double hh = t_new - t, t_mid = t + 0.5 * hh;
-      const bool ok = full.Step(t, t_new, y_cur, f_cur, &y_full, &f_full) &&
-                      half.Step(t, t_mid, y_cur, f_cur, &y_mid, &f_mid) &&
+      const bool full_ok = full.Step(t, t_new, y_cur, f_cur, &y_full, &f_full);
+      const bool ok = full_ok && half.Step(t, t_mid, y_cur, f_cur, &y_mid, &f_mid) &&
                       half.Step(t_mid, t_new, y_mid, f_mid, &y_new, &f_new);
       if (!ok) {  // the stages failed even by full Newton: a shorter step
+        last_failure = full_ok ? half.last_failure() : full.last_failure();
         ++stats.rejected_steps;
         if (++failures > kMaxConsecutiveFailures)
-          throw NumericalError("implicit Newton failed repeatedly at t = " + FormatNumber(t) + " s: " +
-                               (full.last_failure().empty() ? half.last_failure() : full.last_failure()) + " (" +
-                               std::to_string(failures) + " consecutive failures, last step " + FormatNumber(hh) +
-                               " s, " + SchemeName(kKind) + ")");
+          throw NumericalError("implicit Newton failed repeatedly at t = " + FormatNumber(t) + " s: " + last_failure +
+                               " (" + std::to_string(failures) + " consecutive failures, last step " +
+                               FormatNumber(hh) + " s, " + SchemeName(kKind) + ")");
         h = 0.5 * hh;
         last_rejected = true;
         continue;
       }
-      failures = 0;
       const Eigen::VectorXd err = (y_new - y_full) / 7.0;
       const double e = ErrorNorm(err, y_cur, y_new, rtol, atol);
       if (e <= 1.0) {
+        failures = 0;
         accept(t_mid, y_mid, f_mid);
         accept(t_new, y_new, f_new);
         const double factor = std::clamp(0.9 * std::pow(std::max(e, 1e-12), -0.25), 0.2, last_rejected ? 1.0 : 4.0);
