@@ -14,10 +14,14 @@
 // lambda_dot Q_n; divergence form d/ds F = D_e(Te t) / lambda inside an element and, at an
 // interface node i between elements l and r, the assembled weak form
 //   W_i d/ds F = [J_l w_p (D_l F^l)_p + J_r w_0 (D_r F^r)_0 + F^r_0 - F^l_p] / lambda
-// (one-sided fluxes; the loads there use the tangent of the weight-averaged Q);
-// explicit 2x2 added-mass solve; weak (SEM) sphere node
-// [(Mx + w0 m) I + w0 m_a n n^T] A_0 = f_s + w0 f_0, w0 = lambda W_0;
+// (one-sided fluxes; the loads there use the tangent of the weight-averaged Q); the
+// distributed loads f_h and the weight as a list of terms (src/distributed_loads.h); the
+// node inertia m along t and m + m_a along n; the ends as objects (src/end_conditions.h:
+// the prescribed top, an anchor, or the weak (SEM) sphere node
+// [(Mx + w0 m) I + w0 m_a n n^T] A_0 = f_s + w0 f_0, w0 = lambda W_0);
 // dV_j/dt = A_j + sigma_j lambda_dot / lambda (D V)_j, dP_j/dt = V_j + sigma_j lambda_dot Q_j.
+// Per-node physics is written on fixed-size spatial vectors (src/spatial_vector.h); the
+// spatial operators D_e act on one array per axis (the workspace), as a matrix product.
 //
 // Templated on the scalar T of the coefficients and state (double or ceres::Jet, which
 // arrives only through the parameter). A model holds scratch space: use one per thread.
@@ -120,9 +124,6 @@ class CableModel {
   void Tangent(double t, int node, const S& qx, const S& qy, S* e, S* tx, S* ty) const;
   template <typename S>
   void Kernel(double t, const S* y, S* dydt, CableWorkspace<S>& w) const;
-  template <typename S>
-  void SphereAcceleration(const CableWorkspace<S>& w, const S& f0x, const S& f0y, const S& nx, const S& ny,
-                          const T& ma, S* ax, S* ay) const;
   [[noreturn]] void ThrowUnphysicalStretch(double t, int node, double e) const;
   [[noreturn]] void ThrowCableUsedUp(double t, double lambda) const;
 

@@ -13,6 +13,8 @@
 
 #include "src/cable_model.h"
 #include "src/constitutive.h"
+#include "src/distributed_loads.h"
+#include "src/end_conditions.h"
 #include "src/error.h"
 
 namespace cablefit {
@@ -188,13 +190,11 @@ void CableModel<T>::Tangent(double t, int node, const S& qx, const S& qy, S* e, 
 template <typename T>
 template <typename S>
 void CableModel<T>::Kernel(double t, const S* y, S* dydt, CableWorkspace<S>& w) const {
-  using std::abs;
-  using std::sqrt;
   const int n = mesh_.n, p = mesh_.degree, points = p + 1, elements = mesh_.elements;
   const ModelOptions& opt = sys_.options;
-  const double rho = sys_.rho, a = sys_.a, m = sys_.m;
-  const Vec2 top = sys_.top.Position(t), top_velocity = sys_.top.Velocity(t);
-  const double cx = sys_.current[0], cy = sys_.current[1];
+  const double m = sys_.m;
+  const PrescribedEnd top_end(sys_.top);
+  const AnchorEnd anchor_end{sys_.anchor};
   const int first = layout_.first_free_node();
   const bool sphere = sys_.end0 == EndKind::kSphere;
   // One element: its local values are the nodal ones, so they are written there directly
@@ -218,11 +218,13 @@ void CableModel<T>::Kernel(double t, const S* y, S* dydt, CableWorkspace<S>& w) 
     w.py[j] = y[i + 1];
   }
   if (!sphere) {
-    w.px[0] = S(sys_.anchor[0]);
-    w.py[0] = S(sys_.anchor[1]);
+    const SpatialVector<S> anchor = anchor_end.Position<S>();
+    w.px[0] = anchor[0];
+    w.py[0] = anchor[1];
   }
-  w.px[n] = S(top[0]);
-  w.py[n] = S(top[1]);
+  const SpatialVector<S> top = top_end.Position<S>(t);
+  w.px[n] = top[0];
+  w.py[n] = top[1];
   w.lambda = stretched_speed_ ? y[layout_.Length()] : S(lambda0_ + sys_.winch.Displacement(t));
   if (!(ValueOf(w.lambda) > 0.02 * lambda0_)) ThrowCableUsedUp(t, ValueOf(w.lambda));
   const S inv_lambda = 1.0 / w.lambda;
@@ -265,8 +267,10 @@ void CableModel<T>::Kernel(double t, const S* y, S* dydt, CableWorkspace<S>& w) 
     w.vx[0] = S(0.0);
     w.vy[0] = S(0.0);
   }
-  w.vx[n] = top_velocity[0] - w.lambda_dot * w.qx[n];
-  w.vy[n] = top_velocity[1] - w.lambda_dot * w.qy[n];
+  const SpatialVector<S> top_material =
+      top_end.MaterialVelocity(t, S(w.lambda_dot), SpatialVector<S>(w.qx[n], w.qy[n]));
+  w.vx[n] = top_material[0];
+  w.vy[n] = top_material[1];
   // 3. Per element D V, tension (with Kelvin–Voigt damping on de/dt = t . D V / lambda),
   //    F = Te t; their nodal values.
   for (int el = 0; el < elements; ++el) {
@@ -318,42 +322,39 @@ void CableModel<T>::Kernel(double t, const S* y, S* dydt, CableWorkspace<S>& w) 
       w.dfy[j] = (nl.share_left * ly + nl.share_right * ry + (lfy[nl.k] - lfy[nl.k_left]) * inv_w) * inv_lambda;
     }
   }
-  // 4-6. Forces and accelerations at the nodes with state.
-  const T ma = c_.Cm * (rho * a);
-  const double buoyancy = (rho * a - m) * sys_.g;
-  const double normal_drag_scale = rho * std::sqrt(a / std::numbers::pi);
-  const double tangential_drag_scale = rho * std::sqrt(std::numbers::pi * a);
+  // 4-6. Forces and accelerations at the nodes with state: the divergence plus the list
+  //      of distributed loads, then the node's inertia (or the sphere's).
+  const T ma = c_.Cm * (sys_.rho * sys_.a);
+  const DistributedLoads<T> loads(sys_, c_);
+  const SpatialVector<S> current = ToSpatial<S>(sys_.current);
   for (int j = first; j < n; ++j) {
-    const S& tx = w.tx[j];
-    const S& ty = w.ty[j];
-    const S nx = ty, ny = -tx;
-    const S ux = cx - w.vx[j], uy = cy - w.vy[j];
-    const S un = ux * nx + uy * ny, ut = ux * tx + uy * ty;
-    const S sqrt_e = sqrt(w.e[j]);
-    S normal = (c_.Cn * normal_drag_scale) * sqrt_e * abs(un) * un;
-    if (opt.rotation_term) {
-      const S tdot_n = (nx * w.dvx[j] + ny * w.dvy[j]) * inv_lambda / w.e[j];
-      normal -= ma * tdot_n * ut;
-    }
-    const S tangential = (c_.Ct * tangential_drag_scale) * sqrt_e * abs(ut) * ut;
-    const S fx = w.dfx[j] + normal * nx + tangential * tx;
-    const S fy = w.dfy[j] + buoyancy + normal * ny + tangential * ty;
-    S ax, ay;
-    if (j > 0) {
-      const S ft = fx * tx + fy * ty, fn = fx * nx + fy * ny;
-      const S at = ft / m, an = fn / (m + ma);
-      ax = at * tx + an * nx;
-      ay = at * ty + an * ny;
+    NodeKinematics<S> node;
+    node.position = SpatialVector<S>(w.px[j], w.py[j]);
+    node.velocity = SpatialVector<S>(w.vx[j], w.vy[j]);
+    node.tangent = SpatialVector<S>(w.tx[j], w.ty[j]);
+    node.normal = SpatialVector<S>(w.ty[j], -w.tx[j]);
+    node.stretch = w.e[j];
+    node.tangent_rate_normal = node.normal.dot(SpatialVector<S>(w.dvx[j], w.dvy[j])) * inv_lambda / w.e[j];
+    node.flow = current - node.velocity;
+    node.flow_normal = node.flow.dot(node.normal);
+    node.flow_tangential = node.flow.dot(node.tangent);
+    SpatialVector<S> force(w.dfx[j], w.dfy[j]);
+    loads.Add(node, &force);
+    SpatialVector<S> acceleration;
+    if (j > 0) {  // m along the tangent, m + m_a along the normal
+      acceleration = (force.dot(node.tangent) / m) * node.tangent + (force.dot(node.normal) / (m + ma)) * node.normal;
     } else {
-      SphereAcceleration(w, fx, fy, nx, ny, ma, &ax, &ay);
+      const SphereEnd<T> sphere_end(sys_, c_);
+      acceleration = sphere_end.Acceleration(SpatialVector<S>(w.fx[0], w.fy[0]), force, node,
+                                             S(w.lambda * mesh_.weight[0]), ma);
     }
     // 7. Moving-coordinate transport terms.
     const S transport = mesh_.sigma[j] * w.lambda_dot;
     const int ip = layout_.Position(j, 0), iv = layout_.Velocity(j, 0);
     dydt[ip] = w.vx[j] + transport * w.qx[j];
     dydt[ip + 1] = w.vy[j] + transport * w.qy[j];
-    dydt[iv] = ax + transport * inv_lambda * w.dvx[j];
-    dydt[iv + 1] = ay + transport * inv_lambda * w.dvy[j];
+    dydt[iv] = acceleration[0] + transport * inv_lambda * w.dvx[j];
+    dydt[iv + 1] = acceleration[1] + transport * inv_lambda * w.dvy[j];
   }
   if (stretched_speed_) dydt[layout_.Length()] = w.lambda_dot;
 }
@@ -369,33 +370,6 @@ void CableModel<T>::ThrowCableUsedUp(double t, double lambda) const {
   throw NumericalError("at t = " + FormatNumber(t) + " s the winch has reeled in all but " +
                        FormatNumber(lambda) + " m of the " + FormatNumber(lambda0_) +
                        " m of cable (less than 2% left): shorten numerics.duration_s or the schedule");
-}
-
-template <typename T>
-template <typename S>
-void CableModel<T>::SphereAcceleration(const CableWorkspace<S>& w, const S& f0x, const S& f0y, const S& nx,
-                        const S& ny, const T& ma, S* ax, S* ay) const {
-  using std::sqrt;
-  const double rho = sys_.rho, vs = sys_.volume, mass = sys_.mass;
-  const T mx = mass + c_.CLm * (rho * vs);
-  const T kd = 0.5 * c_.CD * rho * std::numbers::pi * sys_.radius * sys_.radius;
-  const S ux = sys_.current[0] - w.vx[0], uy = sys_.current[1] - w.vy[0];
-  const S uu = ux * ux + uy * uy;
-  // |u| has an infinite derivative at u = 0 while |u| u does not: branch on the value.
-  const S speed = ValueOf(uu) > 0.0 ? S(sqrt(uu)) : S(0.0);
-  S fsx = w.fx[0] + kd * speed * ux;
-  S fsy = w.fy[0] + (rho * vs - mass) * sys_.g + kd * speed * uy;
-  if (sys_.options.sphere_node == SphereNode::kStrong) {
-    *ax = fsx / mx;
-    *ay = fsy / mx;
-    return;
-  }
-  const S omega0 = w.lambda * mesh_.weight[0];
-  const S alpha = mx + omega0 * sys_.m, beta = omega0 * ma;
-  const S rx = fsx + omega0 * f0x, ry = fsy + omega0 * f0y;
-  const S rn = (rx * nx + ry * ny) * (beta / (alpha + beta));
-  *ax = (rx - rn * nx) / alpha;
-  *ay = (ry - rn * ny) / alpha;
 }
 
 }  // namespace cablefit
