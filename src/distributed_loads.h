@@ -6,7 +6,7 @@
 //     - m_a (dt/dt . n) u_t n                               AddedMassRotation
 // where u = C - r_t is the flow relative to the node (the current C, uniform and steady:
 // dC/dt = 0) and u_n = u . n, u_t = u . t. The added mass's inertia, m_a on the normal
-// acceleration, belongs to the node's mass matrix (NodeInertia in src/cable_model.h), not
+// acceleration, belongs to the node's mass matrix (the kernel, src/cable_model_impl.h), not
 // to the loads. A new load (seabed contact, emergence) is one more struct with
 // Add(node, &force), listed in DistributedLoads.
 //

@@ -142,7 +142,7 @@ TEST(RhsJacobian, MatchesFiniteDifferences) {
 }
 
 
-// SDIRK3 with Jets carried through its Newton iteration (src/integrator_sdirk3_jet.h):
+// SDIRK3 with Jets carried through its Newton iteration (src/integrator_sdirk3.h):
 // the duals must be the sensitivities of the implicit scheme. Reference: central
 // differences of the double SDIRK3 at the same fixed steps, over a scan of difference
 // steps (both runs solve the stage equations only to 1% of rtol = 1e-6, so the
