@@ -11,6 +11,7 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
 #include <string>
@@ -32,6 +33,9 @@ namespace {
   path = path.substr(0, path.rfind('/') + 1) + "cablefit-analysis";
   char** argv = KeptArguments();
   if (argv == nullptr) throw IoError("cablefit-analysis: no command line to hand on");
+  // cablefit-analysis refuses to run for a caller of another version (a stale copy
+  // would otherwise write its own version into the outputs): apps/command_line.h.
+  setenv(kCallerVersionVariable, VersionString().c_str(), 1);
   std::cout.flush();  // nothing written here may be lost with this process image
   std::cerr.flush();
   std::fflush(nullptr);

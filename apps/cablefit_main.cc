@@ -118,6 +118,7 @@ CLI::App* AddValidateCommand(CLI::App* app, ValidateOptions* options) {
 
 int Main(int argc, char** argv) {
   KeepArguments(argv);
+  if (const int code = RunReportingErrors(CheckCallerVersion); code != kExitOk) return code;
   const std::string command_line = JoinCommandLine(argc, argv);
   CLI::App app(
       "cablefit: simulate an underwater cable with an end sphere and fit its "

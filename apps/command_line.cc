@@ -1,6 +1,8 @@
 // The version line and the recorded command line (see command_line.h).
 #include "apps/command_line.h"
 
+#include <cstdlib>
+
 #include "src/version.h"
 
 namespace cablefit::app {
@@ -33,6 +35,16 @@ char** kept_arguments = nullptr;
 }  // namespace
 
 void KeepArguments(char** argv) { kept_arguments = argv; }
+
+void CheckCallerVersion() {
+  const char* caller = std::getenv(kCallerVersionVariable);
+  if (caller == nullptr) return;
+  const std::string version(caller);
+  unsetenv(kCallerVersionVariable);
+  if (version != VersionString())
+    throw IoError("this cablefit-analysis is '" + VersionString() + "' but the cablefit that started it is '" +
+                  version + "': build both from one source tree (cmake --build build --target cablefit)");
+}
 char** KeptArguments() { return kept_arguments; }
 
 }  // namespace cablefit::app

@@ -33,6 +33,12 @@ std::string JoinCommandLine(int argc, char** argv);
 void KeepArguments(char** argv);
 char** KeptArguments();
 
+// The light `cablefit` hands fit, report and validate to cablefit-analysis with its own
+// version line in this variable; CheckCallerVersion (called by Main) throws IoError if it
+// is set to another version than this executable's, and removes it so that no child sees it.
+inline constexpr const char* kCallerVersionVariable = "CABLEFIT_CALLER_VERSION";
+void CheckCallerVersion();
+
 // Runs f; maps its exceptions to an exit code and one message on stderr.
 template <typename F>
 int RunReportingErrors(F&& f) {

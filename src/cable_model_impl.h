@@ -194,6 +194,7 @@ void CableModel<T>::Tangent(double t, int node, const S& qx, const S& qy, S* e, 
 template <typename T>
 template <typename S>
 [[gnu::flatten]] void CableModel<T>::Kernel(double t, const S* y, S* dydt, CableWorkspace<S>& w) const {
+  using std::sqrt;
   const int n = mesh_.n, p = mesh_.degree, points = p + 1, elements = mesh_.elements;
   const ModelOptions& opt = sys_.options;
   const double m = sys_.m;
@@ -338,6 +339,7 @@ template <typename S>
     node.tangent = SpatialVector<S>(w.tx[j], w.ty[j]);
     node.normal = SpatialVector<S>(w.ty[j], -w.tx[j]);
     node.stretch = w.e[j];
+    node.sqrt_stretch = sqrt(w.e[j]);
     node.tangent_rate_normal = node.normal.dot(SpatialVector<S>(w.dvx[j], w.dvy[j])) * inv_lambda / w.e[j];
     node.flow = current - node.velocity;
     node.flow_normal = node.flow.dot(node.normal);

@@ -29,7 +29,7 @@ template <typename S>
 struct NodeKinematics {
   SpatialVector<S> position, velocity;
   SpatialVector<S> tangent, normal;  // unit tangent t and normal n = (t_y, -t_x)
-  S stretch;                         // e
+  S stretch, sqrt_stretch;           // e, sqrt(e) (both drags scale with it)
   S tangent_rate_normal;             // (dt/dt) . n (the rotation of the tangent)
   SpatialVector<S> flow;             // u = C - r_t
   S flow_normal, flow_tangential;    // u . n, u . t
@@ -51,8 +51,7 @@ struct NormalDrag {
   template <typename S>
   void Add(const NodeKinematics<S>& k, SpatialVector<S>* force) const {
     using std::abs;
-    using std::sqrt;
-    const S magnitude = scale * sqrt(k.stretch) * abs(k.flow_normal) * k.flow_normal;
+    const S magnitude = scale * k.sqrt_stretch * abs(k.flow_normal) * k.flow_normal;
     *force += magnitude * k.normal;
   }
 };
@@ -64,8 +63,7 @@ struct TangentialDrag {
   template <typename S>
   void Add(const NodeKinematics<S>& k, SpatialVector<S>* force) const {
     using std::abs;
-    using std::sqrt;
-    const S magnitude = scale * sqrt(k.stretch) * abs(k.flow_tangential) * k.flow_tangential;
+    const S magnitude = scale * k.sqrt_stretch * abs(k.flow_tangential) * k.flow_tangential;
     *force += magnitude * k.tangent;
   }
 };

@@ -287,5 +287,35 @@ TEST_F(CliTest, ReportOfAnEarlierFitJsonSaysWhatItLacks) {
   EXPECT_NE(report.find("fit.json records no input digests"), std::string::npos) << report;
 }
 
+// fit, report and validate run in cablefit-analysis beside cablefit (apps/analysis_exec.cc).
+// Without it, cablefit says so (kExitIo, naming the file) and still simulates and
+// answers --version; an analysis executable of another version than the cablefit that
+// started it refuses to run (it would record its own version in the outputs) and writes
+// nothing, while the matching version runs.
+TEST_F(CliTest, AnalysisExecutableMissingOrOfAnotherVersion) {
+  REQUIRE_BINARY();
+  fs::create_directories(dir_ / "alone");
+  fs::copy_file(Binary(), dir_ / "alone" / "cablefit");
+  const std::string alone = ShellQuote((dir_ / "alone" / "cablefit").string());
+  const std::string experiment = ShellQuote(CABLEFIT_SOURCE_DIR "/data/experiments/ward_rubber_payout_synthetic.toml");
+  CommandResult r = Run("cd " + ShellQuote(dir_.string()) + " && " + alone + " fit " + experiment + " --quiet --out f");
+  EXPECT_EQ(r.exit_code, kExitIo) << r.err;
+  EXPECT_NE(r.err.find("alone/cablefit-analysis"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "f"));
+  r = Run(alone + " --version");
+  EXPECT_EQ(r.exit_code, kExitOk) << r.err;
+
+  const std::string analysis = ShellQuote(CABLEFIT_BINARY_DIR "/apps/cablefit-analysis");
+  r = Run("cd " + ShellQuote(dir_.string()) + " && CABLEFIT_CALLER_VERSION='cablefit 0.0.0 (commit 000000000000)' " +
+          analysis + " fit " + experiment + " --quiet --out g");
+  EXPECT_EQ(r.exit_code, kExitIo) << r.err;
+  EXPECT_NE(r.err.find("cablefit 0.0.0 (commit 000000000000)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(std::string("cablefit ") + kVersion + " (commit " + kGitCommit + ")"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "g"));
+  r = Run(std::string("CABLEFIT_CALLER_VERSION='cablefit ") + kVersion + " (commit " + kGitCommit + ")' " + analysis +
+          " --version");
+  EXPECT_EQ(r.exit_code, kExitOk) << r.err;
+}
+
 }  // namespace
 }  // namespace cablefit
