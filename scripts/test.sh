@@ -5,9 +5,9 @@
 #   2. the library, command line and fast tests again under AddressSanitizer and
 #      UndefinedBehaviorSanitizer in build-asan/ (clang -O1, scripts/sanitizer-tree.sh; the
 #      slow fits and the browser test are left out there: CABLEFIT_SLOW_TESTS=OFF);
-#   3. each libFuzzer target for 30 s (scripts/fuzz.sh), built in that same tree, so that
-#      a reader regression that crashes shows here.
-# Any failure stops it with a non-zero exit. ~13 minutes on this 2-core machine with the
+#   3. each libFuzzer target for 30 s, the three at once (scripts/fuzz.sh), built in that
+#      same tree, so that a reader regression that crashes shows here.
+# Any failure stops it with a non-zero exit. ~12 minutes on this 2-core machine with the
 # packages installed (docs/performance.md), builds included.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -29,4 +29,6 @@ UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:exitcode=99 \
   ctest --test-dir build-asan --output-on-failure -j"$jobs"
 
 echo "== 3/3 fuzzing each input reader for 30 s"
-JOBS="$jobs" bash scripts/fuzz.sh 30
+# Three targets on two cores: each gets two thirds of a core for the 30 s (the stage takes
+# 30 s instead of 65 s two at a time; the corpora carry over between runs).
+JOBS="$jobs" FUZZ_JOBS=3 bash scripts/fuzz.sh 30

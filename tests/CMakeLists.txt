@@ -1,10 +1,6 @@
-# One GTest binary per test file; cablefit_test(NAME [LIBS...] [SLOW] [NUMERIC]) adds tests/NAME.cc.
-# Each test is labelled with its binary's name, SLOW ones (fits that take seconds in
-# Release, minutes under the sanitizers) with NAME_slow (`ctest -LE slow` leaves them out;
-# one label each, as gtest_discover_tests cannot pass a list). scripts/test.sh runs
-# everything in the Release build; the sanitizer build is configured with
-# CABLEFIT_SLOW_TESTS=OFF, which leaves the slow ones out of the build altogether (they
-# are also its slowest to compile).
+# The GTest suite. scripts/test.sh runs everything in the Release build; the sanitizer
+# build is configured with CABLEFIT_SLOW_TESTS=OFF, which leaves the slow ones out of the
+# build altogether (they are also its slowest to compile).
 option(CABLEFIT_SLOW_TESTS "Build and run the slow tests (multi-second fits, the browser test)" ON)
 find_package(GTest REQUIRED)
 include(GoogleTest)
@@ -13,15 +9,23 @@ include(GoogleTest)
 set(CABLEFIT_TEST_DEFINES
   CABLEFIT_SOURCE_DIR="${CABLEFIT_SOURCE_DIR}"
   CABLEFIT_BINARY_DIR="${PROJECT_BINARY_DIR}")
+if(CABLEFIT_SANITIZE)
+  list(APPEND CABLEFIT_TEST_DEFINES CABLEFIT_SANITIZED_TESTS=1)
+else()
+  list(APPEND CABLEFIT_TEST_DEFINES CABLEFIT_SANITIZED_TESTS=0)
+endif()
 
 
 # A test file holds test logic; the numerics it exercises are the libraries', compiled at
-# the tree's level (-O3, or -O1 under the sanitizers). So test files compile at -O1 in
-# Release and -O0 under the sanitizers, which halves their build there; the files that
-# instantiate heavy numerics themselves (the kernel on Jets, the integrators on the
-# cable model) are marked NUMERIC and keep the tree's level.
+# the tree's level. In Release the test files compile at -O1 (a quarter less build time
+# than -O3); the files that instantiate heavy numerics themselves (the kernel on Jets, the
+# integrators on the cable model) are marked NUMERIC and keep -O3. The sanitizer tree
+# compiles everything at its -O1: test files at -O0 would also provide the -O0 copies of
+# the Eigen and Jet inline functions they share with the kernel, and the linker keeps the
+# first copy it meets, the test's, so the kernel itself ran at -O0 speed (a fit test 13 ->
+# 24 s, docs/performance.md).
 if(CABLEFIT_SANITIZE)
-  set(CABLEFIT_TEST_OPT -O0)
+  set(CABLEFIT_TEST_OPT "")
 else()
   set(CABLEFIT_TEST_OPT -O1)
 endif()
@@ -32,62 +36,74 @@ add_library(cablefit_test_support STATIC eigenvalues.cc)
 target_link_libraries(cablefit_test_support PUBLIC cablefit_sim)
 target_compile_options(cablefit_test_support PRIVATE -O1)
 
-set(CABLEFIT_LONG_TESTS crash_safety_test provenance_test cli_test bad_inputs_test fit_bounds_test student_t_test)
-
-function(cablefit_test name)
-  set(libraries ${ARGN})
+# Test files are grouped into one executable per concern, each compiled as a unity build
+# (CMake's UNITY_BUILD, a few files per translation unit): a test file is mostly gtest,
+# Eigen and the project's headers, which a unity batch parses and code-generates once, and
+# eight executables link instead of thirty. Each file's helpers live in a namespace named
+# after the file instead of an anonymous one, so that the files of one batch cannot collide. Tests are labelled with their group (`ctest -L '^binary$'`);
+# the SLOW group (fits that take seconds in Release, minutes under the sanitizers) with
+# slow, so that `ctest -LE slow` leaves it out.
+#
+# cablefit_test_group(NAME FILES f... [LIBS l...] [SLOW] [NUMERIC] [COST c] [DEPENDS t...])
+function(cablefit_test_group name)
+  cmake_parse_arguments(G "SLOW;NUMERIC" "COST" "FILES;LIBS;DEPENDS" ${ARGN})
   set(label ${name})
-  if("SLOW" IN_LIST libraries)
+  if(G_SLOW)
     if(NOT CABLEFIT_SLOW_TESTS)
       return()
     endif()
-    list(REMOVE_ITEM libraries SLOW)
     set(label ${name}_slow)
   endif()
-  add_executable(${name} ${name}.cc)
-  if("NUMERIC" IN_LIST libraries)
-    list(REMOVE_ITEM libraries NUMERIC)
-  else()
+  list(TRANSFORM G_FILES APPEND .cc)
+  add_executable(${name} ${G_FILES})
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 3)
+  if(NOT G_NUMERIC)
     target_compile_options(${name} PRIVATE ${CABLEFIT_TEST_OPT})
   endif()
-  target_link_libraries(${name} PRIVATE cablefit_sim cablefit_test_support GTest::gtest_main ${libraries})
+  target_link_libraries(${name} PRIVATE cablefit_sim cablefit_test_support GTest::gtest_main ${G_LIBS})
   target_compile_definitions(${name} PRIVATE ${CABLEFIT_TEST_DEFINES})
-  # The files whose tests run whole fits in subprocesses start first (COST: ctest -j runs
-  # the costliest first until it has measured them), so that no long test starts last.
-  set(cost 1)
-  if(name IN_LIST CABLEFIT_LONG_TESTS)
-    set(cost 100)
+  if(G_DEPENDS)
+    add_dependencies(${name} ${G_DEPENDS})
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label} COST ${cost})
+  # The groups whose tests run whole fits in subprocesses start first (COST: ctest -j runs
+  # the costliest first until it has measured them), so that no long test starts last.
+  if(NOT G_COST)
+    set(G_COST 1)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label} COST ${G_COST})
 endfunction()
 
-cablefit_test(collocation_test)
-cablefit_test(case_file_test)
-cablefit_test(integrators_test Ceres::ceres)
-cablefit_test(integrator_limits_test Ceres::ceres)
-cablefit_test(statics_test)
-# Spectral elements, the state layout, the anchored end; K = 1 against the replaced kernel.
-cablefit_test(sem_test)
-cablefit_test(modes_test)
-cablefit_test(dynamics_test NUMERIC)
-cablefit_test(jet_test Ceres::ceres NUMERIC)
-cablefit_test(reference_data_test nlohmann_json::nlohmann_json)
-# The cablefit binary (cli_test) and the result files it writes (result_files_test).
-cablefit_test(cli_test nlohmann_json::nlohmann_json)
-add_dependencies(cli_test cablefit)
-cablefit_test(result_files_test nlohmann_json::nlohmann_json)
-add_dependencies(result_files_test cablefit)
-# The experiment-file and CSV readers: bundled files, CSV forms, bad inputs.
-cablefit_test(experiment_test cablefit_fit)
-cablefit_test(history_csv_test cablefit_fit)
-cablefit_test(experiment_errors_test cablefit_fit)
-cablefit_test(fit_test cablefit_fit SLOW)
-cablefit_test(fit_numeric_test cablefit_fit)
-cablefit_test(fit_synthetic_test cablefit_fit nlohmann_json::nlohmann_json SLOW)
-# The validation metrics one by one, and CompareHistories, which combines them.
-cablefit_test(metrics_test cablefit_metrics)
-cablefit_test(compare_histories_test cablefit_metrics)
-cablefit_test(handbook_test cablefit_handbook)
+# The discretisation, statics, spectral elements (K = 1 against the replaced kernel), the
+# state layout, the anchored end, small-amplitude modes.
+cablefit_test_group(kernel_test FILES collocation_test statics_test sem_test modes_test)
+cablefit_test_group(integrators_test FILES integrators_test integrator_limits_test LIBS Ceres::ceres)
+# The two that instantiate the kernel and the integrators on their own scalars.
+cablefit_test_group(dynamics_test FILES dynamics_test NUMERIC)
+cablefit_test_group(jet_test FILES jet_test LIBS Ceres::ceres NUMERIC)
+# The case-file, experiment-file and CSV readers: bundled files, CSV forms, bad inputs,
+# and the reader bugs found while fuzzing (fuzz/, docs/reliability.md) on their inputs.
+cablefit_test_group(readers_test
+  FILES case_file_test experiment_test history_csv_test experiment_errors_test fuzz_regression_test
+  LIBS cablefit_fit)
+# The fit's active set and time-shift bounds, Student's t and the intervals, the numeric
+# Jacobian, one model path (fit.h5 holds the fitted model's numbers), fit.json round trips.
+cablefit_test_group(fit_unit_test
+  FILES fit_numeric_test fit_bounds_test student_t_test model_path_test fit_json_test
+  LIBS cablefit_fit nlohmann_json::nlohmann_json COST 100)
+cablefit_test_group(fit_test FILES fit_test fit_synthetic_test
+  LIBS cablefit_fit nlohmann_json::nlohmann_json SLOW)
+# The validation metrics one by one, CompareHistories, the handbook, the report, the
+# bundled reference histories.
+cablefit_test_group(reports_test
+  FILES metrics_test compare_histories_test handbook_test report_test reference_data_test
+  LIBS cablefit_metrics cablefit_handbook cablefit_reports nlohmann_json::nlohmann_json)
+# The cablefit binary: its command line (cli_test), the result files (result_files_test),
+# docs/bad-inputs.md entry by entry (bad_inputs_test), SIGKILL and SIGINT while simulate and
+# fit run (crash_safety_test), bit-identical outputs and input digests in every output
+# (provenance_test, tests/h5_digest.py).
+cablefit_test_group(binary_test
+  FILES cli_test result_files_test bad_inputs_test crash_safety_test provenance_test
+  LIBS nlohmann_json::nlohmann_json COST 100 DEPENDS cablefit)
 # The report end to end: validate one bundled experiment, check metrics.json against its
 # schema and open index.html in headless Chromium (tests/report_browser_check.py).
 if(CABLEFIT_SLOW_TESTS)
@@ -96,23 +112,3 @@ if(CABLEFIT_SLOW_TESTS)
       --cablefit $<TARGET_FILE:cablefit> --source ${CABLEFIT_SOURCE_DIR} --out ${PROJECT_BINARY_DIR}/report_browser_out)
   set_tests_properties(report_browser PROPERTIES LABELS report_browser_slow TIMEOUT 600)
 endif()
-cablefit_test(report_test cablefit_reports nlohmann_json::nlohmann_json)
-# docs/bad-inputs.md, entry by entry, against the cablefit binary.
-cablefit_test(bad_inputs_test nlohmann_json::nlohmann_json)
-add_dependencies(bad_inputs_test cablefit)
-# SIGKILL while simulate and fit write, SIGINT during a fit (tests/crash_safety_test.cc).
-cablefit_test(crash_safety_test nlohmann_json::nlohmann_json)
-add_dependencies(crash_safety_test cablefit)
-# Bit-identical outputs across runs and thread counts; input digests, command line and
-# version in every output (tests/provenance_test.cc, tests/h5_digest.py).
-cablefit_test(provenance_test nlohmann_json::nlohmann_json)
-add_dependencies(provenance_test cablefit)
-# The reader bugs found while fuzzing (fuzz/, docs/reliability.md), on their minimised inputs.
-cablefit_test(fuzz_regression_test cablefit_fit)
-# The fit's active set and time-shift bounds; Student's t and the fit's intervals.
-cablefit_test(fit_bounds_test cablefit_fit)
-cablefit_test(student_t_test cablefit_fit)
-# One model path: fit.h5 and the report's runs are the fitted model's numbers.
-cablefit_test(model_path_test cablefit_fit)
-# fit.json written by the fit and read back by fit/fit_json.h, field for field.
-cablefit_test(fit_json_test cablefit_fit nlohmann_json::nlohmann_json)

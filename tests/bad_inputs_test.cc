@@ -31,7 +31,9 @@
 #include "tests/subprocess.h"
 
 namespace cablefit {
-namespace {
+// Named after the file, not anonymous: files share a unity translation unit
+// (tests/CMakeLists.txt).
+namespace bad_inputs_test {
 
 namespace fs = std::filesystem;
 using testing_support::ProcessResult;
@@ -424,5 +426,5 @@ TEST_P(BadInputTest, MessageExitCodeAndNoOutput) {
 INSTANTIATE_TEST_SUITE_P(Catalogue, BadInputTest, testing::ValuesIn(Catalogue()),
                          [](const testing::TestParamInfo<Entry>& info) { return info.param.id; });
 
-}  // namespace
+}  // namespace bad_inputs_test
 }  // namespace cablefit

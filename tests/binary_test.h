@@ -14,6 +14,11 @@
 
 namespace cablefit::testing_support {
 
+// True in the sanitizer tree (CABLEFIT_SANITIZED_TESTS, tests/CMakeLists.txt), where the
+// kernel runs ~50x slower than in Release: tests of a property of whole fits (thread
+// counts, SIGINT) use a cheaper experiment there, and the full-size one in Release.
+inline constexpr bool kSanitizedBuild = CABLEFIT_SANITIZED_TESTS;
+
 class BinaryTest : public ::testing::Test {
  protected:
   // prefix: of the scratch directory's name; limit_s: for every process the test runs.

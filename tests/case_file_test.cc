@@ -18,7 +18,9 @@
 #include "src/integrator_common.h"
 
 namespace cablefit {
-namespace {
+// Named after the file, not anonymous: files share a unity translation unit
+// (tests/CMakeLists.txt).
+namespace case_file_test {
 
 const std::string kSourceDir = CABLEFIT_SOURCE_DIR;
 
@@ -619,5 +621,5 @@ TEST(Excerpt, ShortensEscapesAndCutsAtACharacterBoundary) {
   EXPECT_EQ(Excerpt(accented), std::string(59, 'x') + "... (71 bytes)");
 }
 
-}  // namespace
+}  // namespace case_file_test
 }  // namespace cablefit

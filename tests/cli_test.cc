@@ -20,7 +20,9 @@
 #include "tests/cli_test_support.h"
 
 namespace cablefit {
-namespace {
+// Named after the file, not anonymous: files share a unity translation unit
+// (tests/CMakeLists.txt).
+namespace cli_test {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -317,5 +319,5 @@ TEST_F(CliTest, AnalysisExecutableMissingOrOfAnotherVersion) {
   EXPECT_EQ(r.exit_code, kExitOk) << r.err;
 }
 
-}  // namespace
+}  // namespace cli_test
 }  // namespace cablefit

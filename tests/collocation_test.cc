@@ -11,7 +11,9 @@
 #include "src/error.h"
 
 namespace cablefit {
-namespace {
+// Named after the file, not anonymous: files share a unity translation unit
+// (tests/CMakeLists.txt).
+namespace collocation_test {
 
 TEST(Collocation, ReferenceValuesN10) {
   // model.md §3.1, printed to 12 digits: compare to 1e-11.
@@ -107,5 +109,5 @@ TEST(Collocation, RejectsUnsupportedNodeCounts) {
   }
 }
 
-}  // namespace
+}  // namespace collocation_test
 }  // namespace cablefit

@@ -14,7 +14,9 @@
 #include "tests/metrics_signals.h"
 
 namespace cablefit {
-namespace {
+// Named after the file, not anonymous: files share a unity translation unit
+// (tests/CMakeLists.txt).
+namespace compare_histories_test {
 
 using testing::Bump;
 using testing::DecayingSine;
@@ -396,5 +398,5 @@ TEST(CompareHistories, DefaultReferenceIsTheRangeWhenTheSteadyValueVanishes) {
 }
 
 
-}  // namespace
+}  // namespace compare_histories_test
 }  // namespace cablefit

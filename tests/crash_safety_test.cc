@@ -28,7 +28,9 @@
 #include "tests/subprocess.h"
 
 namespace cablefit {
-namespace {
+// Named after the file, not anonymous: files share a unity translation unit
+// (tests/CMakeLists.txt).
+namespace crash_safety_test {
 
 namespace fs = std::filesystem;
 using testing_support::Process;
@@ -140,9 +142,17 @@ TEST_F(CrashSafetyTest, SigkillDuringFitKeepsTheEarlierOutputs) {
   EXPECT_GE(h5_hits, 2) << "too few kills landed while the fit wrote fit.h5";
 }
 
-// The anchor-last fit runs 6 iterations of ~0.2 s: SIGINT after the second.
+// A fit of several iterations to interrupt: in Release the anchor-last fit (6 iterations
+// of ~0.2 s); under the sanitizers, where that takes a minute, the nylon reel-in (4
+// iterations, a third of its cost). SIGINT after the second iteration stops it in the third.
+std::string ExperimentToInterrupt() {
+  return (kSource / (testing_support::kSanitizedBuild ? "data/experiments/ward_nylon_reelin_synthetic.toml"
+                                                       : "data/experiments/meggitt_rubber_anchor_last_moordyn.toml"))
+      .string();
+}
+
 TEST_F(CrashSafetyTest, SigintStopsTheFitAndWritesTheBestSoFar) {
-  const std::string experiment = (kSource / "data/experiments/meggitt_rubber_anchor_last_moordyn.toml").string();
+  const std::string experiment = ExperimentToInterrupt();
   Process p(kBinary, {"fit", experiment, "--out", "fit"}, dir_);
   ASSERT_TRUE(p.WaitUntil([&] { return p.StdoutSoFar().find("iteration   2") != std::string::npos; }, kLimit_s))
       << p.StdoutSoFar() << p.StderrSoFar();
@@ -175,7 +185,7 @@ TEST_F(CrashSafetyTest, SecondSigintEndsAtOnceAndKeepsEarlierOutputs) {
   ASSERT_EQ(Cablefit({"fit", payout, "--quiet", "--out", "fit"}).exit_code, 0);
   const std::string json_bytes = ReadWholeFile(dir_ / "fit/fit.json");
 
-  const std::string experiment = (kSource / "data/experiments/meggitt_rubber_anchor_last_moordyn.toml").string();
+  const std::string experiment = ExperimentToInterrupt();
   Process p(kBinary, {"fit", experiment, "--out", "fit"}, dir_);
   ASSERT_TRUE(p.WaitUntil([&] { return p.StdoutSoFar().find("iteration   1") != std::string::npos; }, kLimit_s));
   p.Signal(SIGINT);
@@ -196,5 +206,5 @@ TEST_F(CrashSafetyTest, SecondSigintEndsAtOnceAndKeepsEarlierOutputs) {
   }
 }
 
-}  // namespace
+}  // namespace crash_safety_test
 }  // namespace cablefit

@@ -21,7 +21,9 @@
 #include "tests/test_support.h"
 
 namespace cablefit {
-namespace {
+// Named after the file, not anonymous: files share a unity translation unit
+// (tests/CMakeLists.txt).
+namespace dynamics_test {
 
 using testing::Material;
 using testing::VerificationCase;
@@ -423,5 +425,5 @@ TEST(ObservedOrder, EverySchemeOnTheCable) {
   EXPECT_NEAR(StepRatio(IntegratorKind::kSdirk3), 8.0, 2.0);
 }
 
-}  // namespace
+}  // namespace dynamics_test
 }  // namespace cablefit

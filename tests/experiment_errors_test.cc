@@ -18,7 +18,9 @@
 #include "tests/experiment_test_support.h"
 
 namespace cablefit {
-namespace {
+// Named after the file, not anonymous: files share a unity translation unit
+// (tests/CMakeLists.txt).
+namespace experiment_errors_test {
 
 // Bad experiment files and CSV files. The base below is valid; each case edits it.
 // Lines of the base experiment file:
@@ -468,5 +470,5 @@ TEST(ExperimentErrors, MissingFileAndDirectory) {
   }
 }
 
-}  // namespace
+}  // namespace experiment_errors_test
 }  // namespace cablefit

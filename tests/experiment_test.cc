@@ -25,7 +25,9 @@
 #include "tests/experiment_test_support.h"
 
 namespace cablefit {
-namespace {
+// Named after the file, not anonymous: files share a unity translation unit
+// (tests/CMakeLists.txt).
+namespace experiment_test {
 
 std::string ReadText(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -284,5 +286,5 @@ TEST(FitInputs, AnAnchoredExperimentHoldsTheSphereCoefficientsAtZero) {
   }
 }
 
-}  // namespace
+}  // namespace experiment_test
 }  // namespace cablefit

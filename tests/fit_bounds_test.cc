@@ -18,7 +18,9 @@
 #include "tests/test_support.h"
 
 namespace cablefit {
-namespace {
+// Named after the file, not anonymous: files share a unity translation unit
+// (tests/CMakeLists.txt).
+namespace fit_bounds_test {
 
 CaseSpec RubberPayout() {
   CaseSpec spec = ReadCaseFile(testing::DataPath("data/cases/ward_rubber_payout.toml"));
@@ -175,5 +177,5 @@ TEST(TimeShift, StaysInsideTheUserRange) {
   EXPECT_TRUE(warned) << ::testing::PrintToString(r.warnings);
 }
 
-}  // namespace
+}  // namespace fit_bounds_test
 }  // namespace cablefit

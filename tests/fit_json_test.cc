@@ -27,7 +27,9 @@
 #include "tests/subprocess.h"
 
 namespace cablefit {
-namespace {
+// Named after the file, not anonymous: files share a unity translation unit
+// (tests/CMakeLists.txt).
+namespace fit_json_test {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -279,5 +281,5 @@ TEST(FitJson, AMalformedFieldIsAnErrorNamingTheFileAndTheField) {
   EXPECT_THROW(ReadFitJson((w.dir.path() / "no_such.json").string()), InputError);
 }
 
-}  // namespace
+}  // namespace fit_json_test
 }  // namespace cablefit

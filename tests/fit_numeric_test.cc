@@ -28,7 +28,9 @@
 #include "tests/test_support.h"
 
 namespace cablefit {
-namespace {
+// Named after the file, not anonymous: files share a unity translation unit
+// (tests/CMakeLists.txt).
+namespace fit_numeric_test {
 
 using testing::DataPath;
 
@@ -118,5 +120,5 @@ TEST(NumericJacobian, WrapperKeepsTheInnerCostsErrors) {
   EXPECT_FALSE(inner->last_error().empty());
 }
 
-}  // namespace
+}  // namespace fit_numeric_test
 }  // namespace cablefit

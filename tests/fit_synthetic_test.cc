@@ -17,7 +17,9 @@
 #include "tests/test_support.h"
 
 namespace cablefit {
-namespace {
+// Named after the file, not anonymous: files share a unity translation unit
+// (tests/CMakeLists.txt).
+namespace fit_synthetic_test {
 
 using testing::DataPath;
 
@@ -89,5 +91,5 @@ TEST(SyntheticFit, AllThreeJointly) {
   EXPECT_EQ(nylon_shared, 4);  // EA, Cn, Ct, Cm of the 1.5 mm nylon
 }
 
-}  // namespace
+}  // namespace fit_synthetic_test
 }  // namespace cablefit

@@ -17,7 +17,9 @@
 #include "tests/test_support.h"
 
 namespace cablefit {
-namespace {
+// Named after the file, not anonymous: files share a unity translation unit
+// (tests/CMakeLists.txt).
+namespace fit_test {
 
 using testing::DataPath;
 
@@ -396,5 +398,5 @@ TEST(FitErrors, NoFreeParameterAndBadBounds) {
   EXPECT_THROW(Fit({e}, outside), InputError);
 }
 
-}  // namespace
+}  // namespace fit_test
 }  // namespace cablefit

@@ -15,7 +15,9 @@
 #include "src/error.h"
 
 namespace cablefit {
-namespace {
+// Named after the file, not anonymous: files share a unity translation unit
+// (tests/CMakeLists.txt).
+namespace fuzz_regression_test {
 
 const std::string kSourceDir = CABLEFIT_SOURCE_DIR;
 const std::string kRegressions = kSourceDir + "/tests/data/fuzz_regressions/";
@@ -107,5 +109,5 @@ TEST(FuzzRegression, CaseSphereWeightOverflows) {
                            "(at g = 9.81 m/s^2): out of the range of a double");
 }
 
-}  // namespace
+}  // namespace fuzz_regression_test
 }  // namespace cablefit

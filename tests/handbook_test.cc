@@ -20,7 +20,9 @@
 #include "src/error.h"
 
 namespace cablefit {
-namespace {
+// Named after the file, not anonymous: files share a unity translation unit
+// (tests/CMakeLists.txt).
+namespace handbook_test {
 
 const std::string kSourceDir = CABLEFIT_SOURCE_DIR;
 const std::string kBundledHandbook = kSourceDir + "/data/handbook.toml";
@@ -518,5 +520,5 @@ TEST_F(BadHandbookFile, WholeFileProblems) {
                    {"/nonexistent/handbook.toml", "no such file"});
 }
 
-}  // namespace
+}  // namespace handbook_test
 }  // namespace cablefit

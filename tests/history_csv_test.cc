@@ -17,7 +17,9 @@
 #include "tests/experiment_test_support.h"
 
 namespace cablefit {
-namespace {
+// Named after the file, not anonymous: files share a unity translation unit
+// (tests/CMakeLists.txt).
+namespace history_csv_test {
 
 TEST(HistoryCsv, BomAndCrlfReadAsPlain) {
   const auto dir = ScratchDir("bom_crlf");
@@ -203,5 +205,5 @@ TEST(HistoryCsv, BackwardsTimeIsAnErrorUnlessSorted) {
   }
 }
 
-}  // namespace
+}  // namespace history_csv_test
 }  // namespace cablefit

@@ -9,7 +9,9 @@
 #include "tests/integrator_test_systems.h"
 
 namespace cablefit {
-namespace {
+// Named after the file, not anonymous: files share a unity translation unit
+// (tests/CMakeLists.txt).
+namespace integrator_limits_test {
 
 using namespace integrator_testing;  // the test systems and helpers
 // ---------------------------------------------------------------------------------------
@@ -352,5 +354,5 @@ TEST(Sdirk3Test, NewtonIterateOutsideTheDomainIsRetried) {
   }
 }
 
-}  // namespace
+}  // namespace integrator_limits_test
 }  // namespace cablefit

@@ -6,7 +6,9 @@
 #include "tests/integrator_test_systems.h"
 
 namespace cablefit {
-namespace {
+// Named after the file, not anonymous: files share a unity translation unit
+// (tests/CMakeLists.txt).
+namespace integrators_test {
 
 using namespace integrator_testing;  // the test systems and helpers
 // ---------------------------------------------------------------------------------------
@@ -202,5 +204,5 @@ TEST(BreakpointTest, FixedStepSplitsIntervalsIntoEqualSteps) {
   EXPECT_EQ(stats.rhs_evaluations, 4 * stats.steps + 1);  // dense output: +1 in the run
 }
 
-}  // namespace
+}  // namespace integrators_test
 }  // namespace cablefit

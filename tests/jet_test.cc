@@ -15,7 +15,9 @@
 #include "tests/test_support.h"
 
 namespace cablefit {
-namespace {
+// Named after the file, not anonymous: files share a unity translation unit
+// (tests/CMakeLists.txt).
+namespace jet_test {
 
 using Jet6 = ceres::Jet<double, 6>;
 
@@ -191,5 +193,5 @@ TEST(JetThroughSdirk3, SensitivitiesMatchCentralDifferences) {
   }
 }
 
-}  // namespace
+}  // namespace jet_test
 }  // namespace cablefit

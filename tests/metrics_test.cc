@@ -19,7 +19,9 @@
 #include "tests/metrics_signals.h"
 
 namespace cablefit {
-namespace {
+// Named after the file, not anonymous: files share a unity translation unit
+// (tests/CMakeLists.txt).
+namespace metrics_test {
 
 using testing::Bump;
 using testing::DecayingSine;
@@ -479,5 +481,5 @@ TEST(BadInput, ResampleLinear) {
   EXPECT_INPUT_ERROR(ResampleLinear(t, v, 0.0, 2.0, 1e-12), "would need");
 }
 
-}  // namespace
+}  // namespace metrics_test
 }  // namespace cablefit

@@ -23,7 +23,9 @@
 #include "tests/subprocess.h"
 
 namespace cablefit {
-namespace {
+// Named after the file, not anonymous: files share a unity translation unit
+// (tests/CMakeLists.txt).
+namespace model_path_test {
 
 using testing_support::RunProcess;
 using testing_support::ScratchDirectory;
@@ -105,5 +107,5 @@ TEST(ModelPath, SamplerAndSimulateAreOnePathForRk4AndSdirk3) {
   ExpectSamplerMatchesSimulate(anchor_last);
 }
 
-}  // namespace
+}  // namespace model_path_test
 }  // namespace cablefit

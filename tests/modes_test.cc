@@ -20,7 +20,9 @@
 #include "tests/test_support.h"
 
 namespace cablefit {
-namespace {
+// Named after the file, not anonymous: files share a unity translation unit
+// (tests/CMakeLists.txt).
+namespace modes_test {
 
 using testing::Material;
 using testing::VerificationCase;
@@ -139,5 +141,5 @@ TEST(TransverseModes, RealParameters) {
   EXPECT_NEAR(buoy[0] / 2.0947476, 1.0, 1e-7);
 }
 
-}  // namespace
+}  // namespace modes_test
 }  // namespace cablefit

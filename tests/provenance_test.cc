@@ -23,7 +23,9 @@
 #include "tests/subprocess.h"
 
 namespace cablefit {
-namespace {
+// Named after the file, not anonymous: files share a unity translation unit
+// (tests/CMakeLists.txt).
+namespace provenance_test {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -89,7 +91,12 @@ TEST_F(ProvenanceTest, SimulateRecordsInputDigestsCommandLineAndVersion) {
 }
 
 TEST_F(ProvenanceTest, FitIsBitIdenticalAcrossThreadCountsAndRecordsItsInputs) {
-  const fs::path experiment = kSource / "data/experiments/meggitt_nylon_buoy_relaxation_synthetic.toml";
+  // Five histories and eleven free parameters in Release; under the sanitizers, where
+  // that fit takes 30 s, the payout (one history, seven parameters: the threads still
+  // split each Jacobian's directions) at a sixth of it.
+  const fs::path experiment =
+      kSource / (testing_support::kSanitizedBuild ? "data/experiments/ward_rubber_payout_synthetic.toml"
+                                                   : "data/experiments/meggitt_nylon_buoy_relaxation_synthetic.toml");
   for (const char* threads : {"1", "2"}) {
     const ProcessResult r =
         Cablefit({"fit", experiment.string(), "--quiet", "--threads", threads, "--out", std::string("t") + threads});
@@ -131,5 +138,5 @@ TEST_F(ProvenanceTest, FitIsBitIdenticalAcrossThreadCountsAndRecordsItsInputs) {
   EXPECT_EQ(group["input_sha256sum"], json::array({Sha256File(case_path) + "  " + case_path}));
 }
 
-}  // namespace
+}  // namespace provenance_test
 }  // namespace cablefit

@@ -21,7 +21,9 @@
 #include "tests/test_support.h"
 
 namespace cablefit {
-namespace {
+// Named after the file, not anonymous: files share a unity translation unit
+// (tests/CMakeLists.txt).
+namespace reference_data_test {
 
 using testing::DataPath;
 
@@ -184,5 +186,5 @@ TEST(MoorDynReference, AnchorLastFall) {
   }
 }
 
-}  // namespace
+}  // namespace reference_data_test
 }  // namespace cablefit

@@ -20,7 +20,9 @@
 #include "src/sha256.h"
 
 namespace cablefit {
-namespace {
+// Named after the file, not anonymous: files share a unity translation unit
+// (tests/CMakeLists.txt).
+namespace report_test {
 
 std::string ReadFile(const std::filesystem::path& p) {
   std::ifstream in(p);
@@ -289,5 +291,5 @@ TEST(ReportTest, WritesThreeFiles) {
   std::filesystem::remove_all(dir);
 }
 
-}  // namespace
+}  // namespace report_test
 }  // namespace cablefit

@@ -32,7 +32,9 @@
 #include "tests/cli_test_support.h"
 
 namespace cablefit {
-namespace {
+// Named after the file, not anonymous: files share a unity translation unit
+// (tests/CMakeLists.txt).
+namespace result_files_test {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -385,5 +387,5 @@ TEST_F(CliTest, SummaryNamesTheNumbersWithUnits) {
   EXPECT_NO_THROW(FormatSummary(MakeResult(0)));
 }
 
-}  // namespace
+}  // namespace result_files_test
 }  // namespace cablefit

@@ -31,7 +31,9 @@
 #include "tests/test_support.h"
 
 namespace cablefit {
-namespace {
+// Named after the file, not anonymous: files share a unity translation unit
+// (tests/CMakeLists.txt).
+namespace sem_test {
 
 using testing::DataPath;
 
@@ -339,5 +341,5 @@ TEST(SpectralMesh, PayoutConvergesInKAndP) {
   EXPECT_LT(p9, p7 / 2) << p7 << " " << p9;
 }
 
-}  // namespace
+}  // namespace sem_test
 }  // namespace cablefit

@@ -18,7 +18,9 @@
 #include "tests/test_support.h"
 
 namespace cablefit {
-namespace {
+// Named after the file, not anonymous: files share a unity translation unit
+// (tests/CMakeLists.txt).
+namespace statics_test {
 
 using testing::CaseB;
 using testing::Interpolate;
@@ -229,5 +231,5 @@ TEST(StaticErrors, MovingWinchAtStartIsAnInputError) {
   EXPECT_THROW(Solve(spec), InputError);
 }
 
-}  // namespace
+}  // namespace statics_test
 }  // namespace cablefit

@@ -22,7 +22,9 @@
 #include "tests/test_support.h"
 
 namespace cablefit {
-namespace {
+// Named after the file, not anonymous: files share a unity translation unit
+// (tests/CMakeLists.txt).
+namespace student_t_test {
 
 TEST(StudentT, ClosedFormsForOneAndTwoDegreesOfFreedom) {
   for (double p : {0.6, 0.9, 0.975, 0.995, 0.9999}) {
@@ -140,5 +142,5 @@ TEST(Intervals, NormalWhenTheSigmaIsGiven) {
   EXPECT_EQ(with_interval, 2);
 }
 
-}  // namespace
+}  // namespace student_t_test
 }  // namespace cablefit
