@@ -8,7 +8,7 @@
 add_library(cablefit_cli OBJECT cablefit_main.cc command_line.cc simulate_command.cc)
 target_link_libraries(cablefit_cli PUBLIC cablefit_sim CLI11::CLI11)
 
-add_executable(cablefit-analysis fit_command.cc interrupt.cc report_command.cc report_builder.cc)
+add_executable(cablefit-analysis coefficient_selection.cc fit_command.cc interrupt.cc report_command.cc report_builder.cc)
 target_link_libraries(cablefit-analysis PRIVATE cablefit_cli cablefit_fit cablefit_reports cablefit_handbook cablefit_sim)
 
 add_executable(cablefit analysis_exec.cc)

@@ -57,9 +57,14 @@ CLI::App* AddFitCommand(CLI::App* app, FitOptions* options) {
       "fit", "Fit EA, Cn, Ct, Cm, CD (and optionally CLm, time shifts) to one or more experiments jointly");
   command->add_option("EXPERIMENT", options->experiment_paths, "Experiment files (docs/experiment-format.md)")
       ->required();
-  command->add_option("--free", options->free, "Coefficients to fit, comma-separated (EA,Cn,Ct,Cm,CD,CLm)")
+  command->add_option("--free", options->free,
+                      "Exactly the coefficients to fit, comma-separated (EA,Cn,Ct,Cm,CD,CLm); the others are "
+                      "held at the case file's values")
       ->delimiter(',');
-  command->add_option("--fix", options->fix, "Coefficients to hold at the case file's values")->delimiter(',');
+  command->add_option("--fix", options->fix,
+                      "Coefficients to hold at the case file's values; the rest of the default set (or of --free) "
+                      "stays free")
+      ->delimiter(',');
   command->add_option("--bound", options->bounds, "Bounds NAME=LOWER:UPPER, e.g. --bound CD=0.3:0.8");
   command->add_option("--out,-o", options->out_dir, "Output directory for fit.json and fit.h5 (default fit_out)");
   command->add_option("--max-iterations", options->max_iterations, "Solver iterations at most (default 50)")
@@ -67,6 +72,9 @@ CLI::App* AddFitCommand(CLI::App* app, FitOptions* options) {
   command->add_option("--threads", options->threads, "Threads evaluating the experiments (default 2)")
       ->check(CLI::Range(1, 64));
   command->add_flag("--quiet,-q", options->quiet, "No per-iteration progress");
+  command->add_flag("--strict", options->strict,
+                    "Exit 3 when a goodness-of-fit check fails (residuals far from the stated noise, strongly "
+                    "autocorrelated, or fewer samples than free parameters)");
   // Hidden from --help (an empty group): Jacobians by central differences instead of the
   // exact ones, for cross-checks and bench/fit_bench.py only (fit/numeric_experiment_cost.h).
   command->add_flag("--numeric-jacobian", options->numeric_jacobian,
@@ -74,9 +82,10 @@ CLI::App* AddFitCommand(CLI::App* app, FitOptions* options) {
       ->group("");
   command->footer(
       "Default: EA, Cn, Ct, Cm, CD free, CLm fixed, each from its case file's value, all >= 0.\n"
-      "Exit codes: 0 converged, 1 usage, 2 input, 3 numerical (also: did not converge; the\n"
-      "outputs are still written), 4 output I/O, 130 interrupted by Ctrl-C (143 by SIGTERM;\n"
-      "the best parameters so far are written, marked \"interrupted\": true).");
+      "Exit codes: 0 converged, 1 usage, 2 input, 3 numerical (also: did not converge, or a\n"
+      "failed check with --strict; the outputs are still written), 4 output I/O, 130\n"
+      "interrupted by Ctrl-C (143 by SIGTERM; the best parameters so far are written, marked\n"
+      "\"interrupted\": true).");
   return command;
 }
 

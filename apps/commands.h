@@ -39,10 +39,12 @@ struct FitOptions {
   int max_iterations = 50;
   int threads = 2;
   bool quiet = false;
+  bool strict = false;            // a failed goodness-of-fit check exits kExitNumerical
   bool numeric_jacobian = false;  // hidden: central-difference Jacobians (bench/fit_bench.py)
 };
 
-// The exit code: 0, kExitNumerical (no convergence, outputs written) or 128 + signal.
+// The exit code: 0, kExitNumerical (no convergence, or with --strict a failed
+// goodness-of-fit check; the outputs are written either way) or 128 + signal.
 int RunFit(const FitOptions& options, const std::string& command_line);
 
 struct ReportOptions {

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/coefficient_selection.h"
 #include "apps/command_line.h"
 #include "apps/commands.h"
 #include "apps/interrupt.h"
@@ -17,13 +18,6 @@
 namespace cablefit::app {
 
 namespace {
-
-int CoefficientIndex(const std::string& name, const std::string& option) {
-  for (int k = 0; k < kNumCoefficients; ++k)
-    if (name == kCoefficientNames[k]) return k;
-  throw UsageError(option + " " + name + ": unknown coefficient (one of EA, Cn, Ct, Cm, CD, CLm)");
-}
-
 
 double ParseBound(const std::string& text, const std::string& spec) {
   if (text.empty()) return kNotGiven;
@@ -41,13 +35,7 @@ double ParseBound(const std::string& text, const std::string& spec) {
 
 FitSettings MakeFitSettings(const FitOptions& options) {
   FitSettings settings;
-  for (const std::string& name : options.free) settings.free[CoefficientIndex(name, "--free")] = true;
-  for (const std::string& name : options.fix) {
-    const int k = CoefficientIndex(name, "--fix");
-    for (const std::string& f : options.free)
-      if (f == name) throw UsageError("--free and --fix both name " + name);
-    settings.free[k] = false;
-  }
+  settings.free = SelectFreeCoefficients(options.free, options.fix, settings.free);
   for (const std::string& spec : options.bounds) {
     const size_t eq = spec.find('='), colon = spec.find(':', eq == std::string::npos ? 0 : eq);
     if (eq == std::string::npos || colon == std::string::npos)
@@ -86,6 +74,11 @@ int RunFit(const FitOptions& options, const std::string& command_line) {
   if (!result.converged) {
     std::cerr << "cablefit: error: the fit did not converge: " << result.termination
               << " (the best parameters so far are written)\n";
+    return kExitNumerical;
+  }
+  if (options.strict && !result.goodness.Passed()) {
+    std::cerr << "cablefit: error: --strict: " << result.goodness.warnings.size()
+              << " goodness-of-fit check(s) failed (the warnings above; the outputs are written)\n";
     return kExitNumerical;
   }
   return kExitOk;

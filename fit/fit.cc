@@ -18,6 +18,7 @@
 #include "fit/parameter_layout.h"
 #include "fit/sigma_estimate.h"
 #include "fit/solver_callbacks.h"
+#include "fit/time_shift_scan.h"
 #include "fit/uncertainty.h"
 #include "src/error.h"
 #include "src/simulation.h"
@@ -75,8 +76,10 @@ ceres::Solver::Options SolverOptions(const FitSettings& settings) {
   return options;
 }
 
-// The 95% intervals are value +- interval_factor * std_error.
-std::vector<FittedParameter> FittedParameters(const FitProblem& fit, const Uncertainty& u) {
+// The 95% intervals are value +- interval_factor * std_error, cut at the parameter's
+// bounds (a drag's interval never reaches below 0), with a warning where it was cut.
+std::vector<FittedParameter> FittedParameters(const FitProblem& fit, const Uncertainty& u,
+                                              std::vector<std::string>* warnings) {
   std::vector<FittedParameter> fitted;
   for (size_t i = 0; i < fit.layout().parameters.size(); ++i) {
     const Parameter& p = fit.layout().parameters[i];
@@ -94,8 +97,16 @@ std::vector<FittedParameter> FittedParameters(const FitProblem& fit, const Uncer
     f.upper = p.bounds.upper;
     f.std_error = u.std_error[i];
     if (IsGiven(f.std_error)) {
-      f.ci95_low = f.value - u.interval_factor * f.std_error;
-      f.ci95_high = f.value + u.interval_factor * f.std_error;
+      const double low = f.value - u.interval_factor * f.std_error;
+      const double high = f.value + u.interval_factor * f.std_error;
+      f.ci95_low = std::max(low, f.lower);
+      f.ci95_high = IsGiven(f.upper) ? std::min(high, f.upper) : high;
+      if (f.ci95_low != low || f.ci95_high != high)
+        warnings->push_back(f.name + ": its 95% interval value +- " + FormatNumber(u.interval_factor) +
+                            " standard errors, [" + FormatNumber(low) + ", " + FormatNumber(high) +
+                            "], reaches past its bounds and is cut to [" + FormatNumber(f.ci95_low) + ", " +
+                            FormatNumber(f.ci95_high) +
+                            "]; so near a bound the normal approximation behind it is rough");
     }
     fitted.push_back(f);
   }
@@ -106,6 +117,11 @@ std::vector<FittedParameter> FittedParameters(const FitProblem& fit, const Uncer
 // and per history the residuals and the model values they were computed from.
 void AddExperimentResults(FitProblem& fit, const HistorySigmas& sigmas, FitResult* result) {
   const std::vector<Experiment>& experiments = fit.experiments();
+  // The goodness-of-fit test's nu_h: n_h less its share of the p free parameters.
+  const int free_parameters = fit.layout().FreeCount();
+  int all_samples = 0;
+  for (const Experiment& e : experiments)
+    for (const MeasuredHistory& h : e.histories) all_samples += static_cast<int>(h.time_s.size());
   for (size_t e = 0; e < experiments.size(); ++e) {
     const std::vector<int>& ids = fit.layout().blocks[e];
     Coefficients<double> c;
@@ -140,6 +156,9 @@ void AddExperimentResults(FitProblem& fit, const HistorySigmas& sigmas, FitResul
       if (ok) {
         hf.model_value.assign(model.begin() + first, model.begin() + first + hf.samples);
         for (int k = 0; k < hf.samples; ++k) hf.model_time_s.push_back(requests[first + k].time_s);
+        const std::vector<double> normalised(r.begin() + first, r.begin() + first + hf.samples);
+        const double dof = hf.samples - static_cast<double>(free_parameters) * hf.samples / all_samples;
+        hf.goodness = AssessHistory(normalised, dof, !hf.sigma_estimated);
       }
       result->histories.push_back(hf);
     }
@@ -153,9 +172,10 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
   if (experiments_in.empty()) throw InputError("fit: no experiment given");
   CheckNamesAreDistinct(experiments_in);
   const std::vector<Experiment> experiments = WithFrozenSteps(experiments_in);
-  const Layout layout = MakeLayout(experiments, settings);
+  Layout layout = MakeLayout(experiments, settings);
   FitResult result;
   result.warnings = layout.warnings;
+  if (settings.scan_time_shifts) result.time_shift_scans = ScanTimeShifts(experiments, &layout, settings.progress);
   FitProblem fit(experiments, layout, settings);
   HistorySigmas sigmas = StartingSigmas(experiments, layout);
 
@@ -212,12 +232,14 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
     result.termination =
         "interrupted after " + std::to_string(result.iterations) + " iterations: the best parameters so far";
     result.warnings.push_back("the fit was interrupted (SIGINT) after " + std::to_string(result.iterations) +
-                              " iterations: these are the best parameters so far, not an optimum");
+                              " iterations: these are the best parameters so far, not an optimum, and their "
+                              "standard errors and intervals are not valid");
   }
   for (const std::string& error : fit.CostErrors())
     result.warnings.push_back("a trial step failed: " + error);
   if (!result.converged && !result.interrupted)
-    result.warnings.push_back("the fit did not converge: " + solve.summary.message);
+    result.warnings.push_back("the fit did not converge (" + solve.summary.message +
+                              "): the standard errors and intervals of these parameters are not valid");
 
   const Uncertainty u =
       EstimateUncertainty(fit, solve.held_at_bound, options.num_threads, sigmas, &result.warnings);
@@ -225,8 +247,10 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
   result.correlation_index = u.correlation_index;
   result.interval_factor = u.interval_factor;
   result.interval_dof = u.interval_dof;
-  result.parameters = FittedParameters(fit, u);
+  result.parameters = FittedParameters(fit, u, &result.warnings);
   AddExperimentResults(fit, sigmas, &result);
+  result.goodness = AssessGoodnessOfFit(result.histories, layout.FreeCount());
+  result.warnings.insert(result.warnings.end(), result.goodness.warnings.begin(), result.goodness.warnings.end());
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
   return result;
 }

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "fit/experiment.h"
+#include "fit/goodness_of_fit.h"
 #include "src/case_spec.h"
 #include "src/cable_system.h"
 
@@ -38,12 +39,24 @@ struct FitSettings {
   int max_iterations = 50;
   int threads = 2;
   std::ostream* progress = nullptr;  // per-iteration lines (cost, gradient norm, step)
+  // Scan each free time shift over its range before the local solve and start from the
+  // best (fit/time_shift_scan.h); off only to show what the local solve alone finds.
+  bool scan_time_shifts = true;
   // When this becomes true (a SIGINT handler sets it) the fit stops after the iteration
   // under way and returns the best parameters so far, with FitResult::interrupted set.
   const std::atomic<bool>* stop_requested = nullptr;
   // Jacobians by central differences of the residuals instead of the exact Jets
   // (fit/numeric_experiment_cost.h): for cross-checks and the benchmark only.
   bool numeric_jacobian = false;
+};
+
+// One free time shift scanned before the local solve (fit/time_shift_scan.h).
+struct TimeShiftScan {
+  std::string history;  // "experiment/label"
+  double lower_s = 0.0, upper_s = 0.0;
+  int points = 0;
+  double start_s = 0.0, best_s = 0.0;        // the shift before the scan, and the one chosen
+  double start_cost = 0.0, best_cost = 0.0;  // sum of squared residuals, the data's SI unit squared
 };
 
 struct FittedParameter {
@@ -69,6 +82,7 @@ struct HistoryFit {
   double rms_residual = 0.0;             // SI
   double rms_normalised_residual = 0.0;  // in units of sigma
   double time_shift_s = 0.0;             // fitted (or fixed) shift: model evaluated at t - shift
+  HistoryGoodness goodness;              // its chi-square test and residual autocorrelation
   // The model values the final residuals were computed from, at the model times
   // t_i - shift (one per sample, in the history's order), SI.
   std::vector<double> model_time_s, model_value;
@@ -93,6 +107,10 @@ struct FitResult {
   double interval_factor = 0.0;
   double interval_dof = kNotGiven;
   std::vector<HistoryFit> histories;
+  // The residuals against the stated noise (fit/goodness_of_fit.h); its warnings are also
+  // in `warnings`.
+  GoodnessOfFit goodness;
+  std::vector<TimeShiftScan> time_shift_scans;
   std::vector<std::string> warnings;
   // Per experiment (in input order): the fitted coefficients, and the case the model was
   // integrated as at the optimum (src/model_sampler.h, ModelCase: those coefficients, the

@@ -61,6 +61,22 @@ double FiniteNumber(const json& j, const char* key, const std::string& where) {
   if (!std::isfinite(x)) throw InputError(where + ": '" + key + "' must be a finite number");
   return x;
 }
+// The four numbers of a chi-square test (fit/goodness_of_fit.h), null where not tested.
+void ReadChiSquareTest(const json& j, const std::string& where, double* chi_square, double* dof, double* lower_tail,
+                       double* upper_tail) {
+  *chi_square = OptionalNumber(j, "chi_square", where);
+  *dof = OptionalNumber(j, "dof", where);
+  *lower_tail = OptionalNumber(j, "lower_tail", where);
+  *upper_tail = OptionalNumber(j, "upper_tail", where);
+}
+
+// j[key] if present (and not null), else nullptr; an InputError if it is not an object.
+const json* OptionalObject(const json& j, const char* key, const std::string& where) {
+  if (!Has(j, key) || j[key].is_null()) return nullptr;
+  if (!j[key].is_object()) throw InputError(where + ": '" + key + "' must be an object");
+  return &j[key];
+}
+
 const json& Array(const json& j, const char* key, const std::string& where) {
   const json& v = Field(j, key, where);
   if (!v.is_array()) throw InputError(where + ": '" + key + "' must be an array");
@@ -175,6 +191,15 @@ RecordedHistory ReadHistory(const json& h, const std::string& at) {
   history.rms_residual = OptionalNumber(h, "rms_residual", at);
   history.rms_normalised_residual = OptionalNumber(h, "rms_normalised_residual", at);
   history.time_shift_s = OptionalNumber(h, "time_shift_s", at);
+  if (const json* object = OptionalObject(h, "goodness", at)) {
+    const json& g = *object;
+    const std::string at_goodness = at + ": goodness";
+    HistoryGoodness goodness;
+    goodness.tested = Bool(g, "tested", at_goodness);
+    ReadChiSquareTest(g, at_goodness, &goodness.chi_square, &goodness.dof, &goodness.lower_tail, &goodness.upper_tail);
+    goodness.lag1_autocorrelation = OptionalNumber(g, "lag1_autocorrelation", at_goodness);
+    history.goodness = goodness;
+  }
   return history;
 }
 
@@ -230,13 +255,42 @@ FitRecord ReadDocument(const json& doc, const std::string& path) {
   record.warnings = Strings(doc, "warnings", path);
 
   ReadCorrelation(doc, path, &record);
-  if (Has(doc, "interval")) {
-    const json& interval = doc["interval"];
+  if (const json* object = OptionalObject(doc, "interval", path)) {
+    const json& interval = *object;
     const std::string at = path + ": interval";
-    if (!interval.is_object()) throw InputError(path + ": 'interval' must be an object");
     record.interval =
         RecordedInterval{OptionalNumber(interval, "level", at), OptionalString(interval, "distribution", at),
                          OptionalNumber(interval, "dof", at), OptionalNumber(interval, "factor", at)};
+  }
+
+  if (const json* object = OptionalObject(doc, "goodness_of_fit", path)) {
+    const json& g = *object;
+    const std::string at = path + ": goodness_of_fit";
+    GoodnessOfFit goodness;
+    goodness.samples = Count(g, "samples", at);
+    goodness.free_parameters = Count(g, "free_parameters", at);
+    goodness.tested_histories = Count(g, "tested_histories", at);
+    ReadChiSquareTest(g, at, &goodness.chi_square, &goodness.dof, &goodness.lower_tail, &goodness.upper_tail);
+    const std::string prefix = "goodness of fit: ";
+    for (const std::string& w : record.warnings)
+      if (w.compare(0, prefix.size(), prefix) == 0) goodness.warnings.push_back(w);
+    record.goodness = goodness;
+  }
+
+  if (Has(doc, "time_shift_scans")) {
+    for (const json& j : Array(doc, "time_shift_scans", path)) {
+      const std::string at = path + ": time_shift_scans";
+      TimeShiftScan scan;
+      scan.history = String(j, "history", at);
+      scan.lower_s = OptionalNumber(j, "lower_s", at);
+      scan.upper_s = OptionalNumber(j, "upper_s", at);
+      scan.points = Count(j, "points", at);
+      scan.start_s = OptionalNumber(j, "start_s", at);
+      scan.best_s = OptionalNumber(j, "best_s", at);
+      scan.start_cost = OptionalNumber(j, "start_cost", at);
+      scan.best_cost = OptionalNumber(j, "best_cost", at);
+      record.time_shift_scans.push_back(scan);
+    }
   }
 
   const json& experiments = Array(doc, "experiments", path);

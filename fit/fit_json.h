@@ -28,6 +28,7 @@ struct RecordedHistory {
   std::optional<bool> sigma_estimated;
   double rms_residual = kNotGiven, rms_normalised_residual = kNotGiven;
   double time_shift_s = kNotGiven;  // fitted or fixed
+  std::optional<HistoryGoodness> goodness;  // absent before goodness-of-fit tests
 };
 
 // An input as it was when fitted: its role ("experiment", "case", "table", "data"), its
@@ -85,6 +86,10 @@ struct FitRecord {
   std::vector<std::string> correlation_names;
   std::vector<std::vector<double>> correlation;
   std::optional<RecordedInterval> interval;  // absent before Student's t intervals
+  // The combined goodness-of-fit test (its warnings are in `warnings`); absent before it.
+  // Not read: thresholds (fixed by the version) and `passed` (no "goodness of fit: " warning).
+  std::optional<GoodnessOfFit> goodness;
+  std::vector<TimeShiftScan> time_shift_scans;  // empty if absent (or no shift was free)
   RecordedSolver solver;
   std::vector<RecordedExperiment> experiments;  // at least one
   std::vector<std::string> warnings;

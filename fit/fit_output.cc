@@ -69,6 +69,16 @@ std::vector<InputFile> InputFiles(const Experiment& e) {
   return files;
 }
 
+// A history's chi-square test (null numbers where it was not tested: an estimated sigma).
+json GoodnessJson(const HistoryGoodness& g) {
+  return {{"tested", g.tested},
+          {"chi_square", Number(g.chi_square)},
+          {"dof", Number(g.dof)},
+          {"lower_tail", Number(g.lower_tail)},
+          {"upper_tail", Number(g.upper_tail)},
+          {"lag1_autocorrelation", Number(g.lag1_autocorrelation)}};
+}
+
 std::string FitJson(const FitResult& r, const std::vector<Experiment>& experiments, const std::string& command_line,
                     const std::vector<std::vector<InputFile>>& inputs) {
   json doc;
@@ -108,6 +118,29 @@ std::string FitJson(const FitResult& r, const std::vector<Experiment>& experimen
                      {"distribution", IsGiven(r.interval_dof) ? "student_t" : "normal"},
                      {"dof", Number(r.interval_dof)},
                      {"factor", r.interval_factor}};
+  // The residuals against the stated noise (fit/goodness_of_fit.h); `passed`: no warning.
+  doc["goodness_of_fit"] = {{"samples", r.goodness.samples},
+                            {"free_parameters", r.goodness.free_parameters},
+                            {"tested_histories", r.goodness.tested_histories},
+                            {"chi_square", Number(r.goodness.chi_square)},
+                            {"dof", Number(r.goodness.dof)},
+                            {"lower_tail", Number(r.goodness.lower_tail)},
+                            {"upper_tail", Number(r.goodness.upper_tail)},
+                            {"tail_threshold", kGoodnessTail},
+                            {"autocorrelation_threshold", kStrongAutocorrelation},
+                            {"passed", r.goodness.Passed()}};
+  // Each free time shift as scanned before the local solve (fit/time_shift_scan.h).
+  json scans = json::array();
+  for (const TimeShiftScan& scan : r.time_shift_scans)
+    scans.push_back({{"history", scan.history},
+                     {"lower_s", scan.lower_s},
+                     {"upper_s", scan.upper_s},
+                     {"points", scan.points},
+                     {"start_s", scan.start_s},
+                     {"best_s", scan.best_s},
+                     {"start_cost", Number(scan.start_cost)},
+                     {"best_cost", Number(scan.best_cost)}});
+  doc["time_shift_scans"] = scans;
   doc["solver"] = {{"initial_cost", r.initial_cost}, {"final_cost", r.final_cost},
                    {"iterations", r.iterations},     {"termination", r.termination},
                    {"converged", r.converged},       {"interrupted", r.interrupted},
@@ -126,7 +159,8 @@ std::string FitJson(const FitResult& r, const std::vector<Experiment>& experimen
                            {"sigma_estimated", h.sigma_estimated},
                            {"rms_residual", Number(h.rms_residual)},
                            {"rms_normalised_residual", Number(h.rms_normalised_residual)},
-                           {"time_shift_s", h.time_shift_s}});
+                           {"time_shift_s", h.time_shift_s},
+                           {"goodness", GoodnessJson(h.goodness)}});
     }
     // The coefficients this experiment was simulated with at the optimum (shared ones
     // repeated per experiment), so that a report can re-run it without the layout.

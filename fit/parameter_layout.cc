@@ -93,9 +93,7 @@ Layout MakeLayout(const std::vector<Experiment>& experiments, const FitSettings&
       throw InputError(p.Name() + ": start value " + FormatNumber(p.start) + " is outside its bounds [" + FormatNumber(p.bounds.lower) + ", " +
                        (IsGiven(p.bounds.upper) ? FormatNumber(p.bounds.upper) : std::string("inf")) + "]");
   }
-  bool any_free = false;
-  for (const Parameter& p : layout.parameters) any_free = any_free || p.free;
-  if (!any_free) throw InputError("fit: no free parameter (free them with --free, e.g. --free Cn,CD)");
+  if (layout.FreeCount() == 0) throw InputError("fit: no free parameter (free them with --free, e.g. --free Cn,CD)");
   return layout;
 }
 

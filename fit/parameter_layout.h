@@ -27,6 +27,11 @@ struct Layout {
   std::vector<Parameter> parameters;
   std::vector<std::vector<int>> blocks;
   std::vector<std::string> warnings;
+  int FreeCount() const {
+    int free = 0;
+    for (const Parameter& p : parameters) free += p.free;
+    return free;
+  }
 };
 
 // The scale of a parameter: its start value, or for a start of 0 (a drag assumed absent,

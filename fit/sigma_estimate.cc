@@ -32,8 +32,8 @@ HistorySigmas StartingSigmas(const std::vector<Experiment>& experiments, const L
       s.estimated[e].push_back(estimate);
       s.any_estimated = s.any_estimated || estimate;
     }
-  int free_count = 0, total = 0;
-  for (const Parameter& p : layout.parameters) free_count += p.free;
+  const int free_count = layout.FreeCount();
+  int total = 0;
   for (const Experiment& e : experiments)
     for (const MeasuredHistory& h : e.histories) total += static_cast<int>(h.time_s.size());
   for (std::size_t e = 0; e < experiments.size(); ++e)

@@ -40,8 +40,8 @@ target_compile_options(cablefit_test_support PRIVATE -O1)
 # (CMake's UNITY_BUILD, a few files per translation unit): a test file is mostly gtest,
 # Eigen and the project's headers, which a unity batch parses and code-generates once, and
 # eight executables link instead of thirty. Each file's helpers live in a namespace named
-# after the file instead of an anonymous one, so that the files of one batch cannot collide. Tests are labelled with their group (`ctest -L '^binary$'`);
-# the SLOW group (fits that take seconds in Release, minutes under the sanitizers) with
+# after the file instead of an anonymous one, so that the files of one batch cannot
+# collide. Tests are labelled with their group (`ctest -L '^binary_test$'`); the SLOW group (fits that take seconds in Release, minutes under the sanitizers) with
 # slow, so that `ctest -LE slow` leaves it out.
 #
 # cablefit_test_group(NAME FILES f... [LIBS l...] [SLOW] [NUMERIC] [COST c] [DEPENDS t...])
@@ -83,12 +83,13 @@ cablefit_test_group(jet_test FILES jet_test LIBS Ceres::ceres NUMERIC)
 # The case-file, experiment-file and CSV readers: bundled files, CSV forms, bad inputs,
 # and the reader bugs found while fuzzing (fuzz/, docs/reliability.md) on their inputs.
 cablefit_test_group(readers_test
-  FILES case_file_test experiment_test history_csv_test experiment_errors_test fuzz_regression_test
+  FILES case_file_test case_file_errors_test experiment_test history_csv_test experiment_errors_test fuzz_regression_test
   LIBS cablefit_fit)
 # The fit's active set and time-shift bounds, Student's t and the intervals, the numeric
-# Jacobian, one model path (fit.h5 holds the fitted model's numbers), fit.json round trips.
+# Jacobian, one model path (fit.h5 holds the fitted model's numbers), fit.json round trips,
+# the goodness-of-fit checks.
 cablefit_test_group(fit_unit_test
-  FILES fit_numeric_test fit_bounds_test student_t_test model_path_test fit_json_test
+  FILES fit_numeric_test fit_bounds_test student_t_test model_path_test fit_json_test goodness_of_fit_test time_shift_scan_test
   LIBS cablefit_fit nlohmann_json::nlohmann_json COST 100)
 cablefit_test_group(fit_test FILES fit_test fit_synthetic_test
   LIBS cablefit_fit nlohmann_json::nlohmann_json SLOW)

@@ -179,6 +179,53 @@ TEST_F(CliTest, FitArgumentErrors) {
   EXPECT_NE(missing.err.find("no_such_experiment.toml"), std::string::npos) << missing.err;
 }
 
+// --free names exactly the free set (it used to add to the default one); --fix holds
+// coefficients of the default set; spaces after the commas are fine (issue 13).
+TEST_F(CliTest, FreeNamesExactlyTheFreeSetAndFixHoldsPartOfTheDefault) {
+  REQUIRE_BINARY();
+  const std::string experiment = CABLEFIT_SOURCE_DIR "/data/experiments/ward_rubber_payout_synthetic.toml";
+  auto free_coefficients = [&](const std::string& options, const std::string& out) {
+    const CommandResult r = RunCablefit("fit " + ShellQuote(experiment) + " --quiet " + options + " --out " + out);
+    EXPECT_EQ(r.exit_code, kExitOk) << options << "\n" << r.err;
+    std::string names;
+    if (r.exit_code != kExitOk) return names;
+    const json fit = json::parse(std::ifstream(dir_ / out / "fit.json"));
+    for (const json& p : fit["parameters"])
+      if (p["free"].get<bool>() && p["coefficient"] != "time_shift") names += p["coefficient"].get<std::string>() + " ";
+    return names;
+  };
+  EXPECT_EQ(free_coefficients("--free " + ShellQuote("EA, CD"), "exact"), "EA CD ");
+  EXPECT_EQ(free_coefficients("--fix Cn,Ct", "fixed"), "EA Cm CD ");
+  EXPECT_EQ(free_coefficients("--free EA,CD --fix Cn", "both"), "EA CD ");  // --fix redundant here
+}
+
+// A sigma 1000 times the noise (0.0438 N written as 43.8): the goodness-of-fit check
+// warns; --strict turns the warning into exit 3, with fit.json written all the same.
+TEST_F(CliTest, StrictExitsNumericalWhenAGoodnessOfFitCheckFails) {
+  REQUIRE_BINARY();
+  std::string text;
+  {
+    std::ifstream in(CABLEFIT_SOURCE_DIR "/data/experiments/ward_rubber_payout_synthetic.toml");
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const std::string sigma = "sigma = 0.04382511443218519";
+  ASSERT_NE(text.find(sigma), std::string::npos);
+  text.replace(text.find(sigma), sigma.size(), "sigma = 43.82511443218519");
+  for (size_t at = text.find("\"../"); at != std::string::npos; at = text.find("\"../"))
+    text.replace(at, 4, "\"" CABLEFIT_SOURCE_DIR "/data/");
+  std::ofstream(dir_ / "sigma_in_mN.toml") << text;
+  const std::string fit = "fit sigma_in_mN.toml --quiet --out ";
+  const CommandResult lenient = RunCablefit(fit + "lenient");
+  EXPECT_EQ(lenient.exit_code, kExitOk) << lenient.err;
+  EXPECT_NE(lenient.out.find("was it given in another unit?"), std::string::npos) << lenient.out;
+  const CommandResult strict = RunCablefit(fit + "strict --strict");
+  EXPECT_EQ(strict.exit_code, kExitNumerical) << strict.err;
+  EXPECT_NE(strict.err.find("--strict: 1 goodness-of-fit check(s) failed"), std::string::npos) << strict.err;
+  const json j = json::parse(std::ifstream(dir_ / "strict" / "fit.json"));
+  EXPECT_FALSE(j["goodness_of_fit"]["passed"].get<bool>());
+  EXPECT_LT(j["goodness_of_fit"]["lower_tail"].get<double>(), 1e-3);
+}
+
 TEST_F(CliTest, FitThatDoesNotConvergeExitsNumericalAndStillWrites) {
   REQUIRE_BINARY();
   const std::string experiment = CABLEFIT_SOURCE_DIR "/data/experiments/ward_nylon_reelin_synthetic.toml";

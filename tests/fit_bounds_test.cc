@@ -15,6 +15,7 @@
 #include "fit/fit.h"
 #include "src/model_sampler.h"
 #include "src/case_file.h"
+#include "tests/payout_experiment.h"
 #include "tests/test_support.h"
 
 namespace cablefit {
@@ -22,36 +23,7 @@ namespace cablefit {
 // (tests/CMakeLists.txt).
 namespace fit_bounds_test {
 
-CaseSpec RubberPayout() {
-  CaseSpec spec = ReadCaseFile(testing::DataPath("data/cases/ward_rubber_payout.toml"));
-  spec.numerics.duration_s = 4.0;
-  spec.numerics.step_s = 4e-3;
-  return spec;
-}
-
-// The top tension at 120 times, simulated with `truth`, plus Gaussian noise of
-// `noise_N` (sigma = noise_N, or 0.05 N without noise); the data's clock runs
-// `clock_offset_s` ahead of the model's (data time t is model time t - offset).
-Experiment PayoutExperiment(const Coefficients<double>& truth, double noise_N, std::mt19937* rng,
-                            double clock_offset_s = 0.0) {
-  Experiment e;
-  e.name = "payout";
-  e.spec = RubberPayout();
-  MeasuredHistory h;
-  h.label = "top";
-  h.quantity = Quantity::kTopTension;
-  h.file = "(simulated)";
-  for (int k = 1; k <= 120; ++k) h.time_s.push_back(e.spec.numerics.duration_s * k / 120);
-  std::vector<SampleRequest> requests;
-  for (double t : h.time_s) requests.push_back({h.quantity, t - clock_offset_s});
-  h.value = SampleModel(e.spec, truth, requests).value;
-  std::normal_distribution<double> noise(0.0, noise_N > 0 ? noise_N : 1.0);
-  if (noise_N > 0)
-    for (double& v : h.value) v += noise(*rng);
-  h.sigma = noise_N > 0 ? noise_N : 0.05;
-  e.histories.push_back(h);
-  return e;
-}
+using testing::PayoutExperiment;
 
 const FittedParameter& Find(const FitResult& r, const std::string& coefficient) {
   for (const FittedParameter& p : r.parameters)
@@ -174,6 +146,34 @@ TEST(TimeShift, StaysInsideTheUserRange) {
   for (const std::string& w : r.warnings)
     warned = warned || (w.find("time_shift [payout/top]") != std::string::npos &&
                         w.find("ended at its bound 0.02") != std::string::npos);
+  EXPECT_TRUE(warned) << ::testing::PrintToString(r.warnings);
+}
+
+// A small Ct (0.0008; this draw fits 1.7e-4 with a standard error of 6.9e-4) has a
+// normal interval that reaches below 0: fit.json's interval is cut at the bound, and a warning says so. Every
+// interval lies inside its bounds (issue 13).
+TEST(Intervals, StayInsideTheBoundsAndSayWhereTheyWereCut) {
+  std::mt19937 rng(8);
+  const Experiment e = PayoutExperiment({9.0, 1.35, 0.0008, 1.0, 0.5, 0.5}, 0.02, &rng);
+  FitSettings settings;
+  settings.threads = 1;
+  settings.free = {true, false, true, false, true, false};
+  const FitResult r = Fit({e}, settings);
+  for (const FittedParameter& p : r.parameters) {
+    if (!IsGiven(p.std_error)) continue;
+    EXPECT_GE(p.ci95_low, p.lower) << p.name;
+    if (IsGiven(p.upper)) {
+      EXPECT_LE(p.ci95_high, p.upper) << p.name;
+    }
+  }
+  const FittedParameter& ct = Find(r, "Ct");
+  ASSERT_TRUE(IsGiven(ct.std_error)) << "Ct held at its bound: this draw does not test the cut";
+  ASSERT_LT(ct.value - r.interval_factor * ct.std_error, 0.0) << "this draw's interval does not reach 0";
+  EXPECT_EQ(ct.ci95_low, 0.0);
+  EXPECT_DOUBLE_EQ(ct.ci95_high, ct.value + r.interval_factor * ct.std_error);
+  bool warned = false;
+  for (const std::string& w : r.warnings)
+    warned = warned || (w.rfind(ct.name, 0) == 0 && w.find("is cut to [0, ") != std::string::npos);
   EXPECT_TRUE(warned) << ::testing::PrintToString(r.warnings);
 }
 

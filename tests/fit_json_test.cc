@@ -129,6 +129,16 @@ TEST(FitJson, RoundTripsEveryFieldTheWriterWrites) {
   EXPECT_EQ(s.converged, r.converged);
   EXPECT_EQ(s.interrupted, r.interrupted);
   EXPECT_EQ(record.warnings, r.warnings);
+
+  ASSERT_TRUE(record.goodness);
+  EXPECT_EQ(record.goodness->samples, r.goodness.samples);
+  EXPECT_EQ(record.goodness->free_parameters, r.goodness.free_parameters);
+  EXPECT_EQ(record.goodness->tested_histories, r.goodness.tested_histories);
+  ExpectSame(r.goodness.chi_square, record.goodness->chi_square, "goodness chi_square");
+  ExpectSame(r.goodness.dof, record.goodness->dof, "goodness dof");
+  ExpectSame(r.goodness.lower_tail, record.goodness->lower_tail, "goodness lower_tail");
+  ExpectSame(r.goodness.upper_tail, record.goodness->upper_tail, "goodness upper_tail");
+  EXPECT_EQ(record.goodness->warnings, r.goodness.warnings);
 }
 
 TEST(FitJson, RoundTripsTheExperimentsTheirNumericsHistoriesAndInputs) {
@@ -171,6 +181,13 @@ TEST(FitJson, RoundTripsTheExperimentsTheirNumericsHistoriesAndInputs) {
     ExpectSame(a.rms_residual, b.rms_residual, "rms_residual");
     ExpectSame(a.rms_normalised_residual, b.rms_normalised_residual, "rms_normalised_residual");
     ExpectSame(a.time_shift_s, b.time_shift_s, "time_shift_s");
+    ASSERT_TRUE(b.goodness);
+    EXPECT_EQ(b.goodness->tested, a.goodness.tested);
+    ExpectSame(a.goodness.chi_square, b.goodness->chi_square, "chi_square");
+    ExpectSame(a.goodness.dof, b.goodness->dof, "dof");
+    ExpectSame(a.goodness.lower_tail, b.goodness->lower_tail, "lower_tail");
+    ExpectSame(a.goodness.upper_tail, b.goodness->upper_tail, "upper_tail");
+    ExpectSame(a.goodness.lag1_autocorrelation, b.goodness->lag1_autocorrelation, "lag1_autocorrelation");
   }
 
   // The experiment file first, then the case and the data, each with its digest.

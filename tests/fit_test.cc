@@ -14,6 +14,7 @@
 #include "src/model_sampler.h"
 #include "src/case_file.h"
 #include "src/error.h"
+#include "tests/payout_experiment.h"
 #include "tests/test_support.h"
 
 namespace cablefit {
@@ -55,12 +56,7 @@ Experiment MakeExperiment(const std::string& name, CaseSpec spec) {
 
 // The data are simulated with the very discretisation the fit uses (a fixed step, as
 // Fit() itself would freeze one), so that the noise-free optimum is exact.
-CaseSpec RubberPayout() {
-  CaseSpec spec = ReadCaseFile(DataPath("data/cases/ward_rubber_payout.toml"));
-  spec.numerics.duration_s = 4.0;
-  spec.numerics.step_s = 4e-3;
-  return spec;
-}
+using testing::RubberPayout;
 
 CaseSpec NylonBuoy() {
   CaseSpec spec = ReadCaseFile(DataPath("data/cases/meggitt_nylon_buoy_relaxation.toml"));

@@ -1,0 +1,108 @@
+// The time-shift scan before the local solve (fit/time_shift_scan.h), on data the model
+// itself made with a clock offset of 0.03 s (the buoy's ringing anchor tension, below):
+// the local solve alone, started from shift 0, stops in a local minimum; with the scan the
+// fit recovers the offset and EA within 3 standard errors (the reference: the values the
+// data were made with), and its residuals pass the goodness-of-fit check. The scan's own
+// numbers: its grid spans the range and its best point is within one grid step of the offset.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "fit/fit.h"
+#include "src/case_file.h"
+#include "src/model_sampler.h"
+#include "tests/test_support.h"
+
+namespace cablefit {
+// Named after the file, not anonymous: files share a unity translation unit
+// (tests/CMakeLists.txt).
+namespace time_shift_scan_test {
+
+constexpr double kOffset_s = 0.03;
+
+// The anchor tension of the Meggitt nylon buoy's release (data/cases/
+// meggitt_nylon_buoy_relaxation.toml, N = 10, SDIRK3 at 4 ms as its experiment file fits
+// it, 2 s): it rings in axial modes, so the cost is multimodal in the shift. Simulated
+// with the case's coefficients at 200 times in [0.1, 2] s on a clock `kOffset_s` ahead,
+// with noise of 0.2% of the static tension.
+Experiment BuoyExperiment() {
+  Experiment e;
+  e.name = "buoy";
+  e.spec = ReadCaseFile(testing::DataPath("data/cases/meggitt_nylon_buoy_relaxation.toml"));
+  e.spec.numerics.nodes = 10;
+  e.spec.numerics.integrator = IntegratorKind::kSdirk3;
+  e.spec.numerics.step_s = 0.004;
+  e.spec.numerics.duration_s = 2.0;
+  const Coefficients<double> truth = {e.spec.cable.EA_N, e.spec.cable.Cn, e.spec.cable.Ct,
+                                      e.spec.cable.Cm,   e.spec.sphere.CD, e.spec.sphere.CLm};
+  MeasuredHistory h;
+  h.label = "anchor tension";
+  h.quantity = Quantity::kTopTension;
+  h.file = "(simulated)";
+  for (int k = 0; k < 200; ++k) h.time_s.push_back(0.1 + 1.9 * k / 199);
+  std::vector<SampleRequest> requests;
+  for (double t : h.time_s) requests.push_back({h.quantity, t - kOffset_s});
+  h.value = SampleModel(e.spec, truth, requests).value;
+  std::mt19937 rng(21);
+  std::normal_distribution<double> noise(0.0, 0.0011);
+  for (double& v : h.value) v += noise(rng);
+  h.sigma = 0.0011;
+  h.fit_time_shift = true;
+  h.time_shift_s = 0.0;
+  h.time_shift_lower_s = -0.1;
+  h.time_shift_upper_s = 0.1;
+  e.histories.push_back(h);
+  return e;
+}
+
+FitResult FitWithFreeShift(bool scan) {
+  FitSettings settings;
+  settings.threads = 1;
+  settings.free = {true, false, false, false, true, false};  // EA, CD and the shift
+  settings.scan_time_shifts = scan;
+  return Fit({BuoyExperiment()}, settings);
+}
+
+double ShiftOf(const FitResult& r) { return r.histories.at(0).time_shift_s; }
+
+const FittedParameter& Find(const FitResult& r, const std::string& coefficient) {
+  for (const FittedParameter& p : r.parameters)
+    if (p.coefficient == coefficient) return p;
+  throw std::runtime_error("no parameter " + coefficient);
+}
+
+TEST(TimeShiftScan, FindsTheOffsetTheLocalSolveAloneMisses) {
+  const double true_ea = BuoyExperiment().spec.cable.EA_N;
+  // The local solve alone, from 0: a minimum on the wrong side (-0.028 s when written),
+  // with a cost ten times the noise's, which the goodness-of-fit check flags.
+  const FitResult local = FitWithFreeShift(false);
+  EXPECT_GT(std::fabs(ShiftOf(local) - kOffset_s), 0.01) << ShiftOf(local);
+  EXPECT_FALSE(local.goodness.Passed());
+
+  const FitResult scanned = FitWithFreeShift(true);
+  const FittedParameter& shift = Find(scanned, "time_shift");
+  const FittedParameter& ea = Find(scanned, "EA");
+  EXPECT_NEAR(shift.value, kOffset_s, 3 * shift.std_error) << shift.std_error;
+  EXPECT_NEAR(ea.value, true_ea, 3 * ea.std_error) << ea.std_error;
+  EXPECT_LT(scanned.final_cost, local.final_cost / 5);
+  EXPECT_TRUE(scanned.goodness.Passed());
+
+  // The scan itself: over the whole range, its best point within one step of the offset.
+  ASSERT_EQ(scanned.time_shift_scans.size(), 1u);
+  const TimeShiftScan& scan = scanned.time_shift_scans[0];
+  EXPECT_EQ(scan.history, "buoy/anchor tension");
+  EXPECT_EQ(scan.lower_s, -0.1);
+  EXPECT_EQ(scan.upper_s, 0.1);
+  EXPECT_GE(scan.points, 101);
+  EXPECT_EQ(scan.start_s, 0.0);
+  EXPECT_LE(std::fabs(scan.best_s - kOffset_s), (scan.upper_s - scan.lower_s) / (scan.points - 1));
+  EXPECT_LT(scan.best_cost, scan.start_cost);
+  EXPECT_TRUE(local.time_shift_scans.empty());
+}
+
+}  // namespace time_shift_scan_test
+}  // namespace cablefit
