@@ -80,6 +80,9 @@ CLI::App* AddFitCommand(CLI::App* app, FitOptions* options) {
   command->add_flag("--numeric-jacobian", options->numeric_jacobian,
                     "Central-difference Jacobians instead of exact ones (benchmark only)")
       ->group("");
+  command->add_flag("--no-time-shift-scan", options->no_time_shift_scan,
+                    "No scan of the free time shifts before the local solve (benchmark only)")
+      ->group("");
   command->footer(
       "Default: EA, Cn, Ct, Cm, CD free, CLm fixed, each from its case file's value, all >= 0.\n"
       "Exit codes: 0 converged, 1 usage, 2 input, 3 numerical (also: did not converge, or a\n"

@@ -41,6 +41,7 @@ struct FitOptions {
   bool quiet = false;
   bool strict = false;            // a failed goodness-of-fit check exits kExitNumerical
   bool numeric_jacobian = false;  // hidden: central-difference Jacobians (bench/fit_bench.py)
+  bool no_time_shift_scan = false;  // hidden: the local solve alone (what the scan costs)
 };
 
 // The exit code: 0, kExitNumerical (no convergence, or with --strict a failed

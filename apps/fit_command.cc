@@ -46,6 +46,7 @@ FitSettings MakeFitSettings(const FitOptions& options) {
   settings.max_iterations = options.max_iterations;
   settings.threads = options.threads;
   settings.numeric_jacobian = options.numeric_jacobian;
+  settings.scan_time_shifts = !options.no_time_shift_scan;
   settings.progress = options.quiet ? nullptr : &std::cout;
   settings.stop_requested = &g_stop_requested;
   return settings;

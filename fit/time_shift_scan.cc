@@ -13,9 +13,16 @@
 namespace cablefit {
 namespace {
 
+// The median spacing, not the smallest: digitized and jittered times come in clusters a
+// millisecond apart that carry no more bandwidth than the record's typical spacing.
 int GridPoints(const MeasuredHistory& h, double lower, double upper) {
+  std::vector<double> gaps;
+  for (size_t i = 1; i < h.time_s.size(); ++i) gaps.push_back(h.time_s[i] - h.time_s[i - 1]);
   double spacing = std::numeric_limits<double>::infinity();
-  for (size_t i = 1; i < h.time_s.size(); ++i) spacing = std::min(spacing, h.time_s[i] - h.time_s[i - 1]);
+  if (!gaps.empty()) {
+    std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
+    spacing = gaps[gaps.size() / 2];
+  }
   const double range = upper - lower;
   const double step = std::min(range / 100, spacing / 2);
   const double points = std::ceil(range / step) + 1;

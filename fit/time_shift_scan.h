@@ -9,10 +9,11 @@
 // simulation per experiment serves the whole grid: the model is sampled at t_i - s_j for
 // every sample i and grid point s_j (before t = 0 it is the state at rest). Given the
 // coefficients the histories' shifts are independent, so each is the minimum over its own
-// grid. The grid spans [lower, upper] in steps of at most half the history's smallest
-// sample spacing and at most a hundredth of the range (at most kMaxScanPoints points):
-// finer than the data resolve, so the best point lies in the global minimum's basin
-// unless the start coefficients are far off.
+// grid. The grid spans [lower, upper] in steps of at most half the history's median
+// sample spacing and at most a hundredth of the range (at least 101, at most
+// kMaxScanPoints points). Samples that far apart resolve periods down to about twice
+// their spacing, whose minima are a period apart with basins half a period wide: the
+// grid puts a point in the global minimum's basin unless the start coefficients are far off.
 #pragma once
 
 #include <ostream>
