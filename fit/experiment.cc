@@ -203,17 +203,15 @@ MeasuredHistory ReadHistory(const Context& context, const toml::table& table, st
                            FormatDouble(csv.time_s.back()) + " s");
   }
 
-  // The simulation must cover the data (model time t - shift). At its start value a free
-  // shift may leave the data as far beyond either end as the shift can bring them back:
-  // data before t = 0 come in as the shift decreases (by up to start - lower), data past
-  // the duration as it increases (by up to upper - start); 0.5 s each by default.
+  // The simulation must cover the data (model time t - shift) after its end: at its start
+  // value a free shift may leave the data past the duration by as much as it can bring
+  // them back (upper - start; 0.5 s by default). Before t = 0 every case is at rest in its
+  // initial state (docs/case-format.md), which is the model there: data that a fixed or
+  // free shift puts before t = 0 are compared with that state, and said to be (issue 13).
   const double duration = context.spec->numerics.duration_s;
   // (Without a range, exactly the default margin: start - (start - 0.5) need not round
   // back to 0.5, and the message shows it.)
   const bool ranged = IsGiven(history.time_shift_lower_s);
-  const double margin_before = !history.fit_time_shift ? 0.0
-                               : ranged               ? history.time_shift_s - history.ShiftLower()
-                                                      : kFreeTimeShiftMargin_s;
   const double margin_after = !history.fit_time_shift ? 0.0
                               : ranged               ? history.ShiftUpper() - history.time_shift_s
                                                      : kFreeTimeShiftMargin_s;
@@ -227,12 +225,16 @@ MeasuredHistory ReadHistory(const Context& context, const toml::table& table, st
                                         " s beyond)"
                                   : std::string();
   };
-  const double first = history.time_s.front() - history.time_shift_s;
   const double last = history.time_s.back() - history.time_shift_s;
-  if (first < -margin_before) {
-    s.Fail(where, "the data start at " + FormatDouble(history.time_s.front()) + " s (" +
-                      history.file + ":" + std::to_string(lines.front()) + ")" + shift_text +
-                      ", before the simulation starts at t = 0" + margin_text(margin_before));
+  size_t before_zero = 0;
+  while (before_zero < history.time_s.size() && history.time_s[before_zero] - history.time_shift_s < 0.0)
+    ++before_zero;
+  if (before_zero > 0) {
+    history.warnings.push_back(std::to_string(before_zero) + " sample(s) from " +
+                               FormatDouble(history.time_s.front()) + " s (" + history.file + ":" +
+                               std::to_string(lines.front()) + ")" + shift_text +
+                               " come before the simulation's t = 0, where the model is the case's initial "
+                               "state at rest; they are compared with it");
   }
   if (last > duration + margin_after) {
     s.Fail(where, "the data run to " + FormatDouble(history.time_s.back()) + " s (" + history.file +

@@ -15,6 +15,7 @@
 
 #include "fit/history_csv.h"
 #include "src/error.h"
+#include "src/model_sampler.h"
 #include "tests/experiment_test_support.h"
 
 namespace cablefit {
@@ -224,18 +225,6 @@ std::vector<BadCase> BadCases() {
        "time_s,top_tension_N\n0.1,4.38\n5.6,4.37\n",
        {"the data run to 5.6 s", "numerics.duration_s = 5 s",
         "with time_shift = \"free\" the data may reach 0.5 s beyond"}},
-      {"DataBeforeZero",
-       {},
-       "",
-       "time_s,top_tension_N\n-0.1,4.38\n0.2,4.37\n",
-       {exp + ":7:1: history[0].file = \"h.csv\": the data start at -0.1 s (" + h + ":2)",
-        "before the simulation starts at t = 0"}},
-      {"DataBeforeZeroAfterShift",
-       {},
-       "time_shift_s = 0.5\n",
-       csv,
-       {exp + ":7:1: history[0].file = \"h.csv\": the data start at 0.1 s",
-        "minus time_shift_s = 0.5 s, before the simulation starts at t = 0"}},
       {"TimeShiftRangeWithFixedShift",
        {},
        "time_shift_range_s = [-0.1, 0.1]\n",
@@ -263,12 +252,6 @@ std::vector<BadCase> BadCases() {
        "time_shift = \"free\"\ntime_shift_range_s = [-0.5, 0.2]\n",
        "time_s,top_tension_N\n0.1,4.38\n5.3,4.37\n",
        {"the data run to 5.3 s", "numerics.duration_s = 5 s",
-        "with time_shift = \"free\" the data may reach 0.2 s beyond"}},
-      {"DataBeforeZeroBeyondShiftRange",
-       {},
-       "time_shift = \"free\"\ntime_shift_range_s = [-0.2, 0.5]\n",
-       "time_s,top_tension_N\n-0.3,4.38\n0.2,4.37\n",
-       {"the data start at -0.3 s", "before the simulation starts at t = 0",
         "with time_shift = \"free\" the data may reach 0.2 s beyond"}},
       {"UnknownTimeShift",
        {},
@@ -410,10 +393,9 @@ INSTANTIATE_TEST_SUITE_P(Experiment, BadExperimentTest, ::testing::ValuesIn(BadC
                            return info.param.name;
                          });
 
-// A free shift's range sets how far the data may reach beyond the simulated interval:
-// before t = 0 by start - lower (a smaller shift brings them in), past the duration by
-// upper - start. The mirrored ranges are refused (DataPastDurationBeyondShiftRange,
-// DataBeforeZeroBeyondShiftRange above).
+// A free shift's range sets how far the data may reach past the duration: by upper -
+// start (the mirrored range is refused: DataPastDurationBeyondShiftRange above). Data
+// before t = 0 meet the state at rest, with any range.
 TEST(Experiment, TimeShiftRangeSetsHowFarTheDataMayReach) {
   const auto dir = ScratchDir("shift_range");
   const std::string base = BaseExperiment();
@@ -427,6 +409,31 @@ TEST(Experiment, TimeShiftRangeSetsHowFarTheDataMayReach) {
   const Experiment early = ReadExperimentFile((dir / "early.toml").string());
   EXPECT_EQ(early.histories[0].ShiftLower(), -0.5);
   EXPECT_EQ(early.histories[0].ShiftUpper(), 0.2);
+  const Experiment narrow = ReadExperimentFile((dir / "late.toml").string());  // range [-0.2, 0.5]
+  EXPECT_EQ(narrow.histories[0].warnings.size(), 1u);
+}
+
+// Data that a fixed shift (or none) puts before t = 0 are compared with the initial state
+// at rest (issue 13: "a fixed shift may also move data into the rest before t = 0"); the
+// reader says how many, from which CSV line. The sampler's model there is that state: the
+// value at t < 0 equals the value at t = 0, bit for bit.
+TEST(Experiment, DataBeforeZeroMeetTheStateAtRestWithAWarning) {
+  const auto dir = ScratchDir("before_zero");
+  WriteText(dir / "shifted.toml", BaseExperiment() + "time_shift_s = 0.5\n");
+  WriteText(dir / "h.csv", "time_s,top_tension_N\n0.1,4.38\n0.3,4.38\n0.7,4.37\n");
+  const Experiment e = ReadExperimentFile((dir / "shifted.toml").string());
+  const MeasuredHistory& h = e.histories[0];
+  ASSERT_EQ(h.time_s.size(), 3u);
+  ASSERT_EQ(h.warnings.size(), 1u);
+  EXPECT_NE(h.warnings[0].find("2 sample(s) from 0.1 s (" + (dir / "h.csv").string() + ":2) minus time_shift_s = 0.5 s"),
+            std::string::npos)
+      << h.warnings[0];
+  EXPECT_NE(h.warnings[0].find("initial state at rest"), std::string::npos) << h.warnings[0];
+  const Coefficients<double> c = {e.spec.cable.EA_N, e.spec.cable.Cn, e.spec.cable.Ct,
+                                  e.spec.cable.Cm,   e.spec.sphere.CD, e.spec.sphere.CLm};
+  const std::vector<double> v =
+      SampleModel(e.spec, c, {{Quantity::kTopTension, -0.4}, {Quantity::kTopTension, 0.0}}).value;
+  EXPECT_EQ(v[0], v[1]);
 }
 
 TEST(ExperimentErrors, MissingFileAndDirectory) {
