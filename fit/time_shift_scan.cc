@@ -1,7 +1,6 @@
 // See time_shift_scan.h.
 #include "fit/time_shift_scan.h"
 
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -85,8 +84,9 @@ std::vector<TimeShiftScan> ScanTimeShifts(const std::vector<Experiment>& experim
       scan.points = p.points;
       scan.start_s = shift.start;
       scan.start_cost = cost_at(p.first_request + p.points * n);
+      // The start stays unless a grid point does better (or the start cannot be evaluated).
       scan.best_s = shift.start;
-      scan.best_cost = scan.start_cost;
+      scan.best_cost = std::isfinite(scan.start_cost) ? scan.start_cost : std::numeric_limits<double>::infinity();
       for (int j = 0; j < p.points; ++j) {
         const double cost = cost_at(p.first_request + j * n);
         if (std::isfinite(cost) && cost < scan.best_cost) {

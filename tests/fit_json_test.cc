@@ -67,6 +67,8 @@ const Written& Fitted() {
     p.lower = -0.0;
     p.upper = 5e-324;
     out->result.warnings.push_back("a \"quoted\" warning, é");
+    // This experiment's shift is fixed, so no scan ran: one to carry.
+    out->result.time_shift_scans.push_back({"payout/top tension", -0.5, 0.5, 101, 0.0, 0.03, 12.5, 0.1 + 0.2});
     WriteFitOutputs(out->dir.path().string(), out->result, {out->experiment}, "cablefit fit test");
     out->path = (out->dir.path() / "fit.json").string();
     return out;
@@ -139,6 +141,17 @@ TEST(FitJson, RoundTripsEveryFieldTheWriterWrites) {
   ExpectSame(r.goodness.lower_tail, record.goodness->lower_tail, "goodness lower_tail");
   ExpectSame(r.goodness.upper_tail, record.goodness->upper_tail, "goodness upper_tail");
   EXPECT_EQ(record.goodness->warnings, r.goodness.warnings);
+
+  ASSERT_EQ(record.time_shift_scans.size(), r.time_shift_scans.size());
+  for (size_t k = 0; k < r.time_shift_scans.size(); ++k) {
+    const TimeShiftScan& a = r.time_shift_scans[k];
+    const TimeShiftScan& b = record.time_shift_scans[k];
+    EXPECT_EQ(b.history, a.history);
+    EXPECT_EQ(b.points, a.points);
+    for (auto number : {&TimeShiftScan::lower_s, &TimeShiftScan::upper_s, &TimeShiftScan::start_s,
+                        &TimeShiftScan::best_s, &TimeShiftScan::start_cost, &TimeShiftScan::best_cost})
+      ExpectSame(a.*number, b.*number, "time_shift_scans");
+  }
 }
 
 TEST(FitJson, RoundTripsTheExperimentsTheirNumericsHistoriesAndInputs) {
