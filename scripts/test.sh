@@ -7,8 +7,8 @@
 #      slow fits and the browser test are left out there: CABLEFIT_SLOW_TESTS=OFF);
 #   3. each libFuzzer target for 30 s, the three at once (scripts/fuzz.sh), built in that
 #      same tree, so that a reader regression that crashes shows here.
-# Any failure stops it with a non-zero exit. ~12 minutes on this 2-core machine with the
-# packages installed (docs/performance.md), builds included.
+# Any failure stops it with a non-zero exit. ~12 to 13 minutes on this 2-core machine with
+# the packages installed (docs/performance.md), builds included.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh

@@ -15,14 +15,13 @@ else()
   list(APPEND CABLEFIT_TEST_DEFINES CABLEFIT_SANITIZED_TESTS=0)
 endif()
 
-
 # A test file holds test logic; the numerics it exercises are the libraries', compiled at
 # the tree's level. In Release the test files compile at -O1 (a quarter less build time
 # than -O3); the files that instantiate heavy numerics themselves (the kernel on Jets, the
 # integrators on the cable model) are marked NUMERIC and keep -O3. The sanitizer tree
 # compiles everything at its -O1: test files at -O0 would also provide the -O0 copies of
 # the Eigen and Jet inline functions they share with the kernel, and the linker keeps the
-# first copy it meets, the test's, so the kernel itself ran at -O0 speed (a fit test 13 ->
+# first copy it meets, the test's, so the kernel ran partly at -O0 speed (a fit test 13 ->
 # 24 s, docs/performance.md).
 if(CABLEFIT_SANITIZE)
   set(CABLEFIT_TEST_OPT "")
@@ -41,8 +40,9 @@ target_compile_options(cablefit_test_support PRIVATE -O1)
 # Eigen and the project's headers, which a unity batch parses and code-generates once, and
 # eight executables link instead of thirty. Each file's helpers live in a namespace named
 # after the file instead of an anonymous one, so that the files of one batch cannot
-# collide. Tests are labelled with their group (`ctest -L '^binary_test$'`); the SLOW group (fits that take seconds in Release, minutes under the sanitizers) with
-# slow, so that `ctest -LE slow` leaves it out.
+# collide. Tests are labelled with their group (`ctest -L '^binary_test$'`), the SLOW group
+# (fits that take seconds in Release, minutes under the sanitizers) NAME_slow, so that
+# `ctest -LE slow` leaves it out.
 #
 # cablefit_test_group(NAME FILES f... [LIBS l...] [SLOW] [NUMERIC] [COST c] [DEPENDS t...])
 function(cablefit_test_group name)

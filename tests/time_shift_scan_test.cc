@@ -26,8 +26,8 @@ constexpr double kOffset_s = 0.03;
 
 // The anchor tension of the Meggitt nylon buoy's release (data/cases/
 // meggitt_nylon_buoy_relaxation.toml, N = 10, SDIRK3 at 4 ms as its experiment file fits
-// it, 2 s): it rings in axial modes, so the cost is multimodal in the shift. Simulated
-// with the case's coefficients at 200 times in [0.1, 2] s on a clock `kOffset_s` ahead,
+// it, 1 s): it rings in axial modes, so the cost is multimodal in the shift. Simulated
+// with the case's coefficients at 100 times in [0.1, 0.95] s on a clock `kOffset_s` ahead,
 // with noise of 0.2% of the static tension.
 Experiment BuoyExperiment() {
   Experiment e;
@@ -36,14 +36,14 @@ Experiment BuoyExperiment() {
   e.spec.numerics.nodes = 10;
   e.spec.numerics.integrator = IntegratorKind::kSdirk3;
   e.spec.numerics.step_s = 0.004;
-  e.spec.numerics.duration_s = 2.0;
+  e.spec.numerics.duration_s = 1.0;
   const Coefficients<double> truth = {e.spec.cable.EA_N, e.spec.cable.Cn, e.spec.cable.Ct,
                                       e.spec.cable.Cm,   e.spec.sphere.CD, e.spec.sphere.CLm};
   MeasuredHistory h;
   h.label = "anchor tension";
   h.quantity = Quantity::kTopTension;
   h.file = "(simulated)";
-  for (int k = 0; k < 200; ++k) h.time_s.push_back(0.1 + 1.9 * k / 199);
+  for (int k = 0; k < 100; ++k) h.time_s.push_back(0.1 + 0.85 * k / 99);
   std::vector<SampleRequest> requests;
   for (double t : h.time_s) requests.push_back({h.quantity, t - kOffset_s});
   h.value = SampleModel(e.spec, truth, requests).value;
@@ -77,8 +77,9 @@ const FittedParameter& Find(const FitResult& r, const std::string& coefficient) 
 
 TEST(TimeShiftScan, FindsTheOffsetTheLocalSolveAloneMisses) {
   const double true_ea = BuoyExperiment().spec.cable.EA_N;
-  // The local solve alone, from 0: a minimum on the wrong side (-0.028 s when written),
-  // with a cost ten times the noise's, which the goodness-of-fit check flags.
+  // The local solve alone, from 0: a minimum on the wrong side (-0.027 s when written),
+  // with a cost 25 times the noise's (1282 for 100 samples), which the goodness-of-fit
+  // check flags. With the scan: 0.0302 +- 0.00016 s, EA 1003 +- 2.2 N for 1000, cost 48.
   const FitResult local = FitWithFreeShift(false);
   EXPECT_GT(std::fabs(ShiftOf(local) - kOffset_s), 0.01) << ShiftOf(local);
   EXPECT_FALSE(local.goodness.Passed());
