@@ -165,6 +165,41 @@ void AddExperimentResults(FitProblem& fit, const HistorySigmas& sigmas, FitResul
   }
 }
 
+// The standard errors allowing for the residuals' autocorrelation: each history's sigma
+// times sqrt(AutocorrelationInflation(rho_h)), the covariance formed again at the optimum
+// (its warnings are the first pass's, so they are dropped); nothing when no history's
+// residuals are positively correlated. Leaves the problem built with `sigmas` again.
+void AddAutocorrelatedErrors(FitProblem& fit, const std::vector<bool>& held_at_bound, int threads,
+                             const HistorySigmas& sigmas, FitResult* result) {
+  HistorySigmas inflated = sigmas;
+  bool any = false;
+  size_t k = 0;
+  for (auto& experiment_sigmas : inflated.sigma)
+    for (double& sigma : experiment_sigmas) {
+      const double factor = AutocorrelationInflation(result->histories.at(k++).goodness.lag1_autocorrelation);
+      sigma *= std::sqrt(factor);
+      any = any || factor > 1.0;
+    }
+  if (!any) return;
+  fit.Build(inflated.sigma);
+  std::vector<std::string> repeated_warnings;
+  try {
+    const Uncertainty u = EstimateUncertainty(fit, held_at_bound, threads, inflated, &repeated_warnings);
+    for (size_t i = 0; i < result->parameters.size(); ++i) {
+      FittedParameter& p = result->parameters[i];
+      if (!IsGiven(p.std_error) || !IsGiven(u.std_error[i])) continue;
+      p.std_error_autocorrelated = u.std_error[i];
+      p.ci95_autocorrelated_low = std::max(p.value - u.interval_factor * u.std_error[i], p.lower);
+      const double high = p.value + u.interval_factor * u.std_error[i];
+      p.ci95_autocorrelated_high = IsGiven(p.upper) ? std::min(high, p.upper) : high;
+    }
+  } catch (const NumericalError& e) {
+    result->warnings.push_back(std::string("the autocorrelation-adjusted standard errors could not be formed: ") +
+                               e.what());
+  }
+  fit.Build(sigmas.sigma);
+}
+
 }  // namespace
 
 FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& settings) {
@@ -251,6 +286,7 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
   AddExperimentResults(fit, sigmas, &result);
   result.goodness = AssessGoodnessOfFit(result.histories, layout.FreeCount());
   result.warnings.insert(result.warnings.end(), result.goodness.warnings.begin(), result.goodness.warnings.end());
+  AddAutocorrelatedErrors(fit, solve.held_at_bound, options.num_threads, sigmas, &result);
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
   return result;
 }

@@ -70,6 +70,12 @@ struct FittedParameter {
   double start = 0.0, value = 0.0;
   double std_error = kNotGiven;  // not given for fixed or unidentifiable parameters
   double ci95_low = kNotGiven, ci95_high = kNotGiven;
+  // Allowing for the residuals' autocorrelation (fit/goodness_of_fit.h,
+  // AutocorrelationInflation): each history's sigma inflated by its AR(1) factor, the
+  // covariance formed again; the interval as ci95 (same factor, cut at the bounds).
+  // Not given where std_error is not, or when no history's residuals are correlated.
+  double std_error_autocorrelated = kNotGiven;
+  double ci95_autocorrelated_low = kNotGiven, ci95_autocorrelated_high = kNotGiven;
   double lower = kNotGiven, upper = kNotGiven;
 };
 

@@ -126,6 +126,8 @@ FittedParameter ReadParameter(const json& p, const std::string& path) {
   c.value = OptionalNumber(p, "value", where);
   c.std_error = OptionalNumber(p, "std_error", where);
   std::tie(c.ci95_low, c.ci95_high) = NumberPair(p, "ci95", here);
+  c.std_error_autocorrelated = OptionalNumber(p, "std_error_autocorrelated", where);
+  std::tie(c.ci95_autocorrelated_low, c.ci95_autocorrelated_high) = NumberPair(p, "ci95_autocorrelated", here);
   std::tie(c.lower, c.upper) = NumberPair(p, "bounds", here);
   return c;
 }

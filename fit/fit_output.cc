@@ -101,6 +101,8 @@ std::string FitJson(const FitResult& r, const std::vector<Experiment>& experimen
                           {"value", p.value},
                           {"std_error", Number(p.std_error)},
                           {"ci95", {Number(p.ci95_low), Number(p.ci95_high)}},
+                          {"std_error_autocorrelated", Number(p.std_error_autocorrelated)},
+                          {"ci95_autocorrelated", {Number(p.ci95_autocorrelated_low), Number(p.ci95_autocorrelated_high)}},
                           {"bounds", {Number(p.lower), Number(p.upper)}}});
   }
   doc["parameters"] = parameters;

@@ -27,6 +27,12 @@ std::string TestText(double chi_square, double dof, double tail) {
 
 }  // namespace
 
+double AutocorrelationInflation(double rho) {
+  if (!(rho > 0.0)) return 1.0;
+  const double r = std::min(rho, 0.999);
+  return (1 + r) / (1 - r);
+}
+
 HistoryGoodness AssessHistory(const std::vector<double>& r, double dof, bool sigma_given) {
   HistoryGoodness g;
   const size_t n = r.size();
@@ -88,7 +94,8 @@ GoodnessOfFit AssessGoodnessOfFit(const std::vector<HistoryFit>& histories, int 
                              " samples): the model misses part of the signal, or the samples are closer than "
                              "the noise's correlation time; the intervals assume independent noise and may be "
                              "too narrow by a factor of about " +
-                             Format("%.2g", std::sqrt((1 + rho) / std::max(1 - rho, 1e-12))));
+                             Format("%.2g", std::sqrt(AutocorrelationInflation(rho))) +
+                             " (std_error_autocorrelated and ci95_autocorrelated in fit.json allow for it)");
     }
     if (g.tested) {
       fit.tested_histories += 1;

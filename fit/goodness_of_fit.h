@@ -49,6 +49,13 @@ struct GoodnessOfFit {
   bool Passed() const { return warnings.empty(); }
 };
 
+// The factor by which noise of lag-1 autocorrelation rho inflates the variance of a
+// smooth function of the data, against independent noise of the same sigma:
+// (1 + rho) / (1 - rho) for AR(1) noise (the effective sample size n (1 - rho) / (1 + rho));
+// 1 for rho <= 0 or not given, rho capped at 0.999 (a factor of 1999). Its square root
+// multiplies a history's sigma for the autocorrelation-adjusted standard errors.
+double AutocorrelationInflation(double rho);
+
 struct HistoryFit;  // fit/fit.h, which holds a HistoryGoodness per history
 
 // The combined test and every warning, from the histories' own assessments.

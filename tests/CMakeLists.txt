@@ -91,7 +91,7 @@ cablefit_test_group(readers_test
 cablefit_test_group(fit_unit_test
   FILES fit_numeric_test fit_bounds_test student_t_test model_path_test fit_json_test goodness_of_fit_test time_shift_scan_test
   LIBS cablefit_fit nlohmann_json::nlohmann_json COST 100)
-cablefit_test_group(fit_test FILES fit_test fit_synthetic_test
+cablefit_test_group(fit_test FILES fit_test fit_synthetic_test fit_coverage_test
   LIBS cablefit_fit nlohmann_json::nlohmann_json SLOW)
 # The validation metrics one by one, CompareHistories, the handbook, the report, the
 # bundled reference histories.

@@ -66,6 +66,9 @@ const Written& Fitted() {
     p.start = 0.1 + 0.2;
     p.lower = -0.0;
     p.upper = 5e-324;
+    p.std_error_autocorrelated = 1.0 / 3.0;  // this set's residuals are not correlated: one to carry
+    p.ci95_autocorrelated_low = -0.0;
+    p.ci95_autocorrelated_high = 0.1 + 0.7;
     out->result.warnings.push_back("a \"quoted\" warning, é");
     // This experiment's shift is fixed, so no scan ran: one to carry.
     out->result.time_shift_scans.push_back({"payout/top tension", -0.5, 0.5, 101, 0.0, 0.03, 12.5, 0.1 + 0.2});
@@ -100,9 +103,15 @@ TEST(FitJson, RoundTripsEveryFieldTheWriterWrites) {
     EXPECT_EQ(b.unit, a.unit) << a.name;
     EXPECT_EQ(b.free, a.free) << a.name;
     EXPECT_EQ(b.identifiable, a.identifiable) << a.name;
-    const double FittedParameter::*numbers[] = {&FittedParameter::start,     &FittedParameter::value,
-                                                &FittedParameter::std_error, &FittedParameter::ci95_low,
-                                                &FittedParameter::ci95_high, &FittedParameter::lower,
+    const double FittedParameter::*numbers[] = {&FittedParameter::start,
+                                                &FittedParameter::value,
+                                                &FittedParameter::std_error,
+                                                &FittedParameter::ci95_low,
+                                                &FittedParameter::ci95_high,
+                                                &FittedParameter::std_error_autocorrelated,
+                                                &FittedParameter::ci95_autocorrelated_low,
+                                                &FittedParameter::ci95_autocorrelated_high,
+                                                &FittedParameter::lower,
                                                 &FittedParameter::upper};
     for (const auto number : numbers) ExpectSame(a.*number, b.*number, a.name);
   }
