@@ -167,20 +167,24 @@ void AddExperimentResults(FitProblem& fit, const HistorySigmas& sigmas, FitResul
 
 // The standard errors allowing for the residuals' autocorrelation: each history's sigma
 // times sqrt(AutocorrelationInflation(rho_h)), the covariance formed again at the optimum
-// (its warnings are the first pass's, so they are dropped); nothing when no history's
-// residuals are positively correlated. Leaves the problem built with `sigmas` again.
+// (its warnings are the first pass's, so they are dropped). Only when some history's
+// rho_h is beyond 3 standard deviations of white noise's (3 / sqrt(n_h)): a second
+// covariance costs a Jacobian of every experiment (about a fifth of a bundled fit), and
+// for independent noise the factors are 1 within the estimate's own spread. Leaves the
+// problem built with `sigmas` again.
 void AddAutocorrelatedErrors(FitProblem& fit, const std::vector<bool>& held_at_bound, int threads,
                              const HistorySigmas& sigmas, FitResult* result) {
   HistorySigmas inflated = sigmas;
-  bool any = false;
+  bool significant = false;
   size_t k = 0;
   for (auto& experiment_sigmas : inflated.sigma)
     for (double& sigma : experiment_sigmas) {
-      const double factor = AutocorrelationInflation(result->histories.at(k++).goodness.lag1_autocorrelation);
-      sigma *= std::sqrt(factor);
-      any = any || factor > 1.0;
+      const HistoryFit& h = result->histories.at(k++);
+      const double rho = h.goodness.lag1_autocorrelation;
+      sigma *= std::sqrt(AutocorrelationInflation(rho));
+      significant = significant || (IsGiven(rho) && rho > 3.0 / std::sqrt(h.samples));
     }
-  if (!any) return;
+  if (!significant) return;
   fit.Build(inflated.sigma);
   std::vector<std::string> repeated_warnings;
   try {

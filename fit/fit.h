@@ -73,7 +73,8 @@ struct FittedParameter {
   // Allowing for the residuals' autocorrelation (fit/goodness_of_fit.h,
   // AutocorrelationInflation): each history's sigma inflated by its AR(1) factor, the
   // covariance formed again; the interval as ci95 (same factor, cut at the bounds).
-  // Not given where std_error is not, or when no history's residuals are correlated.
+  // Not given where std_error is not, or when no history's residual lag-1 correlation
+  // exceeds 3 / sqrt(n) (white noise's spread: the factors would be 1 within it).
   double std_error_autocorrelated = kNotGiven;
   double ci95_autocorrelated_low = kNotGiven, ci95_autocorrelated_high = kNotGiven;
   double lower = kNotGiven, upper = kNotGiven;
