@@ -33,7 +33,28 @@ if(CABLEFIT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
                       -O1 -g1)
   add_link_options(-fsanitize=address,undefined)
+  # The numerical kernel's translation units (the simulator on double and on Jets, the
+  # integrators, the statics, the fit's Jet passes, the dense eigen- and least-squares
+  # solvers; cablefit_numeric_sources) leave out
+  # five UBSan checks that ASan or Eigen's own assertions already cover there: alignment
+  # and null (Eigen asserts its alignment; a null dereference is a SEGV that ASan
+  # reports), object-size (ASan checks every access against the allocation), vptr (no
+  # polymorphism in the kernel) and pointer-overflow. With them, every packet access of
+  # a Jet's derivative vector is checked and clang stops inlining Eigen's evaluators: a
+  # sanitized fit of the nylon reel-in took 26 s, without them 2.6 s (Release: 0.36 s);
+  # the sanitized tests are mostly such fits. Everything else, the readers, the fuzz
+  # targets, the outputs and the command line, keeps the whole of -fsanitize=undefined,
+  # and the kernel keeps the arithmetic checks (signed overflow, shifts, float-to-int
+  # casts, division by zero, bounds, bool and enum values).
+  set(CABLEFIT_NUMERIC_SANITIZE_OPTIONS -fno-sanitize=alignment,null,object-size,vptr,pointer-overflow)
 endif()
+# Marks sources (in the calling directory) as the numerical kernel: see above.
+function(cablefit_numeric_sources)
+  if(CABLEFIT_SANITIZE)
+    set_source_files_properties(${ARGN} DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+                                PROPERTIES COMPILE_OPTIONS "${CABLEFIT_NUMERIC_SANITIZE_OPTIONS}")
+  endif()
+endfunction()
 if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   # The sources silence GCC-only warnings (-Wstringop-truncation) that Clang does not know.
   add_compile_options(-Wno-unknown-warning-option)

@@ -27,6 +27,7 @@ add_library(cablefit_sim
   atomic_file.cc
   summary.cc
 )
+cablefit_numeric_sources(cable_model.cc model_sampler.cc simulation.cc statics.cc initial_state.cc spectral_mesh.cc)
 target_include_directories(cablefit_sim PUBLIC ${CABLEFIT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 add_dependencies(cablefit_sim cablefit_version)  # src/version.h, refreshed every build
 target_link_libraries(cablefit_sim PUBLIC cablefit_case PRIVATE Threads::Threads)

@@ -2,6 +2,10 @@
 # build is configured with CABLEFIT_SLOW_TESTS=OFF, which leaves the slow ones out of the
 # build altogether (they are also its slowest to compile).
 option(CABLEFIT_SLOW_TESTS "Build and run the slow tests (multi-second fits, the browser test)" ON)
+# Test files per unity translation unit; 0: a group's files in one (a test file is mostly the
+# parse of gtest, Eigen and the project's headers: batches of 3 cost the Release tree 169
+# job-seconds of test compile, one per group 139, docs/performance.md).
+set(CABLEFIT_TEST_UNITY_BATCH 0 CACHE STRING "Test files per unity translation unit (0: all of a group's)")
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -32,11 +36,12 @@ endif()
 # Helpers compiled once for every test (the template-heavy ones: tests/eigenvalues.h), at
 # -O1 in both trees: numerics, which -O0 would make several times slower under ASan.
 add_library(cablefit_test_support STATIC eigenvalues.cc)
+cablefit_numeric_sources(eigenvalues.cc)  # Eigen's EigenSolver: kernel-like numerics (../CMakeLists.txt)
 target_link_libraries(cablefit_test_support PUBLIC cablefit_sim)
 target_compile_options(cablefit_test_support PRIVATE -O1)
 
 # Test files are grouped into one executable per concern, each compiled as a unity build
-# (CMake's UNITY_BUILD, a few files per translation unit): a test file is mostly gtest,
+# (CMake's UNITY_BUILD, CABLEFIT_TEST_UNITY_BATCH files per translation unit): a test file is mostly gtest,
 # Eigen and the project's headers, which a unity batch parses and code-generates once, and
 # eight executables link instead of thirty. Each file's helpers live in a namespace named
 # after the file instead of an anonymous one, so that the files of one batch cannot
@@ -56,8 +61,10 @@ function(cablefit_test_group name)
   endif()
   list(TRANSFORM G_FILES APPEND .cc)
   add_executable(${name} ${G_FILES})
-  set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 3)
-  if(NOT G_NUMERIC)
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${CABLEFIT_TEST_UNITY_BATCH})
+  if(G_NUMERIC)
+    target_compile_options(${name} PRIVATE ${CABLEFIT_NUMERIC_SANITIZE_OPTIONS})
+  else()
     target_compile_options(${name} PRIVATE ${CABLEFIT_TEST_OPT})
   endif()
   target_link_libraries(${name} PRIVATE cablefit_sim cablefit_test_support GTest::gtest_main ${G_LIBS})
@@ -77,6 +84,8 @@ endfunction()
 # state layout, the anchored end, small-amplitude modes.
 cablefit_test_group(kernel_test FILES collocation_test statics_test sem_test modes_test)
 cablefit_test_group(integrators_test FILES integrators_test integrator_limits_test LIBS Ceres::ceres)
+# The integrators on the cable model: kernel code, with the kernel's sanitizer checks (../CMakeLists.txt).
+target_compile_options(integrators_test PRIVATE ${CABLEFIT_NUMERIC_SANITIZE_OPTIONS})
 # The two that instantiate the kernel and the integrators on their own scalars.
 cablefit_test_group(dynamics_test FILES dynamics_test NUMERIC)
 cablefit_test_group(jet_test FILES jet_test LIBS Ceres::ceres NUMERIC)
