@@ -71,6 +71,11 @@ CLI::App* AddFitCommand(CLI::App* app, FitOptions* options) {
       ->check(CLI::Range(1, 10000));
   command->add_option("--threads", options->threads, "Threads evaluating the experiments (default 2)")
       ->check(CLI::Range(1, 64));
+  command->add_option("--starts", options->starts,
+                      "Local solves from this many start points, the best kept: the case files' values, then "
+                      "points spread over each free coefficient's bounds (or 4x either side of its start, "
+                      "log-scaled), run on --threads; fit.json lists the distinct minima (default 1)")
+      ->check(CLI::Range(1, 10000));
   command->add_flag("--quiet,-q", options->quiet, "No per-iteration progress");
   command->add_flag("--strict", options->strict,
                     "Exit 3 when a goodness-of-fit check fails (residuals far from the stated noise, strongly "

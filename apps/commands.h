@@ -38,6 +38,7 @@ struct FitOptions {
   std::string out_dir = "fit_out";
   int max_iterations = 50;
   int threads = 2;
+  int starts = 1;                 // multi-start (fit/multi_start.h)
   bool quiet = false;
   bool strict = false;            // a failed goodness-of-fit check exits kExitNumerical
   bool numeric_jacobian = false;  // hidden: central-difference Jacobians (bench/fit_bench.py)

@@ -74,10 +74,20 @@ std::string ResolveFile(const TomlSection& s, std::string_view key,
   return shown;
 }
 
+// A time shift as a file gives it: fixed, or free within [lower, upper] (default: the
+// start -+ 0.5 s); `given` if any of its keys is there.
+struct ShiftKeys {
+  bool given = false;
+  bool free = false;
+  double start_s = 0.0;
+  double lower_s = kNotGiven, upper_s = kNotGiven;
+};
+
 struct Context {
   std::string file;
   std::filesystem::path directory;
   const CaseSpec* spec;
+  ShiftKeys experiment_clock;  // [experiment]'s time_shift keys
 };
 
 const std::vector<std::string_view> kHistoryKeys = {
@@ -100,6 +110,28 @@ std::pair<double, double> IncreasingPair(const TomlSection& s, std::string_view 
   }
   if (!(bounds[0] < bounds[1])) s.Fail(key, "the lower bound must be below the upper");
   return {bounds[0], bounds[1]};
+}
+
+ShiftKeys ReadShiftKeys(const TomlSection& s) {
+  ShiftKeys keys;
+  keys.given = s.Has("time_shift") || s.Has("time_shift_s") || s.Has("time_shift_range_s");
+  enum class Shift { kFixed, kFree };
+  const Shift shift =
+      s.Enum<Shift>("time_shift", {{"fixed", Shift::kFixed}, {"free", Shift::kFree}}, "fixed", {.suggest = true});
+  keys.free = shift == Shift::kFree;
+  keys.start_s = s.OptionalNumber("time_shift_s", TomlSection::Range::kFinite, 0.0);
+  if (s.Has("time_shift_range_s")) {
+    if (!keys.free) s.Fail("time_shift_range_s", "bounds a free shift: it needs time_shift = \"free\"");
+    const auto range = IncreasingPair(s, "time_shift_range_s", "[lower, upper] in seconds");
+    if (keys.start_s < range.first || keys.start_s > range.second) {
+      s.Fail("time_shift_range_s", "[" + FormatDouble(range.first) + ", " + FormatDouble(range.second) +
+                                       "] s does not contain the start value time_shift_s = " +
+                                       FormatDouble(keys.start_s) + " s");
+    }
+    keys.lower_s = range.first;
+    keys.upper_s = range.second;
+  }
+  return keys;
 }
 
 MeasuredHistory ReadHistory(const Context& context, const toml::table& table, std::size_t index) {
@@ -158,25 +190,14 @@ MeasuredHistory ReadHistory(const Context& context, const toml::table& table, st
   std::optional<std::pair<double, double>> window;
   if (s.Has("window_s")) window = IncreasingPair(s, "window_s", "[from, to] in seconds");
 
-  // Time shift: fixed, or free within [lower, upper] (default: the start -+ 0.5 s).
-  enum class Shift { kFixed, kFree };
-  const Shift shift =
-      s.Enum<Shift>("time_shift", {{"fixed", Shift::kFixed}, {"free", Shift::kFree}}, "fixed",
-                    {.suggest = true});
-  history.fit_time_shift = shift == Shift::kFree;
-  history.time_shift_s = s.OptionalNumber("time_shift_s", TomlSection::Range::kFinite, 0.0);
-  if (s.Has("time_shift_range_s")) {
-    if (!history.fit_time_shift)
-      s.Fail("time_shift_range_s", "bounds a free shift: it needs time_shift = \"free\"");
-    const auto range = IncreasingPair(s, "time_shift_range_s", "[lower, upper] in seconds");
-    if (history.time_shift_s < range.first || history.time_shift_s > range.second) {
-      s.Fail("time_shift_range_s", "[" + FormatDouble(range.first) + ", " + FormatDouble(range.second) +
-                                       "] s does not contain the start value time_shift_s = " +
-                                       FormatDouble(history.time_shift_s) + " s");
-    }
-    history.time_shift_lower_s = range.first;
-    history.time_shift_upper_s = range.second;
-  }
+  // Time shift: the history's own, else the experiment's clock.
+  const ShiftKeys own = ReadShiftKeys(s);
+  const ShiftKeys& shift = own.given ? own : context.experiment_clock;
+  history.shared_clock = !own.given && context.experiment_clock.given;
+  history.fit_time_shift = shift.free;
+  history.time_shift_s = shift.start_s;
+  history.time_shift_lower_s = shift.lower_s;
+  history.time_shift_upper_s = shift.upper_s;
 
   // The data.
   HistoryCsv csv = ReadHistoryCsv(history.file, options);
@@ -217,9 +238,9 @@ MeasuredHistory ReadHistory(const Context& context, const toml::table& table, st
                                                      : kFreeTimeShiftMargin_s;
   const std::string_view where = window ? "window_s" : "file";
   const std::string shift_text =
-      history.time_shift_s != 0.0
-          ? " minus time_shift_s = " + FormatDouble(history.time_shift_s) + " s"
-          : "";
+      history.time_shift_s != 0.0 ? " minus time_shift_s = " + FormatDouble(history.time_shift_s) + " s" +
+                                        (history.shared_clock ? " (the [experiment]'s clock)" : "")
+                                  : "";
   auto margin_text = [&](double margin) {
     return history.fit_time_shift ? " (with time_shift = \"free\" the data may reach " + FormatDouble(margin) +
                                         " s beyond)"
@@ -249,6 +270,20 @@ MeasuredHistory ReadHistory(const Context& context, const toml::table& table, st
 
 }  // namespace
 
+std::vector<int> HistoryClocks(const std::vector<MeasuredHistory>& histories) {
+  std::vector<int> clocks;
+  int count = 0, shared = -1;
+  for (const MeasuredHistory& h : histories) {
+    if (!h.shared_clock) {
+      clocks.push_back(count++);
+      continue;
+    }
+    if (shared < 0) shared = count++;
+    clocks.push_back(shared);
+  }
+  return clocks;
+}
+
 const char* SiUnit(Quantity q) { return SiUnitName(DimensionOf(q)); }
 
 const char* QuantityName(Quantity q) { return NameOf(kQuantityNames, q); }
@@ -268,7 +303,8 @@ Experiment ParseExperimentText(const std::string& text, const std::string& path)
   // [experiment]
   const TomlSection s =
       OpenSection(path, root, "experiment", /*required=*/true,
-                  {"name", "case", "description", "provenance", "cable_group", "sphere_group"});
+                  {"name", "case", "description", "provenance", "cable_group", "sphere_group", "time_shift",
+                   "time_shift_s", "time_shift_range_s"});
   const std::filesystem::path directory = std::filesystem::path(path).parent_path();
   const std::string stem = std::filesystem::path(path).stem().string();
   experiment.name = s.String("name", stem.empty() ? path : stem);
@@ -317,7 +353,7 @@ Experiment ParseExperimentText(const std::string& text, const std::string& path)
     throw InputError(Position(path, histories->source().begin) + ": history = " +
                      Render(*histories) + ": must be an array of tables, [[history]]");
   }
-  const Context context{path, directory, &experiment.spec};
+  const Context context{path, directory, &experiment.spec, ReadShiftKeys(s)};
   std::map<std::string, std::string> labels;  // label -> where it was given
   for (std::size_t i = 0; i < array->size(); ++i) {
     const toml::table& table = *(*array)[i].as_table();

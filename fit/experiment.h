@@ -30,8 +30,13 @@ struct MeasuredHistory {
   std::vector<double> value;   // in SI units
   // Measurement standard deviation in SI units; kNotGiven: estimate from the residuals.
   double sigma = kNotGiven;
-  bool fit_time_shift = false;    // a free per-history time shift (digitized time origin)
-  double time_shift_s = 0.0;      // start (or fixed) value: model evaluated at t - shift
+  // Its clock: the model is evaluated at t - shift. A history that gives no time_shift keys
+  // of its own runs on the experiment's clock ([experiment] time_shift, shared_clock; the
+  // fields below are a copy of it), which is one parameter for all such histories;
+  // otherwise it has its own (a digitized curve's time origin).
+  bool shared_clock = false;
+  bool fit_time_shift = false;    // the shift is free
+  double time_shift_s = 0.0;      // start (or fixed) value
   // Bounds of a free shift (time_shift_range_s); kNotGiven: time_shift_s -+
   // kFreeTimeShiftMargin_s. Read them through ShiftLower() and ShiftUpper().
   double time_shift_lower_s = kNotGiven;
@@ -41,6 +46,11 @@ struct MeasuredHistory {
   std::string provenance;
   std::vector<std::string> warnings;  // e.g. "time steps backwards at line 17; sorted"
 };
+
+// The clock of each history of `e` as an index: the histories on the experiment's clock
+// share one, every other history has its own, numbered in the order of first use. Their
+// count is the largest index + 1.
+std::vector<int> HistoryClocks(const std::vector<MeasuredHistory>& histories);
 
 struct Experiment {
   std::string name;

@@ -16,8 +16,10 @@ ExperimentCost::ExperimentCost(const Experiment& experiment, std::vector<double>
     : experiment_(experiment),
       sigma_(std::move(sigma)),
       scales_(std::move(scales)),
+      clocks_(HistoryClocks(experiment.histories)),
       parallel_directions_(parallel_directions) {
-  if (scales_.empty()) scales_.assign(kNumCoefficients + experiment_.histories.size(), 1.0);
+  for (int c : clocks_) num_clocks_ = std::max(num_clocks_, c + 1);
+  if (scales_.empty()) scales_.assign(kNumCoefficients + num_clocks_, 1.0);
   int total = 0;
   for (const MeasuredHistory& h : experiment_.histories) {
     offsets_.push_back(total);
@@ -25,7 +27,7 @@ ExperimentCost::ExperimentCost(const Experiment& experiment, std::vector<double>
   }
   set_num_residuals(total);
   for (int k = 0; k < kNumCoefficients; ++k) mutable_parameter_block_sizes()->push_back(1);
-  for (size_t h = 0; h < experiment_.histories.size(); ++h) mutable_parameter_block_sizes()->push_back(1);
+  for (int c = 0; c < num_clocks_; ++c) mutable_parameter_block_sizes()->push_back(1);
 }
 
 std::string ExperimentCost::last_error() const {
@@ -38,7 +40,8 @@ std::vector<SampleRequest> ExperimentCost::Requests(double const* const* paramet
   requests.reserve(num_residuals());
   for (size_t h = 0; h < experiment_.histories.size(); ++h) {
     const MeasuredHistory& history = experiment_.histories[h];
-    const double shift = scales_[kNumCoefficients + h] * parameters[kNumCoefficients + h][0];
+    const int block = shift_block(static_cast<int>(h));
+    const double shift = scales_[block] * parameters[block][0];
     for (double t : history.time_s) requests.push_back({history.quantity, t - shift});
   }
   return requests;
@@ -200,14 +203,16 @@ bool ExperimentCost::Evaluate(double const* const* parameters, double* residuals
         if (jacobians[k] == nullptr) continue;
         for (int i = 0; i < m; ++i) jacobians[k][i] = scales_[k] * derivatives[i][k] / sigma_[HistoryOf(i)];
       }
+      for (int c = 0; c < num_clocks_; ++c)
+        if (jacobians[kNumCoefficients + c] != nullptr) std::fill_n(jacobians[kNumCoefficients + c], m, 0.0);
       for (size_t h = 0; h < experiment_.histories.size(); ++h) {
-        double* column = jacobians[kNumCoefficients + h];
+        const int block = shift_block(static_cast<int>(h));
+        double* column = jacobians[block];
         if (column == nullptr) continue;
-        for (int i = 0; i < m; ++i) column[i] = 0.0;
         const int count = static_cast<int>(experiment_.histories[h].time_s.size());
         // d/dshift of model(t - shift) = -d model/dt.
         for (int k = 0; k < count; ++k)
-          column[offsets_[h] + k] = -scales_[kNumCoefficients + h] * rates[offsets_[h] + k] / sigma_[h];
+          column[offsets_[h] + k] = -scales_[block] * rates[offsets_[h] + k] / sigma_[h];
       }
     }
     return true;

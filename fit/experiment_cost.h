@@ -4,7 +4,8 @@
 //
 // Parameter blocks, all of size 1: the six coefficients EA, Cn, Ct, Cm, CD, CLm (in that
 // order; shared with other experiments by passing the same pointers), then one time shift
-// per history, each in units of its scale (p = scale u). Jacobians are exact: dual numbers
+// per clock (HistoryClocks, fit/experiment.h: one for the histories on the experiment's
+// clock, one for each history with its own), each in units of its scale (p = scale u). Jacobians are exact: dual numbers
 // (ceres::Jet) through the simulation for the coefficients Ceres asks for, the dense
 // output's time derivative for the shifts. Evaluate never throws:
 // a failed simulation (e.g. an unphysical trial step) returns false, which Ceres treats
@@ -29,7 +30,7 @@ namespace cablefit {
 class ExperimentCost final : public ceres::CostFunction {
  public:
   // sigma: per history, SI units (the measurement's, or the current estimate).
-  // scales: per parameter block (six coefficients, then the shifts), the factor between
+  // scales: per parameter block (six coefficients, then the clocks' shifts), the factor between
   // the solver's variable and the physical value, p = scale u, so that every variable the
   // solver sees is of order 1 (empty: all 1).
   // parallel_directions: compute the coefficient derivatives wanted in two chunks of
@@ -43,6 +44,9 @@ class ExperimentCost final : public ceres::CostFunction {
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 
   int num_histories() const { return static_cast<int>(experiment_.histories.size()); }
+  int num_clocks() const { return num_clocks_; }
+  // The parameter block of history h's time shift.
+  int shift_block(int h) const { return kNumCoefficients + clocks_[h]; }
   // Index of the first residual of history h.
   int offset(int h) const { return offsets_[h]; }
   const Experiment& experiment() const { return experiment_; }
@@ -77,6 +81,8 @@ class ExperimentCost final : public ceres::CostFunction {
   std::vector<double> sigma_;
   std::vector<double> scales_;
   std::vector<int> offsets_;
+  std::vector<int> clocks_;  // per history
+  int num_clocks_ = 0;
   bool parallel_directions_ = false;
   // The last evaluation with derivatives, by its exact parameter values: the solver's
   // final Jacobian, the identifiability check's and the covariance's are at one point,

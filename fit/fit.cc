@@ -1,8 +1,7 @@
 // The fit's driver (see fit.h): checks the experiments, freezes their explicit steps, lays
-// out the parameters (fit/parameter_layout.h), solves in one pass, or two where a sigma is
-// estimated (fit/sigma_estimate.h), each with an active set (fit/active_set.h), then
-// takes the uncertainty at the optimum (fit/uncertainty.h) and collects the results per
-// parameter and per history.
+// out the parameters (fit/parameter_layout.h), solves locally from each start
+// (fit/local_solve.h, fit/multi_start.h) and keeps the best, then takes the uncertainty at
+// its optimum (fit/uncertainty.h) and collects the results per parameter and per history.
 #include "fit/fit.h"
 
 #include <ceres/ceres.h>
@@ -11,8 +10,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstddef>
+#include <exception>
+#include <mutex>
+#include <system_error>
+#include <thread>
 
 #include "fit/active_set.h"
+#include "fit/local_solve.h"
+#include "fit/multi_start.h"
 #include "fit/experiment_cost.h"
 #include "fit/fit_problem.h"
 #include "fit/parameter_layout.h"
@@ -40,40 +45,24 @@ void CheckNamesAreDistinct(const std::vector<Experiment>& experiments) {
 // state, so the residuals would be only piecewise smooth in the coefficients and
 // disagree with the Jets, which hold the steps (the solver then crawls). Freeze each
 // experiment's steps: 0.7 of the smallest step of a run at the start values, leaving room
-// for EA to double before the explicit stability limit.
-std::vector<Experiment> WithFrozenSteps(std::vector<Experiment> experiments) {
-  for (Experiment& e : experiments) {
+// for EA to double before the explicit stability limit. With several starts, EA may start
+// anywhere in its search box (fit/multi_start.h): the step shrinks as the explicit limit
+// does, by sqrt(EA_start / EA_upper), so that every start runs.
+std::vector<Experiment> WithFrozenSteps(std::vector<Experiment> experiments, const Layout& layout, int starts) {
+  for (size_t k = 0; k < experiments.size(); ++k) {
+    Experiment& e = experiments[k];
     NumericsSpec& numerics = e.spec.numerics;
     if (IsGiven(numerics.step_s) || numerics.integrator == IntegratorKind::kSdirk3) continue;
     // BS3 stays adaptive: its steps follow the error estimate, so its residuals are only
     // piecewise smooth in the coefficients; prefer rk4 or sdirk3 in an experiment's [numerics].
     if (numerics.integrator == IntegratorKind::kBs3) continue;
     const SimulationResult start = Simulate(e.spec);
-    numerics.step_s = 0.7 * start.stats.min_step_s;
+    double factor = 1.0;
+    const Parameter& ea = layout.parameters[layout.blocks[k][0]];
+    if (starts > 1 && ea.free && ea.start > 0) factor = std::min(1.0, std::sqrt(ea.start / SearchBoxOf(ea).upper));
+    numerics.step_s = 0.7 * factor * start.stats.min_step_s;
   }
   return experiments;
-}
-
-ceres::Solver::Options SolverOptions(const FitSettings& settings) {
-  ceres::Solver::Options options;
-  options.linear_solver_type = ceres::DENSE_QR;
-  options.max_num_iterations = settings.max_iterations;
-  options.num_threads = std::max(1, settings.threads);
-  // Stop when a step changes the cost by less than 1e-8 of itself: near an optimum with
-  // cost C that is a parameter change of sqrt(2e-8 C) ~ 1e-3 standard errors, and below it
-  // the implicit scheme's Newton tolerance makes the cost noisy. A noise-free fit (C -> 0)
-  // keeps going until its coefficients are exact to ~1e-8.
-  options.function_tolerance = 1e-8;
-  options.parameter_tolerance = 1e-10;
-  options.gradient_tolerance = 1e-16;
-  // With bounds Ceres by default follows each trust-region step with a projected line
-  // search that evaluates the Jacobian at its trial point: a second full Jet simulation
-  // per iteration. The step is still clamped onto the box (ParameterBlock::Plus), and the
-  // active set (fit/active_set.h) handles parameters that settle on a bound.
-  options.max_num_line_search_step_size_iterations = 0;
-  // The bound-touch watcher reads the parameter values in its callback.
-  options.update_state_every_iteration = true;
-  return options;
 }
 
 // The 95% intervals are value +- interval_factor * std_error, cut at the parameter's
@@ -147,7 +136,7 @@ void AddExperimentResults(FitProblem& fit, const HistorySigmas& sigmas, FitResul
       hf.samples = static_cast<int>(history.time_s.size());
       hf.sigma = sigmas.sigma[e][h];
       hf.sigma_estimated = sigmas.estimated[e][h];
-      hf.time_shift_s = fit.Physical(ids[kNumCoefficients + h]);
+      hf.time_shift_s = fit.Physical(ids[cost->shift_block(static_cast<int>(h))]);
       const int first = cost->offset(static_cast<int>(h));
       double ss = 0;
       for (int k = 0; k < hf.samples; ++k) ss += std::pow(ok ? r[first + k] : NAN, 2);
@@ -204,69 +193,108 @@ void AddAutocorrelatedErrors(FitProblem& fit, const std::vector<bool>& held_at_b
   fit.Build(sigmas.sigma);
 }
 
+
+// The local solves of every start (fit/multi_start.h) on up to settings.threads threads,
+// one start each (then each solve's own Ceres runs on one thread: its results do not
+// depend on the thread count, fit/experiment_cost.h). A single start keeps every thread
+// and prints its iterations; several print one line per finished start instead.
+std::vector<LocalSolve> SolveFromEveryStart(const std::vector<Experiment>& experiments, const Layout& layout,
+                                            const FitSettings& settings) {
+  const std::vector<Layout> layouts = StartLayouts(layout, settings.starts);
+  std::vector<LocalSolve> solves(layouts.size());
+  if (layouts.size() == 1) {
+    solves[0] = SolveLocally(experiments, layouts[0], settings, settings.progress);
+    return solves;
+  }
+  FitSettings one = settings;
+  one.threads = 1;
+  std::atomic<size_t> next{0};
+  std::mutex progress_mutex;
+  std::exception_ptr failure;
+  auto work = [&] {
+    for (size_t k = next++; k < layouts.size(); k = next++) {
+      try {
+        solves[k] = SolveLocally(experiments, layouts[k], one, nullptr);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        if (!failure) failure = std::current_exception();
+        continue;
+      }
+      if (settings.progress == nullptr) continue;
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      const LocalSolve& s = solves[k];
+      *settings.progress << "start " << k + 1 << "/" << layouts.size() << ": "
+                         << (!s.failure.empty() ? "failed: " + s.failure
+                                                : "cost " + FormatNumber(s.solve.summary.final_cost) + " after " +
+                                                      std::to_string(s.iterations) + " iterations" +
+                                                      (s.converged ? "" : " (not converged)"))
+                         << '\n';
+      settings.progress->flush();
+    }
+  };
+  const int workers = std::clamp(settings.threads, 1, static_cast<int>(layouts.size()));
+  std::vector<std::thread> threads;
+  for (int w = 1; w < workers; ++w) {
+    try {
+      threads.emplace_back(work);
+    } catch (const std::system_error&) {
+      break;  // no thread to be had: the others, or this one, do the work
+    }
+  }
+  work();
+  for (std::thread& t : threads) t.join();
+  if (failure) std::rethrow_exception(failure);
+  return solves;
+}
+
 }  // namespace
 
 FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& settings) {
   const auto start_time = std::chrono::steady_clock::now();
   if (experiments_in.empty()) throw InputError("fit: no experiment given");
+  if (settings.starts < 1) throw InputError("fit: starts = " + std::to_string(settings.starts) + ": at least 1");
   CheckNamesAreDistinct(experiments_in);
-  const std::vector<Experiment> experiments = WithFrozenSteps(experiments_in);
-  Layout layout = MakeLayout(experiments, settings);
+  // The layout depends on the case files' coefficients and the histories, not on the steps.
+  const std::vector<Experiment> experiments =
+      WithFrozenSteps(experiments_in, MakeLayout(experiments_in, settings), settings.starts);
+  const Layout layout = MakeLayout(experiments, settings);
   FitResult result;
   result.warnings = layout.warnings;
-  if (settings.scan_time_shifts) result.time_shift_scans = ScanTimeShifts(experiments, &layout, settings.progress);
-  FitProblem fit(experiments, layout, settings);
-  HistorySigmas sigmas = StartingSigmas(experiments, layout);
+  result.starts = settings.starts;
 
-  ceres::Solver::Options options = SolverOptions(settings);
-  ProgressPrinter printer(settings.progress);
-  options.callbacks.push_back(&printer);
-  StopRequestWatcher stop(settings.stop_requested);
-  options.callbacks.push_back(&stop);
-
-  const int passes = sigmas.any_estimated ? 2 : 1;
-  ActiveSetSolve solve;
-  bool active_set_settled = true;
-  for (int pass = 0; pass < passes; ++pass) {
-    const bool final_pass = pass + 1 == passes;
-    fit.Build(sigmas.sigma);
-    if (settings.progress != nullptr && passes > 1)
-      *settings.progress << (pass == 0 ? "pass 1: sigma from 1% of each history's range\n"
-                                       : "pass 2: sigma estimated from the pass-1 residuals\n");
-    ceres::Solver::Options pass_options = options;
-    // A pass that only prepares the sigma estimate stops at a relative cost change of
-    // 1e-5 per iteration instead of 1e-8. That is the floor of what it can resolve: the
-    // anchor-last's cost is not smooth below ~5e-6 of itself (steps along well-determined
-    // directions are rejected at that size), where a tighter tolerance only collects
-    // rejected steps and creeps. It moves the sigmas by far less than their own spread
-    // (1/sqrt(2 n), 4% for n = 300), and the final values by < 0.05 standard errors
-    // against 1e-6 (docs/performance.md).
-    if (!final_pass) pass_options.function_tolerance = std::max(options.function_tolerance, 1e-5);
-    solve = SolveWithActiveSet(fit, pass_options, stop, final_pass, settings.progress, &result.warnings);
-    result.iterations += solve.iterations;
-    active_set_settled = active_set_settled && solve.settled;
-    if (solve.first_cost < 0 || !std::isfinite(solve.first_cost)) {
-      // Not a single evaluation at the start values succeeded: nothing to report.
-      std::string reasons;
-      for (const std::string& error : fit.CostErrors()) reasons += "; " + error;
-      throw NumericalError("fit: the model cannot be evaluated at the start values" + reasons);
-    }
-    // The final pass's start: its cost is in the same sigma units as the final cost.
-    result.initial_cost = solve.first_cost;
-    if (stop.Requested() && solve.summary.termination_type == ceres::USER_SUCCESS) {
-      result.interrupted = true;
-      if (!final_pass)
-        result.warnings.push_back(
-            "interrupted in pass 1: the sigmas to be estimated from the residuals are "
-            "still 1% of each history's range");
-      break;
-    }
-    if (!final_pass) EstimateSigmasFromResiduals(fit, &sigmas, &result.warnings);
+  // Every start, the best by its likelihood (ties: the lowest start).
+  std::vector<LocalSolve> solves = SolveFromEveryStart(experiments, layout, settings);
+  std::vector<double> likelihood;
+  size_t best = 0;
+  for (size_t k = 0; k < solves.size(); ++k) {
+    likelihood.push_back(NegativeLogLikelihood(solves[k]));
+    if (likelihood[k] < likelihood[best] || !solves[best].failure.empty()) best = k;
   }
-  result.final_cost = solve.summary.final_cost;
-  result.termination = solve.summary.message;
-  result.converged =
-      solve.summary.termination_type == ceres::CONVERGENCE && !result.interrupted && active_set_settled;
+  if (!solves[best].failure.empty()) throw NumericalError("fit: " + solves[0].failure);
+  int failed = 0;
+  for (size_t k = 0; k < solves.size(); ++k) {
+    if (solves[k].failure.empty()) continue;
+    if (failed++ > 0) continue;
+    std::string at;
+    for (const Parameter& p : solves[k].layout->parameters)
+      if (p.free && p.coefficient != "time_shift") at += (at.empty() ? "" : ", ") + p.coefficient + " " + FormatNumber(p.start);
+    result.warnings.push_back("start " + std::to_string(k + 1) + " of " + std::to_string(solves.size()) + " (" + at +
+                              ") failed: " + solves[k].failure);
+  }
+  if (failed > 1)
+    result.warnings.push_back(std::to_string(failed) + " of " + std::to_string(solves.size()) +
+                              " starts failed (the model could not be evaluated at their start values)");
+  LocalSolve& local = solves[best];
+  FitProblem& fit = *local.fit;
+  const HistorySigmas& sigmas = local.sigmas;
+  result.time_shift_scans = local.scans;
+  result.warnings.insert(result.warnings.end(), local.warnings.begin(), local.warnings.end());
+  result.iterations = local.iterations;
+  result.initial_cost = local.initial_cost;
+  result.interrupted = local.interrupted;
+  result.final_cost = local.solve.summary.final_cost;
+  result.termination = local.solve.summary.message;
+  result.converged = local.converged;
   if (result.interrupted) {
     result.termination =
         "interrupted after " + std::to_string(result.iterations) + " iterations: the best parameters so far";
@@ -277,20 +305,21 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
   for (const std::string& error : fit.CostErrors())
     result.warnings.push_back("a trial step failed: " + error);
   if (!result.converged && !result.interrupted)
-    result.warnings.push_back("the fit did not converge (" + solve.summary.message +
+    result.warnings.push_back("the fit did not converge (" + local.solve.summary.message +
                               "): the standard errors and intervals of these parameters are not valid");
 
-  const Uncertainty u =
-      EstimateUncertainty(fit, solve.held_at_bound, options.num_threads, sigmas, &result.warnings);
+  const int threads = std::max(1, settings.threads);
+  const Uncertainty u = EstimateUncertainty(fit, local.solve.held_at_bound, threads, sigmas, &result.warnings);
   result.correlation = u.correlation;
   result.correlation_index = u.correlation_index;
   result.interval_factor = u.interval_factor;
   result.interval_dof = u.interval_dof;
   result.parameters = FittedParameters(fit, u, &result.warnings);
+  result.minima = DistinctMinima(solves, likelihood, best, result.parameters, &result.warnings);
   AddExperimentResults(fit, sigmas, &result);
-  result.goodness = AssessGoodnessOfFit(result.histories, layout.FreeCount());
+  result.goodness = AssessGoodnessOfFit(result.histories, local.layout->FreeCount());
   result.warnings.insert(result.warnings.end(), result.goodness.warnings.begin(), result.goodness.warnings.end());
-  AddAutocorrelatedErrors(fit, solve.held_at_bound, options.num_threads, sigmas, &result);
+  AddAutocorrelatedErrors(fit, local.solve.held_at_bound, threads, sigmas, &result);
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
   return result;
 }

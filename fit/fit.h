@@ -45,6 +45,9 @@ struct FitSettings {
   // When this becomes true (a SIGINT handler sets it) the fit stops after the iteration
   // under way and returns the best parameters so far, with FitResult::interrupted set.
   const std::atomic<bool>* stop_requested = nullptr;
+  // Local solves from this many start points (fit/multi_start.h), run in parallel on
+  // `threads`; the best is kept. 1: the case files' values only.
+  int starts = 1;
   // Jacobians by central differences of the residuals instead of the exact Jets
   // (fit/numeric_experiment_cost.h): for cross-checks and the benchmark only.
   bool numeric_jacobian = false;
@@ -52,11 +55,21 @@ struct FitSettings {
 
 // One free time shift scanned before the local solve (fit/time_shift_scan.h).
 struct TimeShiftScan {
-  std::string history;  // "experiment/label"
+  std::string history;  // its clock: "experiment/label" (a history's own) or "experiment" (shared)
   double lower_s = 0.0, upper_s = 0.0;
   int points = 0;
-  double start_s = 0.0, best_s = 0.0;        // the shift before the scan, and the one chosen
-  double start_cost = 0.0, best_cost = 0.0;  // sum of squared residuals, the data's SI unit squared
+  double start_s = 0.0, best_s = 0.0;  // the shift before the scan, and the one chosen
+  // Its histories' squared residuals in units of their starting sigmas, summed (before
+  // the shared clock, fit.json files held one history's, in its SI unit squared).
+  double start_cost = 0.0, best_cost = 0.0;
+};
+
+// One distinct minimum of a multi-start fit (fit/multi_start.h).
+struct LocalMinimum {
+  double negative_log_likelihood = 0.0;  // L, comparable across starts (fit/multi_start.h)
+  std::vector<int> starts;               // the starts that ended in it, from 1 (the case files' values)
+  std::vector<double> values;            // per parameter of FitResult::parameters, physical
+  bool converged = false;                // the solve of its first start
 };
 
 struct FittedParameter {
@@ -117,7 +130,11 @@ struct FitResult {
   // The residuals against the stated noise (fit/goodness_of_fit.h); its warnings are also
   // in `warnings`.
   GoodnessOfFit goodness;
-  std::vector<TimeShiftScan> time_shift_scans;
+  std::vector<TimeShiftScan> time_shift_scans;  // the best start's
+  // The multi-start (fit/multi_start.h): how many starts, and the distinct minima they
+  // reached, the best (the result above) first. One start: its own minimum.
+  int starts = 1;
+  std::vector<LocalMinimum> minima;
   std::vector<std::string> warnings;
   // Per experiment (in input order): the fitted coefficients, and the case the model was
   // integrated as at the optimum (src/model_sampler.h, ModelCase: those coefficients, the

@@ -300,6 +300,25 @@ FitRecord ReadDocument(const json& doc, const std::string& path) {
   for (size_t i = 0; i < experiments.size(); ++i)
     record.experiments.push_back(ReadExperiment(experiments[i], path, i));
   for (const json& p : Array(doc, "parameters", path)) record.parameters.push_back(ReadParameter(p, path));
+
+  if (Has(doc, "multi_start")) {
+    const json& m = doc.at("multi_start");
+    const std::string at = path + ": multi_start";
+    record.starts = Count(m, "starts", at);
+    for (const json& j : Array(m, "minima", at)) {
+      LocalMinimum minimum;
+      minimum.negative_log_likelihood = OptionalNumber(j, "negative_log_likelihood", at);
+      for (const json& k : Array(j, "starts", at)) {
+        if (!k.is_number_integer()) throw InputError(at + ": minima: starts: not an integer");
+        minimum.starts.push_back(k.get<int>());
+      }
+      minimum.converged = Bool(j, "converged", at);
+      if (!j.contains("values") || !j.at("values").is_object()) throw InputError(at + ": minima: no values object");
+      for (const FittedParameter& p : record.parameters)
+        minimum.values.push_back(j.at("values").contains(p.name) ? OptionalNumber(j.at("values"), p.name.c_str(), at) : kNotGiven);
+      record.minima.push_back(minimum);
+    }
+  }
   return record;
 }
 

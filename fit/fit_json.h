@@ -90,6 +90,10 @@ struct FitRecord {
   // Not read: thresholds (fixed by the version) and `passed` (no "goodness of fit: " warning).
   std::optional<GoodnessOfFit> goodness;
   std::vector<TimeShiftScan> time_shift_scans;  // empty if absent (or no shift was free)
+  // The multi-start: absent (nullopt, and no minima) before it; each minimum's values in
+  // the order of `parameters` (NaN for a name it lacks).
+  std::optional<int> starts;
+  std::vector<LocalMinimum> minima;
   RecordedSolver solver;
   std::vector<RecordedExperiment> experiments;  // at least one
   std::vector<std::string> warnings;

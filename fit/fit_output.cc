@@ -19,6 +19,7 @@
 #include "src/result_writer.h"
 #include "src/sha256.h"
 #include "src/simulation.h"
+#include "fit/multi_start.h"
 #include "src/version.h"
 
 namespace cablefit {
@@ -143,6 +144,21 @@ std::string FitJson(const FitResult& r, const std::vector<Experiment>& experimen
                      {"start_cost", Number(scan.start_cost)},
                      {"best_cost", Number(scan.best_cost)}});
   doc["time_shift_scans"] = scans;
+  // The starts and the distinct minima they reached, the best (the result) first
+  // (fit/multi_start.h); each minimum's values by parameter name.
+  json minima = json::array();
+  for (const LocalMinimum& m : r.minima) {
+    json values = json::object();
+    for (size_t i = 0; i < m.values.size() && i < r.parameters.size(); ++i) values[r.parameters[i].name] = Number(m.values[i]);
+    minima.push_back({{"negative_log_likelihood", Number(m.negative_log_likelihood)},
+                      {"delta_chi_square", Number(2 * (m.negative_log_likelihood - r.minima.front().negative_log_likelihood))},
+                      {"starts", m.starts},
+                      {"converged", m.converged},
+                      {"values", values}});
+  }
+  doc["multi_start"] = {{"starts", r.starts},
+                        {"near_tie_delta_chi_square", kNearTieDeltaChiSquare},
+                        {"minima", minima}};
   doc["solver"] = {{"initial_cost", r.initial_cost}, {"final_cost", r.final_cost},
                    {"iterations", r.iterations},     {"termination", r.termination},
                    {"converged", r.converged},       {"interrupted", r.interrupted},
@@ -298,6 +314,19 @@ std::string FormatFitSummary(const FitResult& r) {
   std::snprintf(line, sizeof line, "cost %.6g -> %.6g in %d iterations, %.2f s: %s\n", r.initial_cost, r.final_cost,
                 r.iterations, r.wall_time_s, r.termination.c_str());
   out << line;
+  if (r.starts > 1) {
+    std::snprintf(line, sizeof line, "%d starts reached %zu distinct minima:\n", r.starts, r.minima.size());
+    out << line;
+    for (const LocalMinimum& m : r.minima) {
+      std::string starts;
+      for (int k : m.starts) starts += (starts.empty() ? "" : ", ") + std::to_string(k);
+      std::snprintf(line, sizeof line, "  2 dL %10.4g  %s%s: start%s %s\n",
+                    2 * (m.negative_log_likelihood - r.minima.front().negative_log_likelihood),
+                    &m == &r.minima.front() ? "(the result)" : "", m.converged ? "" : " (not converged)",
+                    m.starts.size() > 1 ? "s" : "", starts.c_str());
+      out << line;
+    }
+  }
   for (const std::string& w : r.warnings) out << "warning: " << w << '\n';
   return out.str();
 }

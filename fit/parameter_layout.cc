@@ -66,10 +66,15 @@ Layout MakeLayout(const std::vector<Experiment>& experiments, const FitSettings&
       layout.parameters[it->second].experiments.push_back(e.name);
       blocks.push_back(it->second);
     }
-    for (const MeasuredHistory& h : e.histories) {
+    // One shift per clock (HistoryClocks): "time_shift [experiment]" for the experiment's,
+    // "time_shift [experiment/label]" for a history's own.
+    const std::vector<int> clocks = HistoryClocks(e.histories);
+    for (size_t k = 0; k < e.histories.size(); ++k) {
+      if (clocks[k] != static_cast<int>(blocks.size()) - kNumCoefficients) continue;  // a clock already laid out
+      const MeasuredHistory& h = e.histories[k];
       Parameter p;
       p.coefficient = "time_shift";
-      p.group = e.name + "/" + h.label;
+      p.group = h.shared_clock ? e.name : e.name + "/" + h.label;
       p.unit = "s";
       p.start = h.time_shift_s;
       p.free = h.fit_time_shift;

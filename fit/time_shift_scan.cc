@@ -30,35 +30,50 @@ int GridPoints(const MeasuredHistory& h, double lower, double upper) {
 
 }  // namespace
 
-std::vector<TimeShiftScan> ScanTimeShifts(const std::vector<Experiment>& experiments, Layout* layout,
-                                          std::ostream* progress) {
+std::vector<TimeShiftScan> ScanTimeShifts(const std::vector<Experiment>& experiments, const HistorySigmas& sigmas,
+                                          Layout* layout, std::ostream* progress) {
   std::vector<TimeShiftScan> scans;
   for (size_t e = 0; e < experiments.size(); ++e) {
     const Experiment& experiment = experiments[e];
     const std::vector<int>& ids = layout->blocks[e];
-    // The requests of every scanned history, grid point by grid point.
+    const std::vector<int> clocks = HistoryClocks(experiment.histories);
+    // The requests of every scanned clock, grid point by grid point, its histories in
+    // turn at each; then at the start value.
     struct Pending {
-      size_t history, first_request;
+      int clock;
+      std::vector<size_t> histories;
+      size_t first_request, samples;  // samples: of its histories together
       int points;
       double lower, upper;
     };
     std::vector<Pending> pending;
     std::vector<SampleRequest> requests;
     for (size_t h = 0; h < experiment.histories.size(); ++h) {
-      const Parameter& shift = layout->parameters[ids[kNumCoefficients + h]];
-      if (!shift.free) continue;
-      const MeasuredHistory& history = experiment.histories[h];
-      const double lower = shift.bounds.lower, upper = shift.bounds.upper;
-      const int points = GridPoints(history, lower, upper);
-      pending.push_back({h, requests.size(), points, lower, upper});
-      for (int j = 0; j < points; ++j) {
-        const double s = lower + (upper - lower) * j / (points - 1);
-        for (double t : history.time_s) requests.push_back({history.quantity, t - s});
+      const int clock = clocks[h];
+      if (!layout->parameters[ids[kNumCoefficients + clock]].free) continue;
+      auto it = std::find_if(pending.begin(), pending.end(), [&](const Pending& p) { return p.clock == clock; });
+      if (it == pending.end()) {
+        const Parameter& shift = layout->parameters[ids[kNumCoefficients + clock]];
+        pending.push_back({clock, {}, 0, 0, 0, shift.bounds.lower, shift.bounds.upper});
+        it = pending.end() - 1;
       }
-      // And the start value itself, for the comparison.
-      for (double t : history.time_s) requests.push_back({history.quantity, t - shift.start});
+      it->histories.push_back(h);
+      it->samples += experiment.histories[h].time_s.size();
+      // The finest grid any of its histories asks for.
+      it->points = std::max(it->points, GridPoints(experiment.histories[h], it->lower, it->upper));
     }
     if (pending.empty()) continue;
+    for (Pending& p : pending) {
+      p.first_request = requests.size();
+      const double start = layout->parameters[ids[kNumCoefficients + p.clock]].start;
+      for (int j = 0; j <= p.points; ++j) {
+        const double s = j < p.points ? p.lower + (p.upper - p.lower) * j / (p.points - 1) : start;
+        for (size_t h : p.histories) {
+          const MeasuredHistory& history = experiment.histories[h];
+          for (double t : history.time_s) requests.push_back({history.quantity, t - s});
+        }
+      }
+    }
     Coefficients<double> c;
     double* fields[kNumCoefficients] = {&c.EA, &c.Cn, &c.Ct, &c.Cm, &c.CD, &c.CLm};
     for (int k = 0; k < kNumCoefficients; ++k) *fields[k] = layout->parameters[ids[k]].start;
@@ -69,26 +84,33 @@ std::vector<TimeShiftScan> ScanTimeShifts(const std::vector<Experiment>& experim
       continue;  // the fit itself reports why the model fails at the start values
     }
     for (const Pending& p : pending) {
-      const MeasuredHistory& history = experiment.histories[p.history];
-      Parameter& shift = layout->parameters[ids[kNumCoefficients + p.history]];
-      const size_t n = history.time_s.size();
-      auto cost_at = [&](size_t first) {
+      Parameter& shift = layout->parameters[ids[kNumCoefficients + p.clock]];
+      // Grid point j's cost: its histories' squared residuals in units of their sigmas
+      // (a shared clock weighs a tension in N against a position in m).
+      auto cost_at = [&](int j) {
+        size_t at = p.first_request + static_cast<size_t>(j) * p.samples;
         double sum = 0;
-        for (size_t i = 0; i < n; ++i) sum += std::pow(history.value[i] - model[first + i], 2);
+        for (size_t h : p.histories) {
+          const MeasuredHistory& history = experiment.histories[h];
+          const double sigma = sigmas.sigma[e][h];
+          for (size_t i = 0; i < history.time_s.size(); ++i, ++at) sum += std::pow((history.value[i] - model[at]) / sigma, 2);
+        }
         return sum;
       };
       TimeShiftScan scan;
-      scan.history = experiment.name + "/" + history.label;
+      scan.history = experiment.name;
+      if (!experiment.histories[p.histories.front()].shared_clock)
+        scan.history += "/" + experiment.histories[p.histories.front()].label;
       scan.lower_s = p.lower;
       scan.upper_s = p.upper;
       scan.points = p.points;
       scan.start_s = shift.start;
-      scan.start_cost = cost_at(p.first_request + p.points * n);
+      scan.start_cost = cost_at(p.points);
       // The start stays unless a grid point does better (or the start cannot be evaluated).
       scan.best_s = shift.start;
       scan.best_cost = std::isfinite(scan.start_cost) ? scan.start_cost : std::numeric_limits<double>::infinity();
       for (int j = 0; j < p.points; ++j) {
-        const double cost = cost_at(p.first_request + j * n);
+        const double cost = cost_at(j);
         if (std::isfinite(cost) && cost < scan.best_cost) {
           scan.best_cost = cost;
           scan.best_s = p.lower + (p.upper - p.lower) * j / (p.points - 1);

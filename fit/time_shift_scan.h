@@ -4,12 +4,14 @@
 // multimodal in a shift: a local solve from 0 stopped a period away from the truth, and
 // the coefficients followed it (EA 1331 +- 44 N for a truth of 880).
 //
-// The cost of a shift s for history h, J_h(s) = sum_i (y_i - m(t_i - s))^2 (its sigma is a
-// constant factor), depends on s only through where the model is sampled, so one
-// simulation per experiment serves the whole grid: the model is sampled at t_i - s_j for
-// every sample i and grid point s_j (before t = 0 it is the state at rest). Given the
-// coefficients the histories' shifts are independent, so each is the minimum over its own
-// grid. The grid spans [lower, upper] in steps of at most half the history's median
+// The cost of a shift s of one clock (a history's own, or the experiment's shared by its
+// histories), J(s) = sum_h sum_i ((y_hi - m_h(t_hi - s)) / sigma_h)^2 over the histories
+// on it, with their starting sigmas (fit/sigma_estimate.h), depends on s only through
+// where the model is sampled, so one simulation per experiment serves the whole grid: the
+// model is sampled at t_i - s_j for every sample i and grid point s_j (before t = 0 it is
+// the state at rest). Given the coefficients the clocks are independent, so each is the
+// minimum over its own grid. The grid spans [lower, upper] in steps of at most half the
+// median sample spacing of each of its histories
 // sample spacing and at most a hundredth of the range (at least 101, at most
 // kMaxScanPoints points). Samples that far apart resolve periods down to about twice
 // their spacing, whose minima are a period apart with basins half a period wide: the
@@ -22,6 +24,7 @@
 
 #include "fit/experiment.h"
 #include "fit/parameter_layout.h"
+#include "fit/sigma_estimate.h"
 
 namespace cablefit {
 
@@ -29,10 +32,10 @@ inline constexpr int kMaxScanPoints = 4001;
 
 // TimeShiftScan (one scanned shift) is in fit/fit.h, a part of the result.
 
-// Scans every free shift of `layout` and moves its start to the scan's best point (a
+// Scans every free shift of `layout` (sigmas: the starting ones, StartingSigmas) and moves its start to the scan's best point (a
 // shift the scan cannot evaluate, the model failing at the start values, keeps its start).
 // Prints one line per shift on `progress` (may be null).
-std::vector<TimeShiftScan> ScanTimeShifts(const std::vector<Experiment>& experiments, Layout* layout,
-                                          std::ostream* progress);
+std::vector<TimeShiftScan> ScanTimeShifts(const std::vector<Experiment>& experiments, const HistorySigmas& sigmas,
+                                          Layout* layout, std::ostream* progress);
 
 }  // namespace cablefit

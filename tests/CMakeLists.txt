@@ -1,6 +1,7 @@
 # The GTest suite. scripts/test.sh runs everything in the Release build; the sanitizer
 # build is configured with CABLEFIT_SLOW_TESTS=OFF, which leaves the slow ones out of the
-# build altogether (they are also its slowest to compile).
+# build altogether (they are also its slowest to compile), and so are the NUMERIC groups
+# (below).
 option(CABLEFIT_SLOW_TESTS "Build and run the slow tests (multi-second fits, the browser test)" ON)
 # Test files per unity translation unit; 0: a group's files in one (a test file is mostly the
 # parse of gtest, Eigen and the project's headers: batches of 3 cost the Release tree 169
@@ -53,6 +54,9 @@ target_compile_options(cablefit_test_support PRIVATE -O1)
 function(cablefit_test_group name)
   cmake_parse_arguments(G "SLOW;NUMERIC" "COST" "FILES;LIBS;DEPENDS" ${ARGN})
   set(label ${name})
+  if(G_NUMERIC AND CABLEFIT_SANITIZE)
+    return()
+  endif()
   if(G_SLOW)
     if(NOT CABLEFIT_SLOW_TESTS)
       return()
@@ -62,9 +66,7 @@ function(cablefit_test_group name)
   list(TRANSFORM G_FILES APPEND .cc)
   add_executable(${name} ${G_FILES})
   set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${CABLEFIT_TEST_UNITY_BATCH})
-  if(G_NUMERIC)
-    target_compile_options(${name} PRIVATE ${CABLEFIT_NUMERIC_SANITIZE_OPTIONS})
-  else()
+  if(NOT G_NUMERIC)
     target_compile_options(${name} PRIVATE ${CABLEFIT_TEST_OPT})
   endif()
   target_link_libraries(${name} PRIVATE cablefit_sim cablefit_test_support GTest::gtest_main ${G_LIBS})
@@ -86,7 +88,11 @@ cablefit_test_group(kernel_test FILES collocation_test statics_test sem_test mod
 cablefit_test_group(integrators_test FILES integrators_test integrator_limits_test LIBS Ceres::ceres)
 # The integrators on the cable model: kernel code, with the kernel's sanitizer checks (../CMakeLists.txt).
 target_compile_options(integrators_test PRIVATE ${CABLEFIT_NUMERIC_SANITIZE_OPTIONS})
-# The two that instantiate the kernel and the integrators on their own scalars.
+# The two that instantiate the kernel and the integrators on their own scalars (NUMERIC:
+# at -O3, and in the Release tree only). They verify numerics, orders of convergence and
+# derivatives against differences; the same templates run under the sanitizers through
+# the libraries' instantiations in every simulate and fit test, and these two were a
+# tenth of the sanitizer tree's compile time.
 cablefit_test_group(dynamics_test FILES dynamics_test NUMERIC)
 cablefit_test_group(jet_test FILES jet_test LIBS Ceres::ceres NUMERIC)
 # The case-file, experiment-file and CSV readers: bundled files, CSV forms, bad inputs,
@@ -99,8 +105,9 @@ cablefit_test_group(readers_test
 # the goodness-of-fit checks.
 cablefit_test_group(fit_unit_test
   FILES fit_numeric_test fit_bounds_test student_t_test model_path_test fit_json_test goodness_of_fit_test time_shift_scan_test
+        multi_start_test
   LIBS cablefit_fit nlohmann_json::nlohmann_json COST 100)
-cablefit_test_group(fit_test FILES fit_test fit_synthetic_test fit_coverage_test
+cablefit_test_group(fit_test FILES fit_test fit_synthetic_test fit_coverage_test clock_offset_test multi_start_fit_test
   LIBS cablefit_fit nlohmann_json::nlohmann_json SLOW)
 # The validation metrics one by one, CompareHistories, the handbook, the report, the
 # bundled reference histories.

@@ -236,6 +236,52 @@ TEST(ExperimentNumerics, OverridesAndErrors) {
   }
 }
 
+// [experiment]'s time_shift keys are one clock for every history that gives none of its
+// own (HistoryClocks numbers the clocks); a history's own keys replace it; its errors name
+// the [experiment] key.
+TEST(ExperimentClock, SharedByHistoriesWithoutTheirOwn) {
+  const auto dir = ScratchDir("clock");
+  std::filesystem::copy_file(kSourceDir + "/tests/data/histories/webplotdigitizer_top_tension.csv", dir / "wpd.csv");
+  const std::string head = "[experiment]\nname = \"c\"\ncase = \"" + kSourceDir +
+                           "/data/cases/ward_rubber_payout.toml\"\n";
+  const std::string clock = "time_shift = \"free\"\ntime_shift_s = 0.01\ntime_shift_range_s = [-0.2, 0.2]\n";
+  auto history = [](const std::string& label, const std::string& extra) {
+    return "[[history]]\nlabel = \"" + label + "\"\nfile = \"wpd.csv\"\nquantity = \"top_tension\"\n" +
+           "headerless = true\ntime_units = \"s\"\nvalue_units = \"N\"\nsigma = 0.05\n" + extra;
+  };
+  WriteText(dir / "shared.toml", head + clock + history("a", "") + history("own", "time_shift_s = 0.05\n") +
+                                     history("b", ""));
+  const Experiment e = ReadExperimentFile((dir / "shared.toml").string());
+  ASSERT_EQ(e.histories.size(), 3u);
+  EXPECT_TRUE(e.histories[0].shared_clock);
+  EXPECT_TRUE(e.histories[0].fit_time_shift);
+  EXPECT_EQ(e.histories[0].time_shift_s, 0.01);
+  EXPECT_EQ(e.histories[0].ShiftLower(), -0.2);
+  EXPECT_EQ(e.histories[0].ShiftUpper(), 0.2);
+  EXPECT_FALSE(e.histories[1].shared_clock);  // its own, fixed at 0.05 s
+  EXPECT_FALSE(e.histories[1].fit_time_shift);
+  EXPECT_EQ(e.histories[1].time_shift_s, 0.05);
+  EXPECT_TRUE(e.histories[2].shared_clock);
+  EXPECT_EQ(HistoryClocks(e.histories), (std::vector<int>{0, 1, 0}));
+
+  // Without [experiment] keys every history has its own clock, as before.
+  WriteText(dir / "own.toml", head + history("a", "") + history("b", ""));
+  const Experiment own = ReadExperimentFile((dir / "own.toml").string());
+  EXPECT_FALSE(own.histories[0].shared_clock);
+  EXPECT_EQ(HistoryClocks(own.histories), (std::vector<int>{0, 1}));
+
+  WriteText(dir / "bad.toml", head + "time_shift_range_s = [-0.1, 0.1]\n" + history("a", ""));
+  try {
+    ReadExperimentFile((dir / "bad.toml").string());
+    ADD_FAILURE() << "no error for a range without a free shift";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("bad.toml:4:1: experiment.time_shift_range_s = [-0.1, 0.1]: bounds a "
+                                             "free shift"),
+              std::string::npos)
+        << error.what();
+  }
+}
+
 TEST(Quantities, NamesAndUnits) {
   EXPECT_STREQ(QuantityName(Quantity::kTopTension), "top_tension");
   EXPECT_STREQ(QuantityName(Quantity::kSphereVy), "sphere_vy");

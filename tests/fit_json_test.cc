@@ -72,6 +72,15 @@ const Written& Fitted() {
     out->result.warnings.push_back("a \"quoted\" warning, é");
     // This experiment's shift is fixed, so no scan ran: one to carry.
     out->result.time_shift_scans.push_back({"payout/top tension", -0.5, 0.5, 101, 0.0, 0.03, 12.5, 0.1 + 0.2});
+    // One start, one minimum: a second to carry, with a value no parameter has.
+    out->result.starts = 3;
+    LocalMinimum second = out->result.minima.at(0);
+    second.negative_log_likelihood += 0.1 + 0.2;
+    second.starts = {2, 3};
+    second.converged = false;
+    second.values.front() = 1.0 / 3.0;
+    second.values.back() = kNotGiven;
+    out->result.minima.push_back(second);
     WriteFitOutputs(out->dir.path().string(), out->result, {out->experiment}, "cablefit fit test");
     out->path = (out->dir.path() / "fit.json").string();
     return out;
@@ -161,6 +170,19 @@ TEST(FitJson, RoundTripsEveryFieldTheWriterWrites) {
                         &TimeShiftScan::best_s, &TimeShiftScan::start_cost, &TimeShiftScan::best_cost})
       ExpectSame(a.*number, b.*number, "time_shift_scans");
   }
+
+  ASSERT_TRUE(record.starts.has_value());
+  EXPECT_EQ(*record.starts, 3);
+  ASSERT_EQ(record.minima.size(), 2u);
+  for (size_t m = 0; m < 2; ++m) {
+    const LocalMinimum& a = r.minima[m];
+    const LocalMinimum& b = record.minima[m];
+    ExpectSame(a.negative_log_likelihood, b.negative_log_likelihood, "minima L");
+    EXPECT_EQ(b.starts, a.starts);
+    EXPECT_EQ(b.converged, a.converged);
+    ASSERT_EQ(b.values.size(), a.values.size());
+    for (size_t i = 0; i < a.values.size(); ++i) ExpectSame(a.values[i], b.values[i], "minima values");
+  }
 }
 
 TEST(FitJson, RoundTripsTheExperimentsTheirNumericsHistoriesAndInputs) {
@@ -230,6 +252,7 @@ TEST(FitJson, AnEarlierVersionsFileReadsWithTheLaterFieldsAbsent) {
   json doc = json::parse(ReadWholeFile(w.path));
   doc.erase("interval");
   doc["solver"].erase("interrupted");
+  doc.erase("multi_start");
   json& experiment = doc["experiments"][0];
   experiment.erase("numerics");
   experiment.erase("files");
@@ -240,6 +263,8 @@ TEST(FitJson, AnEarlierVersionsFileReadsWithTheLaterFieldsAbsent) {
   EXPECT_FALSE(record.solver.interrupted);
   EXPECT_FALSE(record.experiments[0].numerics);
   EXPECT_FALSE(record.experiments[0].files);
+  EXPECT_FALSE(record.starts);
+  EXPECT_TRUE(record.minima.empty());
   const FitRecord now = ReadFitJson(w.path);
   EXPECT_EQ(record.parameters.size(), now.parameters.size());
   EXPECT_EQ(record.experiments[0].path, now.experiments[0].path);

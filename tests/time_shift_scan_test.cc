@@ -7,15 +7,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "fit/fit.h"
-#include "src/case_file.h"
-#include "src/model_sampler.h"
-#include "tests/test_support.h"
+#include "tests/ringing_buoy.h"
 
 namespace cablefit {
 // Named after the file, not anonymous: files share a unity translation unit
@@ -24,38 +21,15 @@ namespace time_shift_scan_test {
 
 constexpr double kOffset_s = 0.03;
 
-// The anchor tension of the Meggitt nylon buoy's release (data/cases/
-// meggitt_nylon_buoy_relaxation.toml, N = 10, SDIRK3 at 4 ms as its experiment file fits
-// it, 1 s): it rings in axial modes, so the cost is multimodal in the shift. Simulated
-// with the case's coefficients at 100 times in [0.1, 0.95] s on a clock `kOffset_s` ahead,
-// with noise of 0.2% of the static tension.
+// The ringing buoy (tests/ringing_buoy.h) on a clock `kOffset_s` ahead, its shift free in
+// [-0.1, 0.1] s from 0.
 Experiment BuoyExperiment() {
-  Experiment e;
-  e.name = "buoy";
-  e.spec = ReadCaseFile(testing::DataPath("data/cases/meggitt_nylon_buoy_relaxation.toml"));
-  e.spec.numerics.nodes = 10;
-  e.spec.numerics.integrator = IntegratorKind::kSdirk3;
-  e.spec.numerics.step_s = 0.004;
-  e.spec.numerics.duration_s = 1.0;
-  const Coefficients<double> truth = {e.spec.cable.EA_N, e.spec.cable.Cn, e.spec.cable.Ct,
-                                      e.spec.cable.Cm,   e.spec.sphere.CD, e.spec.sphere.CLm};
-  MeasuredHistory h;
-  h.label = "anchor tension";
-  h.quantity = Quantity::kTopTension;
-  h.file = "(simulated)";
-  for (int k = 0; k < 100; ++k) h.time_s.push_back(0.1 + 0.85 * k / 99);
-  std::vector<SampleRequest> requests;
-  for (double t : h.time_s) requests.push_back({h.quantity, t - kOffset_s});
-  h.value = SampleModel(e.spec, truth, requests).value;
-  std::mt19937 rng(21);
-  std::normal_distribution<double> noise(0.0, 0.0011);
-  for (double& v : h.value) v += noise(rng);
-  h.sigma = 0.0011;
+  Experiment e = testing::RingingBuoy(kOffset_s, 21);
+  MeasuredHistory& h = e.histories[0];
   h.fit_time_shift = true;
   h.time_shift_s = 0.0;
   h.time_shift_lower_s = -0.1;
   h.time_shift_upper_s = 0.1;
-  e.histories.push_back(h);
   return e;
 }
 

@@ -1,0 +1,92 @@
+// One local solve of a fit (see local_solve.h).
+#include "fit/local_solve.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "fit/solver_callbacks.h"
+#include "fit/time_shift_scan.h"
+
+namespace cablefit {
+
+ceres::Solver::Options SolverOptions(const FitSettings& settings) {
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::DENSE_QR;
+  options.max_num_iterations = settings.max_iterations;
+  options.num_threads = std::max(1, settings.threads);
+  // Stop when a step changes the cost by less than 1e-8 of itself: near an optimum with
+  // cost C that is a parameter change of sqrt(2e-8 C) ~ 1e-3 standard errors, and below it
+  // the implicit scheme's Newton tolerance makes the cost noisy. A noise-free fit (C -> 0)
+  // keeps going until its coefficients are exact to ~1e-8.
+  options.function_tolerance = 1e-8;
+  options.parameter_tolerance = 1e-10;
+  options.gradient_tolerance = 1e-16;
+  // With bounds Ceres by default follows each trust-region step with a projected line
+  // search that evaluates the Jacobian at its trial point: a second full Jet simulation
+  // per iteration. The step is still clamped onto the box (ParameterBlock::Plus), and the
+  // active set (fit/active_set.h) handles parameters that settle on a bound.
+  options.max_num_line_search_step_size_iterations = 0;
+  // The bound-touch watcher reads the parameter values in its callback.
+  options.update_state_every_iteration = true;
+  return options;
+}
+
+LocalSolve SolveLocally(const std::vector<Experiment>& experiments, Layout layout_in, const FitSettings& settings,
+                        std::ostream* progress) {
+  LocalSolve local;
+  local.layout = std::make_unique<Layout>(std::move(layout_in));
+  Layout& layout = *local.layout;
+  local.sigmas = StartingSigmas(experiments, layout);
+  if (settings.scan_time_shifts) local.scans = ScanTimeShifts(experiments, local.sigmas, &layout, progress);
+  local.fit = std::make_unique<FitProblem>(experiments, layout, settings);
+  FitProblem& fit = *local.fit;
+
+  ceres::Solver::Options options = SolverOptions(settings);
+  ProgressPrinter printer(progress);
+  options.callbacks.push_back(&printer);
+  StopRequestWatcher stop(settings.stop_requested);
+  options.callbacks.push_back(&stop);
+
+  const int passes = local.sigmas.any_estimated ? 2 : 1;
+  for (int pass = 0; pass < passes; ++pass) {
+    const bool final_pass = pass + 1 == passes;
+    fit.Build(local.sigmas.sigma);
+    if (progress != nullptr && passes > 1)
+      *progress << (pass == 0 ? "pass 1: sigma from 1% of each history's range\n"
+                              : "pass 2: sigma estimated from the pass-1 residuals\n");
+    ceres::Solver::Options pass_options = options;
+    // A pass that only prepares the sigma estimate stops at a relative cost change of
+    // 1e-5 per iteration instead of 1e-8. That is the floor of what it can resolve: the
+    // anchor-last's cost is not smooth below ~5e-6 of itself (steps along well-determined
+    // directions are rejected at that size), where a tighter tolerance only collects
+    // rejected steps and creeps. It moves the sigmas by far less than their own spread
+    // (1/sqrt(2 n), 4% for n = 300), and the final values by < 0.05 standard errors
+    // against 1e-6 (docs/performance.md).
+    if (!final_pass) pass_options.function_tolerance = std::max(options.function_tolerance, 1e-5);
+    local.solve = SolveWithActiveSet(fit, pass_options, stop, final_pass, progress, &local.warnings);
+    local.iterations += local.solve.iterations;
+    local.active_set_settled = local.active_set_settled && local.solve.settled;
+    if (local.solve.first_cost < 0 || !std::isfinite(local.solve.first_cost)) {
+      // Not a single evaluation at the start values succeeded: nothing to report.
+      local.failure = "the model cannot be evaluated at the start values";
+      for (const std::string& error : fit.CostErrors()) local.failure += "; " + error;
+      return local;
+    }
+    // The final pass's start: its cost is in the same sigma units as the final cost.
+    local.initial_cost = local.solve.first_cost;
+    if (stop.Requested() && local.solve.summary.termination_type == ceres::USER_SUCCESS) {
+      local.interrupted = true;
+      if (!final_pass)
+        local.warnings.push_back(
+            "interrupted in pass 1: the sigmas to be estimated from the residuals are "
+            "still 1% of each history's range");
+      break;
+    }
+    if (!final_pass) EstimateSigmasFromResiduals(fit, &local.sigmas, &local.warnings);
+  }
+  local.converged = local.solve.summary.termination_type == ceres::CONVERGENCE && !local.interrupted &&
+                    local.active_set_settled;
+  return local;
+}
+
+}  // namespace cablefit
