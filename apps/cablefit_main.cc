@@ -76,6 +76,13 @@ CLI::App* AddFitCommand(CLI::App* app, FitOptions* options) {
                       "points spread over each free coefficient's bounds (or 4x either side of its start, "
                       "log-scaled), run on --threads; fit.json lists the distinct minima (default 1)")
       ->check(CLI::Range(1, 10000));
+  command->add_flag("--profile", options->profile,
+                    "Profile-likelihood 95% intervals for every free parameter (fit.json ci95_profile; without "
+                    "it, only where the covariance interval is cut at a bound or the standard error exceeds the value)");
+  command->add_option("--bootstrap", options->bootstrap,
+                      "Moving-block bootstrap replicates, each fitted again from the optimum, on --threads "
+                      "(fit.json std_error_bootstrap, ci95_bootstrap; a few hundred for its quantiles; default 0)")
+      ->check(CLI::Range(0, 100000));
   command->add_flag("--quiet,-q", options->quiet, "No per-iteration progress");
   command->add_flag("--strict", options->strict,
                     "Exit 3 when a goodness-of-fit check fails (residuals far from the stated noise, strongly "

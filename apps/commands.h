@@ -39,6 +39,8 @@ struct FitOptions {
   int max_iterations = 50;
   int threads = 2;
   int starts = 1;                 // multi-start (fit/multi_start.h)
+  bool profile = false;           // profile-likelihood intervals for every free parameter
+  int bootstrap = 0;              // moving-block bootstrap replicates
   bool quiet = false;
   bool strict = false;            // a failed goodness-of-fit check exits kExitNumerical
   bool numeric_jacobian = false;  // hidden: central-difference Jacobians (bench/fit_bench.py)

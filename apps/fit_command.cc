@@ -46,6 +46,8 @@ FitSettings MakeFitSettings(const FitOptions& options) {
   settings.max_iterations = options.max_iterations;
   settings.threads = options.threads;
   settings.starts = options.starts;
+  settings.profile = options.profile;
+  settings.bootstrap = options.bootstrap;
   settings.numeric_jacobian = options.numeric_jacobian;
   settings.scan_time_shifts = !options.no_time_shift_scan;
   settings.progress = options.quiet ? nullptr : &std::cout;

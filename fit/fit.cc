@@ -16,11 +16,13 @@
 #include <thread>
 
 #include "fit/active_set.h"
+#include "fit/bootstrap.h"
 #include "fit/local_solve.h"
 #include "fit/multi_start.h"
 #include "fit/experiment_cost.h"
 #include "fit/fit_problem.h"
 #include "fit/parameter_layout.h"
+#include "fit/profile_likelihood.h"
 #include "fit/sigma_estimate.h"
 #include "fit/solver_callbacks.h"
 #include "fit/time_shift_scan.h"
@@ -316,10 +318,12 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
   result.interval_dof = u.interval_dof;
   result.parameters = FittedParameters(fit, u, &result.warnings);
   result.minima = DistinctMinima(solves, likelihood, best, result.parameters, &result.warnings);
+  AddProfileIntervals(fit, sigmas, u, local.solve.held_at_bound, settings, &result);
   AddExperimentResults(fit, sigmas, &result);
   result.goodness = AssessGoodnessOfFit(result.histories, local.layout->FreeCount());
   result.warnings.insert(result.warnings.end(), result.goodness.warnings.begin(), result.goodness.warnings.end());
   AddAutocorrelatedErrors(fit, local.solve.held_at_bound, threads, sigmas, &result);
+  if (settings.bootstrap > 0 && !result.interrupted) AddBootstrap(experiments, *local.layout, settings, &result);
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
   return result;
 }

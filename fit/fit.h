@@ -48,6 +48,11 @@ struct FitSettings {
   // Local solves from this many start points (fit/multi_start.h), run in parallel on
   // `threads`; the best is kept. 1: the case files' values only.
   int starts = 1;
+  // Profile-likelihood intervals for every free parameter with a standard error, not only
+  // for those the covariance interval describes poorly (fit/profile_likelihood.h).
+  bool profile = false;
+  // Moving-block bootstrap replicates (fit/bootstrap.h), run in parallel on `threads`; 0: none.
+  int bootstrap = 0;
   // Jacobians by central differences of the residuals instead of the exact Jets
   // (fit/numeric_experiment_cost.h): for cross-checks and the benchmark only.
   bool numeric_jacobian = false;
@@ -90,6 +95,15 @@ struct FittedParameter {
   // exceeds 3 / sqrt(n) (white noise's spread: the factors would be 1 within it).
   double std_error_autocorrelated = kNotGiven;
   double ci95_autocorrelated_low = kNotGiven, ci95_autocorrelated_high = kNotGiven;
+  // The profile-likelihood interval (fit/profile_likelihood.h): with --profile for every
+  // free parameter with a standard error, otherwise for those whose covariance interval
+  // was cut at a bound or whose standard error exceeds their value. Not given where not
+  // formed (or an end could not be found: a warning says why).
+  double ci95_profile_low = kNotGiven, ci95_profile_high = kNotGiven;
+  // The moving-block bootstrap's (fit/bootstrap.h; --bootstrap N): the replicates' standard
+  // deviation and their 2.5% and 97.5% quantiles. Not given without it.
+  double std_error_bootstrap = kNotGiven;
+  double ci95_bootstrap_low = kNotGiven, ci95_bootstrap_high = kNotGiven;
   double lower = kNotGiven, upper = kNotGiven;
 };
 
@@ -103,6 +117,7 @@ struct HistoryFit {
   double rms_normalised_residual = 0.0;  // in units of sigma
   double time_shift_s = 0.0;             // fitted (or fixed) shift: model evaluated at t - shift
   HistoryGoodness goodness;              // its chi-square test and residual autocorrelation
+  int bootstrap_block_length = 0;        // samples per block of the bootstrap (0: none ran)
   // The model values the final residuals were computed from, at the model times
   // t_i - shift (one per sample, in the history's order), SI.
   std::vector<double> model_time_s, model_value;
@@ -135,6 +150,9 @@ struct FitResult {
   // reached, the best (the result above) first. One start: its own minimum.
   int starts = 1;
   std::vector<LocalMinimum> minima;
+  // The bootstrap's replicates, and how many of their fits failed or did not converge
+  // (left out of its statistics); 0 and 0 without one.
+  int bootstrap_replicates = 0, bootstrap_failed = 0;
   std::vector<std::string> warnings;
   // Per experiment (in input order): the fitted coefficients, and the case the model was
   // integrated as at the optimum (src/model_sampler.h, ModelCase: those coefficients, the

@@ -128,6 +128,9 @@ FittedParameter ReadParameter(const json& p, const std::string& path) {
   std::tie(c.ci95_low, c.ci95_high) = NumberPair(p, "ci95", here);
   c.std_error_autocorrelated = OptionalNumber(p, "std_error_autocorrelated", where);
   std::tie(c.ci95_autocorrelated_low, c.ci95_autocorrelated_high) = NumberPair(p, "ci95_autocorrelated", here);
+  std::tie(c.ci95_profile_low, c.ci95_profile_high) = NumberPair(p, "ci95_profile", here);
+  c.std_error_bootstrap = OptionalNumber(p, "std_error_bootstrap", where);
+  std::tie(c.ci95_bootstrap_low, c.ci95_bootstrap_high) = NumberPair(p, "ci95_bootstrap", here);
   std::tie(c.lower, c.upper) = NumberPair(p, "bounds", here);
   return c;
 }
@@ -193,6 +196,7 @@ RecordedHistory ReadHistory(const json& h, const std::string& at) {
   history.rms_residual = OptionalNumber(h, "rms_residual", at);
   history.rms_normalised_residual = OptionalNumber(h, "rms_normalised_residual", at);
   history.time_shift_s = OptionalNumber(h, "time_shift_s", at);
+  history.bootstrap_block_length = OptionalCount(h, "bootstrap_block_length", at);
   if (const json* object = OptionalObject(h, "goodness", at)) {
     const json& g = *object;
     const std::string at_goodness = at + ": goodness";
@@ -301,6 +305,11 @@ FitRecord ReadDocument(const json& doc, const std::string& path) {
     record.experiments.push_back(ReadExperiment(experiments[i], path, i));
   for (const json& p : Array(doc, "parameters", path)) record.parameters.push_back(ReadParameter(p, path));
 
+  if (Has(doc, "bootstrap")) {
+    const std::string at = path + ": bootstrap";
+    record.bootstrap_replicates = Count(doc.at("bootstrap"), "replicates", at);
+    record.bootstrap_failed = Count(doc.at("bootstrap"), "failed", at);
+  }
   if (Has(doc, "multi_start")) {
     const json& m = doc.at("multi_start");
     const std::string at = path + ": multi_start";

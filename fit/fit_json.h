@@ -28,6 +28,7 @@ struct RecordedHistory {
   std::optional<bool> sigma_estimated;
   double rms_residual = kNotGiven, rms_normalised_residual = kNotGiven;
   double time_shift_s = kNotGiven;  // fitted or fixed
+  std::optional<int> bootstrap_block_length;  // absent before the bootstrap (0: none ran)
   std::optional<HistoryGoodness> goodness;  // absent before goodness-of-fit tests
 };
 
@@ -94,6 +95,8 @@ struct FitRecord {
   // the order of `parameters` (NaN for a name it lacks).
   std::optional<int> starts;
   std::vector<LocalMinimum> minima;
+  // The bootstrap's replicates and failed fits; absent before it.
+  std::optional<int> bootstrap_replicates, bootstrap_failed;
   RecordedSolver solver;
   std::vector<RecordedExperiment> experiments;  // at least one
   std::vector<std::string> warnings;

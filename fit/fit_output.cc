@@ -104,6 +104,9 @@ std::string FitJson(const FitResult& r, const std::vector<Experiment>& experimen
                           {"ci95", {Number(p.ci95_low), Number(p.ci95_high)}},
                           {"std_error_autocorrelated", Number(p.std_error_autocorrelated)},
                           {"ci95_autocorrelated", {Number(p.ci95_autocorrelated_low), Number(p.ci95_autocorrelated_high)}},
+                          {"ci95_profile", {Number(p.ci95_profile_low), Number(p.ci95_profile_high)}},
+                          {"std_error_bootstrap", Number(p.std_error_bootstrap)},
+                          {"ci95_bootstrap", {Number(p.ci95_bootstrap_low), Number(p.ci95_bootstrap_high)}},
                           {"bounds", {Number(p.lower), Number(p.upper)}}});
   }
   doc["parameters"] = parameters;
@@ -156,6 +159,8 @@ std::string FitJson(const FitResult& r, const std::vector<Experiment>& experimen
                       {"converged", m.converged},
                       {"values", values}});
   }
+  // The moving-block bootstrap (fit/bootstrap.h); each history's block length is with it.
+  doc["bootstrap"] = {{"replicates", r.bootstrap_replicates}, {"failed", r.bootstrap_failed}};
   doc["multi_start"] = {{"starts", r.starts},
                         {"near_tie_delta_chi_square", kNearTieDeltaChiSquare},
                         {"minima", minima}};
@@ -178,6 +183,7 @@ std::string FitJson(const FitResult& r, const std::vector<Experiment>& experimen
                            {"rms_residual", Number(h.rms_residual)},
                            {"rms_normalised_residual", Number(h.rms_normalised_residual)},
                            {"time_shift_s", h.time_shift_s},
+                           {"bootstrap_block_length", h.bootstrap_block_length},
                            {"goodness", GoodnessJson(h.goodness)}});
     }
     // The coefficients this experiment was simulated with at the optimum (shared ones
@@ -304,6 +310,19 @@ std::string FormatFitSummary(const FitResult& r) {
     std::snprintf(line, sizeof line, "%-44s %12.6g %12.6g %12s %25s%s\n", (p.name + " " + p.unit).c_str(), p.start,
                   p.value, se, interval.c_str(), status.c_str());
     out << line;
+  }
+  for (const FittedParameter& p : r.parameters) {
+    if (IsGiven(p.ci95_profile_low) || IsGiven(p.ci95_profile_high)) {
+      std::snprintf(line, sizeof line, "  %s: profile-likelihood 95%% interval [%.5g, %.5g]\n", p.name.c_str(),
+                    p.ci95_profile_low, p.ci95_profile_high);
+      out << line;
+    }
+    if (IsGiven(p.std_error_bootstrap)) {
+      std::snprintf(line, sizeof line, "  %s: bootstrap std error %.4g, 95%% interval [%.5g, %.5g] (%d replicates)\n",
+                    p.name.c_str(), p.std_error_bootstrap, p.ci95_bootstrap_low, p.ci95_bootstrap_high,
+                    r.bootstrap_replicates - r.bootstrap_failed);
+      out << line;
+    }
   }
   for (const HistoryFit& h : r.histories) {
     std::snprintf(line, sizeof line, "  %s/%s: %d samples, RMS residual %.4g %s (%.3g sigma, sigma %.4g%s)\n",

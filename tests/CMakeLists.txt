@@ -108,7 +108,7 @@ cablefit_test_group(fit_unit_test
         multi_start_test
   LIBS cablefit_fit nlohmann_json::nlohmann_json COST 100)
 cablefit_test_group(fit_test FILES fit_test fit_synthetic_test fit_coverage_test clock_offset_test multi_start_fit_test
-  LIBS cablefit_fit nlohmann_json::nlohmann_json SLOW)
+  LIBS cablefit_fit nlohmann_json::nlohmann_json SLOW COST 200)
 # The validation metrics one by one, CompareHistories, the handbook, the report, the
 # bundled reference histories.
 cablefit_test_group(reports_test

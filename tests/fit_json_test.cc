@@ -69,6 +69,14 @@ const Written& Fitted() {
     p.std_error_autocorrelated = 1.0 / 3.0;  // this set's residuals are not correlated: one to carry
     p.ci95_autocorrelated_low = -0.0;
     p.ci95_autocorrelated_high = 0.1 + 0.7;
+    p.ci95_profile_low = 0.1 + 0.4;  // no profile was needed here: one to carry
+    p.ci95_profile_high = 1e300;
+    p.std_error_bootstrap = 0.1 + 0.2;  // and no bootstrap ran
+    p.ci95_bootstrap_low = -0.0;
+    p.ci95_bootstrap_high = 1.0 / 7.0;
+    out->result.bootstrap_replicates = 200;
+    out->result.bootstrap_failed = 3;
+    out->result.histories.front().bootstrap_block_length = 7;
     out->result.warnings.push_back("a \"quoted\" warning, é");
     // This experiment's shift is fixed, so no scan ran: one to carry.
     out->result.time_shift_scans.push_back({"payout/top tension", -0.5, 0.5, 101, 0.0, 0.03, 12.5, 0.1 + 0.2});
@@ -120,6 +128,11 @@ TEST(FitJson, RoundTripsEveryFieldTheWriterWrites) {
                                                 &FittedParameter::std_error_autocorrelated,
                                                 &FittedParameter::ci95_autocorrelated_low,
                                                 &FittedParameter::ci95_autocorrelated_high,
+                                                &FittedParameter::ci95_profile_low,
+                                                &FittedParameter::ci95_profile_high,
+                                                &FittedParameter::std_error_bootstrap,
+                                                &FittedParameter::ci95_bootstrap_low,
+                                                &FittedParameter::ci95_bootstrap_high,
                                                 &FittedParameter::lower,
                                                 &FittedParameter::upper};
     for (const auto number : numbers) ExpectSame(a.*number, b.*number, a.name);
@@ -171,6 +184,10 @@ TEST(FitJson, RoundTripsEveryFieldTheWriterWrites) {
       ExpectSame(a.*number, b.*number, "time_shift_scans");
   }
 
+  EXPECT_EQ(record.bootstrap_replicates, std::optional<int>(200));
+  EXPECT_EQ(record.bootstrap_failed, std::optional<int>(3));
+  ASSERT_FALSE(record.experiments.front().histories.empty());
+  EXPECT_EQ(record.experiments.front().histories.front().bootstrap_block_length, std::optional<int>(7));
   ASSERT_TRUE(record.starts.has_value());
   EXPECT_EQ(*record.starts, 3);
   ASSERT_EQ(record.minima.size(), 2u);
@@ -253,6 +270,7 @@ TEST(FitJson, AnEarlierVersionsFileReadsWithTheLaterFieldsAbsent) {
   doc.erase("interval");
   doc["solver"].erase("interrupted");
   doc.erase("multi_start");
+  doc.erase("bootstrap");
   json& experiment = doc["experiments"][0];
   experiment.erase("numerics");
   experiment.erase("files");
@@ -264,6 +282,7 @@ TEST(FitJson, AnEarlierVersionsFileReadsWithTheLaterFieldsAbsent) {
   EXPECT_FALSE(record.experiments[0].numerics);
   EXPECT_FALSE(record.experiments[0].files);
   EXPECT_FALSE(record.starts);
+  EXPECT_FALSE(record.bootstrap_replicates);
   EXPECT_TRUE(record.minima.empty());
   const FitRecord now = ReadFitJson(w.path);
   EXPECT_EQ(record.parameters.size(), now.parameters.size());
