@@ -22,7 +22,9 @@ class Profile {
     options_.linear_solver_type = ceres::DENSE_QR;
     options_.max_num_iterations = 30;
     options_.num_threads = threads;
-    options_.function_tolerance = 1e-8;  // the fit's: 2 dC to ~1e-8 C, far below the 1% of f asked
+    // An end is wanted to 1% of f, i.e. 2 dC to about 0.04 f^2 / 2, ~1e-4 of the cost of a
+    // fit with a few hundred samples; a relative change of 1e-6 per iteration is well below.
+    options_.function_tolerance = 1e-6;
     options_.parameter_tolerance = 1e-10;
     options_.gradient_tolerance = 1e-16;
     options_.max_num_line_search_step_size_iterations = 0;
@@ -203,13 +205,14 @@ void AddProfileIntervals(FitProblem& fit, const HistorySigmas& sigmas, const Unc
       result->warnings.push_back(p.name + ": its profile-likelihood interval is not complete (" + q.failure + ")");
       continue;
     }
+    // Against the covariance interval as reported, cut at the bounds: an end at a bound
+    // that both share is no disagreement.
     const double half = u.interval_factor * p.std_error;
-    const double covariance_low = p.value - half, covariance_high = p.value + half;
-    if (std::fabs(q.low - covariance_low) > 0.25 * half || std::fabs(q.high - covariance_high) > 0.25 * half)
+    if (std::fabs(q.low - p.ci95_low) > 0.25 * half || std::fabs(q.high - p.ci95_high) > 0.25 * half)
       result->warnings.push_back(p.name + ": the profile-likelihood 95% interval [" + FormatNumber(q.low) + ", " +
                                  FormatNumber(q.high) + "]" + (q.low_at_bound || q.high_at_bound ? " (to its bound)" : "") +
                                  " differs from value +- " + FormatNumber(u.interval_factor) + " standard errors [" +
-                                 FormatNumber(covariance_low) + ", " + FormatNumber(covariance_high) +
+                                 FormatNumber(p.ci95_low) + ", " + FormatNumber(p.ci95_high) +
                                  "]: the cost is not quadratic over the interval; the profile interval follows it");
   }
 }
