@@ -4,7 +4,8 @@
 // started at 3 times the true EA locks onto a wrong phase. The reference is those
 // coefficients. One start from EA = 3000 N ends in a local minimum
 // the goodness-of-fit check rejects; eight starts find the truth within 3 standard errors,
-// list the wrong minimum among the distinct ones, and pass the check.
+// list the wrong minimum among the distinct ones, and pass the check. With a sigma that
+// makes the two minima statistically alike, the fit warns of the second.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -55,6 +56,25 @@ TEST(MultiStartFit, FindsTheMinimumOneStartMisses) {
   for (const LocalMinimum& m : eight.minima)
     for (int s : m.starts) listed = listed || (s == 1 && m.negative_log_likelihood > eight.minima[0].negative_log_likelihood);
   EXPECT_TRUE(listed) << "start 1 (the case file's values) should end in a worse minimum";
+}
+
+// The same data with a stated sigma 30 times the noise's: the wrong phase's minimum is then
+// within chi-square 3.84 of the truth's (the costs scale as 1 / sigma^2), and the fit says
+// that the data do not single out one set of coefficients.
+TEST(MultiStartFit, WarnsWhenASecondMinimumFitsAlmostAsWell) {
+  Experiment e = RingingBuoy(3000.0);
+  e.histories[0].sigma *= 30;
+  FitSettings settings;
+  settings.free = {true, false, false, false, true, false};  // EA and CD
+  settings.threads = 2;
+  settings.starts = 4;
+  const FitResult r = Fit({e}, settings);
+  ASSERT_GE(r.minima.size(), 2u);
+  const double delta = 2 * (r.minima[1].negative_log_likelihood - r.minima[0].negative_log_likelihood);
+  EXPECT_LT(delta, 3.84);
+  int warned = 0;
+  for (const std::string& w : r.warnings) warned += w.find("a second minimum, reached from start") != std::string::npos;
+  EXPECT_GE(warned, 1);
 }
 
 }  // namespace multi_start_fit_test
