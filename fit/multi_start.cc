@@ -72,7 +72,9 @@ double NegativeLogLikelihood(LocalSolve& solve) {
       const size_t first = static_cast<size_t>(cost->offset(static_cast<int>(h)));
       double rss = 0.0;
       for (size_t i = 0; i < histories[h].time_s.size(); ++i) rss += std::pow(r[first + i] * sigma, 2);
-      likelihood += solve.sigmas.estimated[e][h] ? 0.5 * static_cast<double>(histories[h].time_s.size()) * std::log(rss)
+      // (A noise-free fit's RSS can round to 0: its log stays finite.)
+      likelihood += solve.sigmas.estimated[e][h] ? 0.5 * static_cast<double>(histories[h].time_s.size()) *
+                                                       std::log(std::max(rss, 1e-300))
                                                  : 0.5 * rss / (sigma * sigma);
     }
   }
@@ -132,8 +134,8 @@ std::vector<LocalMinimum> DistinctMinima(std::vector<LocalSolve>& solves, const 
     warnings->push_back("a second minimum, reached from start " + std::to_string(minima[m].starts.front()) +
                         ", fits the data almost as well as the best (2 dL = " + FormatNumber(delta, 3) + " < " +
                         FormatNumber(kNearTieDeltaChiSquare) + "): " + where +
-                        "; the data do not single out one set of coefficients, and the intervals of the best "
-                        "do not cover the other");
+                        "; the data do not single out one set of coefficients, and the best's intervals "
+                        "describe its own minimum only");
   }
   return minima;
 }

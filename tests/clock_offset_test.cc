@@ -89,9 +89,9 @@ std::string WriteExperiment(const std::string& name, double offset_s, bool share
     out.precision(17);
     out << "time_s," << c.column << "\n";
     const std::vector<double>& v = clean.at(c.column);
-    // Every 4th sample (20 ms), up to 7.9 s of model time: the data must stay inside
+    // Every 8th sample (40 ms), up to 7.9 s of model time: the data must stay inside
     // the simulated 8 s wherever the shift goes in its range.
-    for (size_t i = 0; i < t.size(); i += 4)
+    for (size_t i = 0; i < t.size(); i += 8)
       if (t[i] >= c.from_s && t[i] <= 7.9) out << t[i] + offset_s << "," << v[i] + noise(rng) << "\n";
     toml << "[[history]]\nfile = \"" << csv << "\"\nquantity = \"" << c.quantity << "\"\ncolumn = \"" << c.column
          << "\"\nsigma = " << c.sigma << "\n";
