@@ -4,10 +4,12 @@
 #   1. Release build in build/, the whole test suite;
 #   2. the library, command line and fast tests again under AddressSanitizer and
 #      UndefinedBehaviorSanitizer in build-asan/ (clang -O1, scripts/sanitizer-tree.sh; the
-#      slow fits and the browser test are left out there: CABLEFIT_SLOW_TESTS=OFF);
+#      slow fits and the browser test are left out there, CABLEFIT_SLOW_TESTS=OFF, and so
+#      are the NUMERIC test groups; the kernel's sources leave out five UBSan checks that
+#      ASan covers, CMakeLists.txt says which and why);
 #   3. each libFuzzer target for 30 s, the three at once (scripts/fuzz.sh), built in that
 #      same tree, so that a reader regression that crashes shows here.
-# Any failure stops it with a non-zero exit. ~12 to 13 minutes on this 2-core machine with
+# Any failure stops it with a non-zero exit. ~11 minutes on this 2-core machine with
 # the packages installed (docs/performance.md), builds included.
 set -euo pipefail
 cd "$(dirname "$0")/.."
