@@ -31,7 +31,7 @@ inline FileCheck CheckInputFile(const std::filesystem::path& path, std::uintmax_
   if (std::filesystem::is_directory(status)) return {FileProblem::kDirectory, 0};
   const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
   if (!ec && bytes > max_bytes) return {FileProblem::kTooLarge, bytes};
-  return {};
+  return {FileProblem::kNone, ec ? 0 : bytes};  // bytes 0: no size to be had (a device, a pipe)
 }
 
 }  // namespace cablefit

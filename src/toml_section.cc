@@ -171,7 +171,8 @@ bool IsBlank(const std::string& text) {
 
 std::string ReadInputFile(const std::string& path, std::string_view what) {
   const std::string cannot = path + ": cannot read " + std::string(what) + ": ";
-  switch (const FileCheck check = CheckInputFile(path, kMaxTomlFileBytes); check.problem) {
+  const FileCheck check = CheckInputFile(path, kMaxTomlFileBytes);
+  switch (check.problem) {
     case FileProblem::kMissing: throw InputError(cannot + "no such file");
     case FileProblem::kDirectory: throw InputError(cannot + "it is a directory");
     case FileProblem::kTooLarge:
@@ -182,16 +183,21 @@ std::string ReadInputFile(const std::string& path, std::string_view what) {
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(cannot + std::strerror(errno));
-  // Read at most one byte past the limit: a device or a pipe (/dev/zero) has no size to
-  // check beforehand, and a file may grow after the check.
-  std::string text(kMaxTomlFileBytes + 1, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  if (in.bad()) throw InputError(cannot + "read error");
-  text.resize(static_cast<std::size_t>(in.gcount()));
-  if (text.size() > kMaxTomlFileBytes) {
-    throw InputError(cannot + "it has more than the " + std::to_string(kMaxTomlFileBytes >> 20) +
-                     " MiB a " + std::string(what) + " may have (tables belong in CSV files)");
+  // In chunks, into a buffer sized to the file (a 3 kB case file once cost a zero-filled
+  // 4 MiB buffer, ~1 ms of page faults per process: issue 16), and never more than one
+  // chunk past the limit: a device or a pipe (/dev/zero) has no size to check
+  // beforehand, and a file may grow after the check.
+  std::string text;
+  text.reserve(static_cast<std::size_t>(std::min<std::uintmax_t>(check.bytes, kMaxTomlFileBytes)) + 1);
+  char chunk[16384];
+  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxTomlFileBytes) {
+      throw InputError(cannot + "it has more than the " + std::to_string(kMaxTomlFileBytes >> 20) +
+                       " MiB a " + std::string(what) + " may have (tables belong in CSV files)");
+    }
   }
+  if (in.bad()) throw InputError(cannot + "read error");
   return text;
 }
 
