@@ -63,7 +63,7 @@ BootstrapResult Bootstrap(const std::vector<Experiment>& experiments, const Layo
 
   // Per replicate: the fitted values, or empty where its fit failed or did not converge.
   std::vector<std::vector<double>> fitted(static_cast<size_t>(replicates));
-  std::vector<bool> ran(static_cast<size_t>(replicates), false);
+  std::vector<char> ran(static_cast<size_t>(replicates), 0);  // not vector<bool>: threads write apart
   auto replicate = [&](size_t b) {
     std::mt19937_64 rng(b + 1);
     std::vector<Experiment> data = experiments;
@@ -94,7 +94,7 @@ BootstrapResult Bootstrap(const std::vector<Experiment>& experiments, const Layo
         std::lock_guard<std::mutex> lock(failure_mutex);
         if (!failure) failure = std::current_exception();
       }
-      ran[b] = true;
+      ran[b] = 1;
     }
   };
   std::vector<std::thread> threads;
