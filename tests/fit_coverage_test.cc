@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <random>
 
+#include "fit/experiment.h"
 #include "fit/fit.h"
 #include "tests/payout_experiment.h"
 
@@ -133,6 +134,28 @@ TEST(IndependentNoise, CovarianceAndProfileIntervalsCoverTheTruthAtTheStatedRate
   }
   std::printf("covariance intervals covered EA, CD in %d, %d of %d draws; profile ones in %d, %d\n", covariance[0],
               covariance[1], kDraws, profile[0], profile[1]);
+}
+
+// Without --profile, a profile-likelihood interval is formed exactly where the covariance
+// one is flagged: on the bundled synthetic buoy set (its default free set) Ct's standard
+// error exceeds its value and its covariance interval is cut at 0, so Ct gets one, which
+// reaches down to that bound; EA and Cn, well determined, get none.
+TEST(ProfileLikelihood, AutomaticWhereTheCovarianceIsFlagged) {
+  const Experiment e =
+      ReadExperimentFile(testing::DataPath("data/experiments/meggitt_nylon_buoy_relaxation_synthetic.toml"));
+  FitSettings settings;
+  settings.threads = 2;
+  const FitResult r = Fit({e}, settings);
+  for (const FittedParameter& p : r.parameters) {
+    if (p.coefficient == "Ct") {
+      ASSERT_GT(p.std_error, p.value);
+      EXPECT_EQ(p.ci95_profile_low, 0.0);  // the bound
+      EXPECT_GT(p.ci95_profile_high, p.value);
+    } else if (p.coefficient == "EA" || p.coefficient == "Cn") {
+      EXPECT_FALSE(IsGiven(p.ci95_profile_low)) << p.name;
+      EXPECT_FALSE(IsGiven(p.ci95_profile_high)) << p.name;
+    }
+  }
 }
 
 }  // namespace fit_coverage_test
