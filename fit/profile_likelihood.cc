@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "fit/solver_callbacks.h"
 #include "src/error.h"
 #include "fit/uncertainty.h"
 
@@ -17,8 +18,10 @@ namespace {
 // constrained optimum). NaN where the solve fails.
 class Profile {
  public:
-  Profile(FitProblem& fit, size_t j, double minimum_cost, const std::vector<double>& optimum, int threads)
-      : fit_(fit), j_(j), minimum_cost_(minimum_cost), warm_(optimum) {
+  Profile(FitProblem& fit, size_t j, double minimum_cost, const std::vector<double>& optimum, int threads,
+          const std::atomic<bool>* stop)
+      : fit_(fit), j_(j), minimum_cost_(minimum_cost), warm_(optimum), stop_(stop) {
+    options_.callbacks.push_back(&stop_);  // Ctrl-C ends a constrained solve too
     options_.linear_solver_type = ceres::DENSE_QR;
     options_.max_num_iterations = 30;
     options_.num_threads = threads;
@@ -41,18 +44,20 @@ class Profile {
     ceres::Solver::Summary summary;
     ceres::Solve(options_, problem, &summary);
     problem->SetParameterBlockVariable(fit_.value(j_));
-    if (!summary.IsSolutionUsable() || !std::isfinite(summary.final_cost)) return NAN;
+    if (stop_.Requested() || !summary.IsSolutionUsable() || !std::isfinite(summary.final_cost)) return NAN;
     for (size_t i = 0; i < warm_.size(); ++i) warm_[i] = *fit_.value(i);
     // A constrained minimum cannot lie below the free one; round-off can put it there.
     return std::max(0.0, 2 * (summary.final_cost - minimum_cost_));
   }
   int solves() const { return solves_; }
+  bool interrupted() const { return stop_.Requested(); }
 
  private:
   FitProblem& fit_;
   size_t j_;
   double minimum_cost_;
   std::vector<double> warm_;
+  StopRequestWatcher stop_;
   ceres::Solver::Options options_;
   int solves_ = 0;
 };
@@ -75,7 +80,7 @@ End FindEnd(Profile& profile, double optimum, double std_error, double factor, d
     if (past) v = bound;
     const double gv = g(v);
     if (!std::isfinite(gv)) {
-      end.failure = "the constrained solve failed at " + FormatNumber(v);
+      end.failure = profile.interrupted() ? "interrupted (SIGINT)" : "the constrained solve failed at " + FormatNumber(v);
       return end;
     }
     if (std::fabs(gv) < 0.01 * factor && !past) {  // a cost quadratic enough: the first guess holds
@@ -105,7 +110,7 @@ End FindEnd(Profile& profile, double optimum, double std_error, double factor, d
     const double v = (inside * g_outside - outside * g_inside) / (g_outside - g_inside);
     const double gv = g(v);
     if (!std::isfinite(gv)) {
-      end.failure = "the constrained solve failed at " + FormatNumber(v);
+      end.failure = profile.interrupted() ? "interrupted (SIGINT)" : "the constrained solve failed at " + FormatNumber(v);
       return end;
     }
     if (std::fabs(gv) < 0.01 * factor) {
@@ -133,7 +138,7 @@ End FindEnd(Profile& profile, double optimum, double std_error, double factor, d
 std::vector<ProfileInterval> ProfileIntervals(FitProblem& fit, const std::vector<std::vector<double>>& sigma,
                                               const std::vector<double>& std_error, double factor,
                                               const std::vector<bool>& which, const std::vector<bool>& held_at_bound,
-                                              int threads, std::ostream* progress) {
+                                              int threads, const std::atomic<bool>* stop, std::ostream* progress) {
   const Layout& layout = fit.layout();
   std::vector<ProfileInterval> intervals(layout.parameters.size());
   std::vector<double> optimum;
@@ -152,7 +157,7 @@ std::vector<ProfileInterval> ProfileIntervals(FitProblem& fit, const std::vector
     if (!which[j] || !IsGiven(std_error[j]) || !fit.problem()->HasParameterBlock(fit.value(j))) continue;
     const Parameter& p = layout.parameters[j];
     const double value = fit.Physical(j);
-    Profile profile(fit, j, minimum_cost, optimum, threads);
+    Profile profile(fit, j, minimum_cost, optimum, threads, stop);
     const End low = FindEnd(profile, value, std_error[j], factor, p.bounds.lower, -1);
     const End high = FindEnd(profile, value, std_error[j], factor, p.bounds.upper, +1);
     ProfileInterval& interval = intervals[j];
@@ -194,7 +199,7 @@ void AddProfileIntervals(FitProblem& fit, const HistorySigmas& sigmas, const Unc
   if (!any) return;
   const std::vector<ProfileInterval> profiles = ProfileIntervals(
       fit, sigmas.sigma, u.std_error, u.interval_factor, which, held_at_bound, std::max(1, settings.threads),
-      settings.progress);
+      settings.stop_requested, settings.progress);
   for (size_t i = 0; i < result->parameters.size(); ++i) {
     if (!which[i]) continue;
     FittedParameter& p = result->parameters[i];

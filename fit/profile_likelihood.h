@@ -13,6 +13,7 @@
 // is not given (the cost is too flat there to bound the parameter).
 #pragma once
 
+#include <atomic>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -34,11 +35,13 @@ struct ProfileInterval {
 // For each parameter i with which[i] (free, with a standard error), at fit's current
 // values, which are the optimum and are restored afterwards (the problem is built again
 // with `sigma`). std_error: per parameter (physical). held_at_bound: the fit's active set
-// at the end (fit/active_set.h), held there in every constrained solve too.
+// at the end (fit/active_set.h), held there in every constrained solve too. stop: the
+// fit's SIGINT flag (may be null): once set, the solve under way ends and the intervals
+// not yet complete say "interrupted (SIGINT)".
 std::vector<ProfileInterval> ProfileIntervals(FitProblem& fit, const std::vector<std::vector<double>>& sigma,
                                               const std::vector<double>& std_error, double factor,
                                               const std::vector<bool>& which, const std::vector<bool>& held_at_bound,
-                                              int threads, std::ostream* progress);
+                                              int threads, const std::atomic<bool>* stop, std::ostream* progress);
 
 // Fills FitResult::parameters' ci95_profile (above) for the parameters asked for
 // (settings.profile) or flagged by the covariance (an interval cut at a bound, a standard
