@@ -43,6 +43,7 @@ def main():
     parser.add_argument("--cablefit", default=os.path.join(ROOT, "build/apps/cablefit"))
     parser.add_argument("--starts", type=int, default=16)
     parser.add_argument("--runs", type=int, default=3)
+    parser.add_argument("--only", default="", help="only the experiments whose file name contains this")
     args = parser.parse_args()
     variants = [("default", []),
                 ("1 thread", ["--starts", str(args.starts), "--threads", "1"]),
@@ -51,6 +52,8 @@ def main():
           "| distinct minima | best cost vs default |")
     print("|---|---|---|---|---|---|---|")
     for experiment in sorted(glob.glob(os.path.join(ROOT, "data/experiments/*_synthetic.toml"))):
+        if args.only not in os.path.basename(experiment):
+            continue
         times = {name: [] for name, _ in variants}
         docs = {}
         for _ in range(args.runs):

@@ -104,7 +104,10 @@ class CableModel {
 
   // The discrete energy of model.md §3.3 (fixed lambda and top, no current), double only:
   // kinetic and gravity energy on the lumped nodal weights, strain energy by each element's
-  // quadrature of its own (one-sided) stretch.
+  // quadrature of its own (one-sided) stretch, and the seabed contact's spring energy
+  // (mooring.md §7 f). Conserved (no drag, undamped contact) for a wholly submerged line
+  // with the thinning cross-section: with a water surface or a constant diameter the added
+  // mass varies along a path and this is not the conserved quantity.
   double Energy(double t, const double* y) const
     requires std::is_same_v<T, double>;
 

@@ -96,7 +96,13 @@ double CableModel<T>::MaxFrequency(double t, const T* y) const {
   const bool calibrated = mesh_.elements == 1 && sys_.end0 == EndKind::kSphere;
   const double wavenumber = calibrated ? 1.2 / (mesh_.reference.sigma[1] * lambda) : mesh_.held_ends_wavenumber / lambda;
   const double c = std::sqrt(k_max / sys_.m);
-  return c * wavenumber + sys_.options.axial_damping_Ns * wavenumber * wavenumber / sys_.m;
+  const double axial = c * wavenumber + sys_.options.axial_damping_Ns * wavenumber * wavenumber / sys_.m;
+  if (!sys_.seabed.present) return axial;
+  // A node on the floor is also a spring-damper on its own mass, m s^2 + c s + k = 0: its
+  // fastest root (mooring.md §4), added in quadrature to the axial one.
+  const double kb = sys_.seabed.stiffness, cb = sys_.seabed.damping, disc = cb * cb - 4.0 * sys_.m * kb;
+  const double contact = disc > 0.0 ? (cb + std::sqrt(disc)) / (2.0 * sys_.m) : std::sqrt(kb / sys_.m);
+  return std::hypot(axial, contact);
 }
 
 template <typename T>
@@ -128,14 +134,15 @@ double CableModel<T>::Energy(double t, const double* y) const
   std::vector<double> f(Size());
   Kernel<double>(t, y, f.data(), ws_);
   const int n = mesh_.n, points = mesh_.points_per_element();
-  const double lambda = ws_.lambda, ma = c_.Cm * sys_.rho * sys_.a;
+  const double lambda = ws_.lambda, ma = c_.Cm * sys_.rho * sys_.a_added_mass;
+  const SeabedContact bed{sys_.seabed};
   const double mx = sys_.mass + c_.CLm * sys_.rho * sys_.volume;
   double sum = 0;
   for (int j = 0; j <= n; ++j) {
     const double nx = ws_.ty[j], ny = -ws_.tx[j];
     const double vn = ws_.vx[j] * nx + ws_.vy[j] * ny;
     const double kinetic = 0.5 * sys_.m * (ws_.vx[j] * ws_.vx[j] + ws_.vy[j] * ws_.vy[j]) + 0.5 * ma * vn * vn;
-    sum += mesh_.weight[j] * (kinetic + sys_.CableWetWeight() * ws_.py[j]);
+    sum += mesh_.weight[j] * (kinetic + sys_.CableWetWeight() * ws_.py[j] + bed.Energy(ws_.py[j]));
   }
   for (int el = 0; el < mesh_.elements; ++el)
     for (int l = 0; l < points; ++l)
@@ -329,38 +336,71 @@ template <typename S>
   }
   // 4-6. Forces and accelerations at the nodes with state: the divergence plus the list
   //      of distributed loads, then the node's inertia (or the sphere's).
-  const T ma = c_.Cm * (sys_.rho * sys_.a);
+  const T ma = c_.Cm * (sys_.rho * sys_.a_added_mass);
+  const bool thinning = sys_.thinning == Thinning::kPoisson;
+  // Wholly submerged, thinning and no floor: s_d = sqrt(e), s_m = phi = 1, no contact:
+  // today's arithmetic exactly.
+  const bool plain = thinning && !sys_.has_surface && !sys_.seabed.present;
+  const S ma_s(ma);
   const DistributedLoads<T> loads(sys_, c_);
   const SpatialVector<S> current = ToSpatial<S>(sys_.current);
-  for (int j = first; j < n; ++j) {
-    NodeKinematics<S> node;
-    node.position = SpatialVector<S>(w.px[j], w.py[j]);
-    node.velocity = SpatialVector<S>(w.vx[j], w.vy[j]);
-    node.tangent = SpatialVector<S>(w.tx[j], w.ty[j]);
-    node.normal = SpatialVector<S>(w.ty[j], -w.tx[j]);
-    node.stretch = w.e[j];
-    node.sqrt_stretch = sqrt(w.e[j]);
-    node.tangent_rate_normal = node.normal.dot(SpatialVector<S>(w.dvx[j], w.dvy[j])) * inv_lambda / w.e[j];
-    node.flow = current - node.velocity;
-    node.flow_normal = node.flow.dot(node.normal);
-    node.flow_tangential = node.flow.dot(node.tangent);
-    SpatialVector<S> force(w.dfx[j], w.dfy[j]);
-    loads.Add(node, &force);
-    SpatialVector<S> acceleration;
-    if (j > 0) {  // m along the tangent, m + m_a along the normal
-      acceleration = (force.dot(node.tangent) / m) * node.tangent + (force.dot(node.normal) / (m + ma)) * node.normal;
-    } else {
-      const SphereEnd<T> sphere_end(sys_, c_);
-      acceleration = sphere_end.Acceleration(SpatialVector<S>(w.fx[0], w.fy[0]), force, node,
-                                             S(w.lambda * mesh_.weight[0]), ma);
+  // The node loop is compiled twice: for plain nodes (every case before the mooring line)
+  // the mooring terms' branches and factors fold away, so that their kernel costs what it
+  // did before those terms existed (callgrind: 4-8% more instructions otherwise).
+  const auto node_loop = [&]<bool kPlain>() {
+    for (int j = first; j < n; ++j) {
+      NodeKinematics<S> node;
+      node.position = SpatialVector<S>(w.px[j], w.py[j]);
+      node.velocity = SpatialVector<S>(w.vx[j], w.vy[j]);
+      node.tangent = SpatialVector<S>(w.tx[j], w.ty[j]);
+      node.normal = SpatialVector<S>(w.ty[j], -w.tx[j]);
+      node.stretch = w.e[j];
+      node.sqrt_stretch = sqrt(w.e[j]);
+      node.plain = kPlain;
+      if constexpr (!kPlain) {
+        if (sys_.has_surface) {
+          const S rise = (w.lambda * mesh_.weight[j]) * w.e[j] * w.ty[j];  // the share's height
+          node.submerged = SubmergedFraction(sys_, node.position[1], S(sqrt(sys_.d0 * sys_.d0 + rise * rise)));
+        } else {
+          node.submerged = S(1.0);
+        }
+        node.drag_factor = (thinning ? node.sqrt_stretch : node.stretch) * node.submerged;
+        node.added_mass_factor = thinning ? node.submerged : S(node.stretch * node.submerged);
+      }
+      node.tangent_rate_normal = node.normal.dot(SpatialVector<S>(w.dvx[j], w.dvy[j])) * inv_lambda / w.e[j];
+      node.flow = current - node.velocity;
+      node.flow_normal = node.flow.dot(node.normal);
+      node.flow_tangential = node.flow.dot(node.tangent);
+      SpatialVector<S> force(w.dfx[j], w.dfy[j]);
+      loads.template Add<kPlain>(node, &force);
+      // The added mass per unstretched length here: m_a s_m phi (m_a itself when wholly
+      // submerged and thinning; the factors are exact 1s then).
+      const auto accelerate = [&](const S& node_ma) -> SpatialVector<S> {
+        if (j > 0)  // m along the tangent, m + m_a along the normal
+          return (force.dot(node.tangent) / m) * node.tangent + (force.dot(node.normal) / (m + node_ma)) * node.normal;
+        const SphereEnd<T> sphere_end(sys_, c_);
+        return sphere_end.Acceleration(SpatialVector<S>(w.fx[0], w.fy[0]), force, node, S(w.lambda * mesh_.weight[0]),
+                                       node_ma);
+      };
+      SpatialVector<S> acceleration;
+      if constexpr (kPlain) {
+        acceleration = accelerate(ma_s);
+      } else {
+        acceleration = accelerate(ma_s * node.added_mass_factor);
+      }
+      // 7. Moving-coordinate transport terms.
+      const S transport = mesh_.sigma[j] * w.lambda_dot;
+      const int ip = layout_.Position(j, 0), iv = layout_.Velocity(j, 0);
+      dydt[ip] = w.vx[j] + transport * w.qx[j];
+      dydt[ip + 1] = w.vy[j] + transport * w.qy[j];
+      dydt[iv] = acceleration[0] + transport * inv_lambda * w.dvx[j];
+      dydt[iv + 1] = acceleration[1] + transport * inv_lambda * w.dvy[j];
     }
-    // 7. Moving-coordinate transport terms.
-    const S transport = mesh_.sigma[j] * w.lambda_dot;
-    const int ip = layout_.Position(j, 0), iv = layout_.Velocity(j, 0);
-    dydt[ip] = w.vx[j] + transport * w.qx[j];
-    dydt[ip + 1] = w.vy[j] + transport * w.qy[j];
-    dydt[iv] = acceleration[0] + transport * inv_lambda * w.dvx[j];
-    dydt[iv + 1] = acceleration[1] + transport * inv_lambda * w.dvy[j];
+  };
+  if (plain) {
+    node_loop.template operator()<true>();
+  } else {
+    node_loop.template operator()<false>();
   }
   if (stretched_speed_) dydt[layout_.Length()] = w.lambda_dot;
 }

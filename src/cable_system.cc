@@ -37,6 +37,45 @@ CableSystem MakeCableSystem(const CaseSpec& spec) {
                        ": the fibres would need more than the cable's cross-section");
     s.m += s.rho * (s.a - fibre_area);
   }
+  // The cross-section's areas (mooring.md §3): both the disc's unless the case says otherwise.
+  s.a_displaced = IsGiven(spec.cable.displaced_area_m2) ? spec.cable.displaced_area_m2 : s.a;
+  RequirePositive(s.a_displaced, where + "cable.displaced_area_m2");
+  s.a_added_mass = spec.cable.added_mass_area == AddedMassArea::kDiameterDisc ? s.a : s.a_displaced;
+  s.thinning = spec.cable.thinning;
+  s.has_surface = IsGiven(spec.water.surface_y_m);
+  if (s.has_surface) {
+    if (!std::isfinite(spec.water.surface_y_m))
+      throw InputError(where + "water.surface_y_m: must be a finite number");
+    s.surface_y = spec.water.surface_y_m;
+  }
+  if (spec.seabed.present) {
+    const SeabedSpec& bed = spec.seabed;
+    if (!std::isfinite(bed.y_m)) throw InputError(where + "seabed.y_m: must be a finite number");
+    RequirePositive(bed.stiffness_Pa_per_m, where + "seabed.stiffness_Pa_per_m");
+    RequirePositive(bed.friction_velocity_m_s, where + "seabed.friction_velocity_m_s");
+    if (!(bed.damping_ratio >= 0.0) || !std::isfinite(bed.damping_ratio))
+      throw InputError(where + "seabed.damping_ratio = " + FormatNumber(bed.damping_ratio) + ": must be >= 0");
+    if (!(bed.friction >= 0.0) || !std::isfinite(bed.friction))
+      throw InputError(where + "seabed.friction = " + FormatNumber(bed.friction) + ": must be >= 0");
+    if (s.has_surface && !(s.surface_y > bed.y_m))
+      throw InputError(where + "water.surface_y_m = " + FormatNumber(s.surface_y) +
+                       " is not above seabed.y_m = " + FormatNumber(bed.y_m));
+    CableSystem::Seabed& b = s.seabed;
+    b.present = true;
+    b.y = bed.y_m;
+    b.stiffness = bed.stiffness_Pa_per_m * s.d0;
+    // Damping ratio on the line's mass and the added mass at the case file's Cm (the
+    // line on the floor moves normal to itself): a property of the floor, fixed in a fit.
+    b.damping = 2.0 * bed.damping_ratio *
+                std::sqrt(b.stiffness * (s.m + spec.cable.Cm * s.rho * s.a_added_mass));
+    b.friction = bed.friction;
+    b.friction_velocity = bed.friction_velocity_m_s;
+    // Far below the static penetration w / (k d0) (0.1 um for Lindahl's chain), so that
+    // the smoothing moves no static tension measurably (tests/seabed_test.cc).
+    const double weight = std::max(std::fabs((s.m - s.rho * s.a_displaced) * s.g), 1e-3 * s.m * s.g);
+    b.smoothing = IsGiven(bed.smoothing_m) ? bed.smoothing_m : 0.1 * weight / b.stiffness;
+    RequirePositive(b.smoothing, where + "seabed.smoothing_m");
+  }
   s.end0 = spec.end0;
   if (spec.end0 == EndKind::kSphere) {
     s.radius = spec.sphere.diameter_m / 2;

@@ -7,6 +7,7 @@
 // everything else is double data.
 #pragma once
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -34,8 +35,25 @@ struct CableSystem {
   // Water.
   double rho = 1000.0, g = 9.81;
   Vec2 current = {0.0, 0.0};
-  // Cable.
+  // Cable: d0 the (hydrodynamic) diameter, a = pi d0^2 / 4, m per unstretched length; the
+  // displaced area A_b (buoyancy), Cm's reference area and the thinning (mooring.md §3;
+  // both areas are a unless the case file says otherwise).
   double d0 = 0.0, a = 0.0, m = 0.0;
+  double a_displaced = 0.0, a_added_mass = 0.0;
+  Thinning thinning = Thinning::kPoisson;
+  // The still-water level, where the line may leave the water (mooring.md §5).
+  bool has_surface = false;
+  double surface_y = 0.0;
+  // The floor, per unit unstretched length (mooring.md §4, src/distributed_loads.h).
+  struct Seabed {
+    bool present = false;
+    double y = 0.0;
+    double stiffness = 0.0;  // k_b d0, N/m per m
+    double damping = 0.0;    // c, N s/m per m
+    double friction = 0.0;   // mu
+    double friction_velocity = 0.01;  // v_c, m/s
+    double smoothing = 0.0;  // eps, m
+  } seabed;
   // The s = 0 end: a sphere, or an anchor (no mass, volume or drag).
   EndKind end0 = EndKind::kSphere;
   double radius = 0.0, volume = 0.0, mass = 0.0;
@@ -51,7 +69,15 @@ struct CableSystem {
   TopMotion top{TopMotionSpec{}};
 
   double SphereWetWeight() const { return (mass - rho * volume) * g; }   // Ws
-  double CableWetWeight() const { return (m - rho * a) * g; }           // w, per length
+  double CableWetWeight() const { return (m - rho * a_displaced) * g; }  // w, per length
+  // The wall tension from the effective one at a node at height y and stretch e:
+  // Tw = Te - p A, p = rho g (y_w - y) the pressure at the node (0 in air), A the
+  // cross-section (a / e thinning, A_b for a constant one; model.md §1.1, §3 "Outputs").
+  double WallTension(double te, double y, double e) const {
+    const double area = thinning == Thinning::kPoisson ? a_displaced / e : a_displaced;
+    if (!has_surface) return te + rho * g * area * y;  // the surface at y = 0 (model.md §0)
+    return te - rho * g * std::max(surface_y - y, 0.0) * area;
+  }
 };
 
 // Derives the system from a validated case. Throws InputError (naming the keys) where the

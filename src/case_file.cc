@@ -188,16 +188,32 @@ void ReadCase(const Context& context, const toml::table& root, CaseSpec* spec) {
 
 void ReadWater(const Context& context, const toml::table& root, WaterSpec* water) {
   const TomlSection s = OpenSection(context.file, root, "water", false,
-                   {"density_kg_m3", "gravity_m_s2", "current_m_s"});
+                   {"density_kg_m3", "gravity_m_s2", "current_m_s", "surface_y_m"});
   water->density_kg_m3 = s.OptionalNumber("density_kg_m3", Range::kPositive, 1000.0);
   water->gravity_m_s2 = s.OptionalNumber("gravity_m_s2", Range::kPositive, 9.81);
   water->current_m_s = s.Pair("current_m_s", {0.0, 0.0});
+  water->surface_y_m = s.OptionalNumber("surface_y_m", Range::kFinite, kNotGiven);
 }
 
-void ReadCable(const Context& context, const toml::table& root, CableSpec* cable) {
+void ReadSeabed(const Context& context, const toml::table& root, SeabedSpec* seabed) {
+  if (root.get("seabed") == nullptr) return;
+  const TomlSection s = OpenSection(context.file, root, "seabed", true,
+                                    {"y_m", "stiffness_Pa_per_m", "damping_ratio", "friction",
+                                     "friction_velocity_m_s", "smoothing_m"});
+  seabed->present = true;
+  seabed->y_m = s.RequiredNumber("y_m", Range::kFinite);
+  seabed->stiffness_Pa_per_m = s.OptionalNumber("stiffness_Pa_per_m", Range::kPositive, 3e9);
+  seabed->damping_ratio = s.OptionalNumber("damping_ratio", Range::kNonNegative, 1.0);
+  seabed->friction = s.OptionalNumber("friction", Range::kNonNegative, 0.0);
+  seabed->friction_velocity_m_s = s.OptionalNumber("friction_velocity_m_s", Range::kPositive, 0.01);
+  seabed->smoothing_m = s.OptionalNumber("smoothing_m", Range::kPositive, kNotGiven);
+}
+
+void ReadCable(const Context& context, const toml::table& root, const WaterSpec& water, CableSpec* cable) {
   const TomlSection s = OpenSection(context.file, root, "cable", true,
                    {"diameter_m", "mass_per_length_kg_m", "saturated_fibre_density_kg_m3", "EA_N",
-                    "Cn", "Ct", "Ct_convention", "Cm"});
+                    "Cn", "Ct", "Ct_convention", "Cm", "displaced_area_m2", "weight_in_water_N_m",
+                    "added_mass_area", "thinning"});
   cable->diameter_m = s.RequiredNumber("diameter_m", Range::kPositive);
   cable->mass_per_length_kg_m = s.RequiredNumber("mass_per_length_kg_m", Range::kPositive);
   cable->saturated_fibre_density_kg_m3 =
@@ -219,6 +235,32 @@ void ReadCable(const Context& context, const toml::table& root, CableSpec* cable
   // CaseSpec keeps the surface-area convention, 1/2 rho Ct pi d |u_t| u_t.
   cable->Ct = cable->ct_convention_in_file == CtConvention::kDiameter ? ct / kPi : ct;
   cable->Cm = s.RequiredNumber("Cm", Range::kNonNegative);
+  // A cross-section whose displaced area is not the disc of its diameter (a chain,
+  // mooring.md §3): the area itself, or the weight in water it gives.
+  if (s.Has("displaced_area_m2") && s.Has("weight_in_water_N_m"))
+    s.Fail("weight_in_water_N_m", "give either cable.displaced_area_m2 or cable.weight_in_water_N_m, not both");
+  if (s.Has("displaced_area_m2") && IsGiven(cable->saturated_fibre_density_kg_m3))
+    s.Fail("displaced_area_m2", "a saturated braid displaces its envelope, the disc of diameter_m: "
+                                "give cable.displaced_area_m2 or cable.saturated_fibre_density_kg_m3, not both");
+  if (s.Has("displaced_area_m2")) {
+    cable->displaced_area_m2 = s.RequiredNumber("displaced_area_m2", Range::kPositive);
+  } else if (s.Has("weight_in_water_N_m")) {
+    if (IsGiven(cable->saturated_fibre_density_kg_m3))
+      s.Fail("weight_in_water_N_m", "give cable.weight_in_water_N_m or cable.saturated_fibre_density_kg_m3, not both");
+    const double w = s.RequiredNumber("weight_in_water_N_m", Range::kFinite);
+    // (m - rho A_b) g = w; the water's density and g are read before the cable.
+    const double area = (cable->mass_per_length_kg_m - w / water.gravity_m_s2) / water.density_kg_m3;
+    if (!(area > 0))
+      s.Fail("weight_in_water_N_m", "is at least the weight in air, " +
+                                        FormatDouble(cable->mass_per_length_kg_m * water.gravity_m_s2) +
+                                        " N/m: the line would displace no water");
+    cable->displaced_area_m2 = area;
+  }
+  cable->added_mass_area = s.Enum<AddedMassArea>(
+      "added_mass_area", {{"displaced", AddedMassArea::kDisplaced}, {"diameter", AddedMassArea::kDiameterDisc}},
+      "displaced");
+  cable->thinning = s.Enum<Thinning>("thinning", {{"poisson", Thinning::kPoisson}, {"none", Thinning::kNone}},
+                                     "poisson");
 }
 
 void ReadSphere(const Context& context, const toml::table& root, const WaterSpec& water,
@@ -323,7 +365,7 @@ void ReadWinch(const Context& context, const toml::table& root, WinchSpec* winch
 
 void ReadTop(const Context& context, const toml::table& root, TopMotionSpec* top) {
   const TomlSection s = OpenSection(context.file, root, "top", false,
-                   {"kind", "position_m", "amplitude_m", "period_s", "phase_deg", "start_s",
+                   {"kind", "position_m", "amplitude_m", "period_s", "phase_deg", "ramp_s", "start_s",
                     "table_time_s", "table_x_m", "table_y_m", "table_csv"});
   std::string kind;
   top->kind = s.Enum<TopMotionKind>("kind",
@@ -337,12 +379,22 @@ void ReadTop(const Context& context, const toml::table& root, TopMotionSpec* top
     if (!s.Has("amplitude_m")) s.FailMissing("amplitude_m", condition);
     top->amplitude_m = s.Pair("amplitude_m", {0.0, 0.0});
     top->period_s = s.RequiredNumber("period_s", Range::kPositive, condition);
-    const double phase_deg = s.OptionalNumber("phase_deg", Range::kFinite, 0.0);
-    // U(t) must be continuous at start_s, where the motion takes over from rest.
-    if (phase_deg != 0.0 && phase_deg != 180.0) {
-      s.Fail("phase_deg", "must be 0 or 180 so that the motion starts from its mean position");
+    top->ramp_s = s.OptionalNumber("ramp_s", Range::kPositive, 0.0);
+    // One phase for both axes, or [x, y] (a circle: [90, 180] is x = cos, y = -sin).
+    const toml::node* phase = s.Node("phase_deg");
+    Vec2 phase_deg = {0.0, 0.0};
+    if (phase != nullptr && phase->is_array()) {
+      phase_deg = s.Pair("phase_deg", {0.0, 0.0});
+    } else {
+      const double both = s.OptionalNumber("phase_deg", Range::kFinite, 0.0);
+      phase_deg = {both, both};
     }
-    top->phase_rad = phase_deg * kPi / 180.0;
+    // Without a ramp U(t) must be continuous at start_s, where the motion takes over from rest.
+    for (double p : phase_deg)
+      if (top->ramp_s == 0.0 && p != 0.0 && p != 180.0)
+        s.Fail("phase_deg", "must be 0 or 180 so that the motion starts from its mean position (or give "
+                            "top.ramp_s, which starts any phase smoothly)");
+    top->phase_rad = {phase_deg[0] * kPi / 180.0, phase_deg[1] * kPi / 180.0};
     top->start_s = s.OptionalNumber("start_s", Range::kNonNegative, 0.0);
   } else if (top->kind == TopMotionKind::kTable) {
     Table table = ReadScheduleTable<3>(s, context, condition, {"table_x_m", "table_y_m"},
@@ -481,13 +533,14 @@ CaseSpec ParseCaseText(const std::string& text, const std::string& source_name) 
   spec.inputs.push_back({"case", source_name, Sha256Hex(text)});
   const Context context{source_name, std::filesystem::path(source_name).parent_path(), &spec.inputs};
   RejectUnknownTables(context.file, root,
-                      {"case", "cable", "sphere", "anchor", "water", "winch", "top", "initial", "model",
+                      {"case", "cable", "sphere", "anchor", "water", "seabed", "winch", "top", "initial", "model",
                        "numerics", "output"});
   spec.source_path = source_name;
   spec.source_text = text;
   ReadCase(context, root, &spec);
   ReadWater(context, root, &spec.water);
-  ReadCable(context, root, &spec.cable);
+  ReadCable(context, root, spec.water, &spec.cable);
+  ReadSeabed(context, root, &spec.seabed);
   ReadEnd0(context, root, &spec);
   ReadWinch(context, root, &spec.winch);
   ReadTop(context, root, &spec.top);

@@ -27,6 +27,13 @@ enum class TopMotionKind { kFixed, kHarmonic, kTable };
 enum class InitialKind { kStatic, kPinnedStatic, kHeldStatic, kStraight };
 enum class IntegratorKind { kRk4, kBs3, kAbm4, kSdirk3 };
 enum class CtConvention { kSurfaceArea, kDiameter };
+// How the cross-section follows the stretch e (mooring.md §3): kPoisson, volume conserved,
+// d = d0 e^-1/2 (the rubber and nylon lines, model.md §1.1); kNone, d = d0 (a chain: its
+// links stretch, their steel does not thin).
+enum class Thinning { kPoisson, kNone };
+// The area Cm refers to: the displaced area (the cable's volume per length) or the disc of
+// the hydrodynamic diameter d0 (the two differ for a chain: a factor 2.8 on Lindahl's).
+enum class AddedMassArea { kDisplaced, kDiameterDisc };
 // The condition at the s = 0 end (mooring.md §2); the s = lambda end is always prescribed.
 enum class EndKind { kSphere, kAnchor };
 inline const char* EndName(EndKind kind) { return kind == EndKind::kSphere ? "sphere" : "anchor"; }
@@ -47,6 +54,12 @@ struct CableSpec {
   double Ct = kNotGiven;
   CtConvention ct_convention_in_file = CtConvention::kSurfaceArea;
   double Cm = kNotGiven;  // normal added-mass coefficient
+  // The area that displaces water, per unstretched length (buoyancy, mooring.md §3); not
+  // given: the disc of diameter_m. A chain's is its steel's, m / rho_steel, and its
+  // diameter_m is the hydrodynamic one (drag, seabed contact).
+  double displaced_area_m2 = kNotGiven;
+  AddedMassArea added_mass_area = AddedMassArea::kDisplaced;
+  Thinning thinning = Thinning::kPoisson;
 };
 
 struct SphereSpec {
@@ -66,6 +79,24 @@ struct WaterSpec {
   double density_kg_m3 = 1000.0;
   double gravity_m_s2 = 9.81;
   Vec2 current_m_s = {0.0, 0.0};  // uniform, steady
+  // The still-water level. Given: the line may leave the water there (mooring.md §5: no
+  // buoyancy, drag or added mass above it, a submerged fraction smoothed over one
+  // diameter across it). Not given: the whole line is submerged (every case before the
+  // mooring line), whatever its y.
+  double surface_y_m = kNotGiven;
+};
+
+// A flat floor y = y_m under the line (mooring.md §4), per unit unstretched length with
+// penetration delta = y_m - y: normal f_y = k d delta_+ - c v_y [delta > 0] (delta_+ and the
+// indicator smoothed, C1, over smoothing_m), friction f_x = -mu k d delta_+ tanh(v_x / v_c).
+struct SeabedSpec {
+  bool present = false;                   // [seabed] given
+  double y_m = kNotGiven;                 // the floor's elevation
+  double stiffness_Pa_per_m = 3e9;        // k (Moody's value; times d0 per unit length)
+  double damping_ratio = 1.0;             // of the contact spring on the line's mass and added mass
+  double friction = 0.0;                  // mu, Coulomb
+  double friction_velocity_m_s = 0.01;    // v_c of the tanh regularisation
+  double smoothing_m = kNotGiven;         // not given: 1/10 of the static penetration w / (k d0)
 };
 
 struct WinchSpec {
@@ -87,11 +118,15 @@ struct WinchSpec {
 struct TopMotionSpec {
   TopMotionKind kind = TopMotionKind::kFixed;
   Vec2 position_m = {0.0, 0.0};  // position at rest (kFixed, kHarmonic mean position)
-  // kHarmonic: U(t) = position + amplitude sin(2 pi (t - start)/period + phase) for t >= start
-  // and position before; the phase must be 0 or pi so that U is continuous at start.
+  // kHarmonic: U(t) = position + R(t - start) amplitude_i sin(2 pi (t - start)/period + phase_i)
+  // per axis i for t >= start, position before. R = 1 without a ramp (then the phases must
+  // be 0 or pi, so that U is continuous at start); with ramp_s > 0, R(tau) =
+  // (1 - cos(pi tau / ramp_s))/2 up to ramp_s, then 1, and any phases (a circle: 90 and
+  // 180 degrees) start smoothly from rest.
   Vec2 amplitude_m = {0.0, 0.0};
   double period_s = kNotGiven;
-  double phase_rad = 0.0;
+  Vec2 phase_rad = {0.0, 0.0};
+  double ramp_s = 0.0;
   double start_s = 0.0;
   // kTable: samples of U(t), cubic-spline interpolated.
   std::vector<double> table_time_s;
@@ -160,6 +195,7 @@ struct CaseSpec {
   SphereSpec sphere;                // end0 == kSphere
   AnchorSpec anchor;                // end0 == kAnchor
   WaterSpec water;
+  SeabedSpec seabed;
   WinchSpec winch;
   TopMotionSpec top;
   InitialSpec initial;

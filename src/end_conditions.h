@@ -56,7 +56,7 @@ class SphereEnd {
   // w0 = lambda W_0 and the cable's normal added mass m_a.
   template <typename S>
   SpatialVector<S> Acceleration(const SpatialVector<S>& flux, const SpatialVector<S>& cable_force,
-                                const NodeKinematics<S>& node, const S& share, const T& added_mass) const {
+                                const NodeKinematics<S>& node, const S& share, const S& added_mass) const {
     using std::sqrt;
     const S uu = node.flow.squaredNorm();
     // |u| has an infinite derivative at u = 0 while |u| u does not: branch on the value.

@@ -69,7 +69,12 @@ InitialState ShapeFor(const CaseSpec& spec, const CableSystem& sys, const Spectr
   if (anchored) {  // hanging between the anchor and the top
     const double e = StretchForTension(std::fabs(sys.CableWetWeight()) * lambda0, sys.coefficients.EA,
                                        sys.options.law);
-    guess = SaggedLineState(model, 0.0, sys.anchor, std::isfinite(e) ? e : 1.0);
+    // An anchor on the floor: the line lies along it up to its touch-down point (a
+    // catenary through both ends would dip through the floor and start Newton against
+    // the contact's stiffness).
+    const bool on_floor = sys.seabed.present && sys.anchor[1] <= sys.seabed.y + sys.d0;
+    if (!on_floor || !GroundedLineState(model, 0.0, sys.anchor, sys.seabed.y, &guess))
+      guess = SaggedLineState(model, 0.0, sys.anchor, std::isfinite(e) ? e : 1.0);
   } else if (init.kind == InitialKind::kStatic) {
     guess = StraightLineState(model, 0.0, {0.0, sinks ? -1.0 : 1.0}, e_guess);
   } else if (init.kind == InitialKind::kPinnedStatic) {
@@ -158,7 +163,8 @@ InitialState MakeInitialState(const CaseSpec& spec, const CableSystem& sys, cons
     }
   }
   const StateLayout layout(mesh.n, sys.end0 == EndKind::kSphere, spec.winch.speed_reference == LengthReference::kStretched);
-  for (int j = layout.first_free_node(); j <= layout.last_free_node(); ++j)
+  // With water.surface_y_m the line may leave the water (mooring.md §5).
+  for (int j = layout.first_free_node(); j <= layout.last_free_node() && !sys.has_surface; ++j)
     if (state.y[layout.Position(j, 1)] > 1e-9) {
       state.warnings.push_back("the initial shape has node " + std::to_string(j) + " at y = " +
                                FormatNumber(state.y[layout.Position(j, 1)]) +

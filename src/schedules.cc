@@ -140,6 +140,13 @@ TopMotion::TopMotion(const TopMotionSpec& spec) : spec_(spec) {
   }
 }
 
+// The harmonic motion's ramp R(tau) and dR/dtau (1 and 0 without a ramp).
+std::pair<double, double> TopMotion::Ramp(double tau) const {
+  if (spec_.ramp_s <= 0.0 || tau >= spec_.ramp_s) return {1.0, 0.0};
+  const double k = std::numbers::pi / spec_.ramp_s;
+  return {0.5 * (1.0 - std::cos(k * tau)), 0.5 * k * std::sin(k * tau)};
+}
+
 Vec2 TopMotion::Position(double t) const {
   switch (spec_.kind) {
     case TopMotionKind::kFixed: return spec_.position_m;
@@ -147,8 +154,11 @@ Vec2 TopMotion::Position(double t) const {
     case TopMotionKind::kHarmonic: break;
   }
   if (t < spec_.start_s) return spec_.position_m;
-  const double s = std::sin(2 * std::numbers::pi * (t - spec_.start_s) / spec_.period_s + spec_.phase_rad);
-  return {spec_.position_m[0] + spec_.amplitude_m[0] * s, spec_.position_m[1] + spec_.amplitude_m[1] * s};
+  const double tau = t - spec_.start_s, w = 2 * std::numbers::pi / spec_.period_s;
+  const double r = Ramp(tau).first;
+  Vec2 u = spec_.position_m;
+  for (int i = 0; i < 2; ++i) u[i] += r * spec_.amplitude_m[i] * std::sin(w * tau + spec_.phase_rad[i]);
+  return u;
 }
 
 Vec2 TopMotion::Velocity(double t) const {
@@ -158,16 +168,23 @@ Vec2 TopMotion::Velocity(double t) const {
     case TopMotionKind::kHarmonic: break;
   }
   if (t < spec_.start_s) return {0.0, 0.0};
-  const double w = 2 * std::numbers::pi / spec_.period_s;
-  const double c = w * std::cos(w * (t - spec_.start_s) + spec_.phase_rad);
-  return {spec_.amplitude_m[0] * c, spec_.amplitude_m[1] * c};
+  const double tau = t - spec_.start_s, w = 2 * std::numbers::pi / spec_.period_s;
+  const auto [r, dr] = Ramp(tau);
+  Vec2 v;
+  for (int i = 0; i < 2; ++i) {
+    const double phase = w * tau + spec_.phase_rad[i];
+    v[i] = spec_.amplitude_m[i] * (dr * std::sin(phase) + r * w * std::cos(phase));
+  }
+  return v;
 }
 
 std::vector<double> TopMotion::Breakpoints() const {
   switch (spec_.kind) {
     case TopMotionKind::kFixed: return {};
     case TopMotionKind::kTable: return x_.knots();  // dU/dt is only C^1 across knots
-    case TopMotionKind::kHarmonic: return {spec_.start_s};
+    case TopMotionKind::kHarmonic:  // the ramp's end: its acceleration jumps there
+      if (spec_.ramp_s > 0.0) return {spec_.start_s, spec_.start_s + spec_.ramp_s};
+      return {spec_.start_s};
   }
   return {};
 }

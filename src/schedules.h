@@ -6,10 +6,12 @@
 //   ramp:  v = 0 for t < t0; v = V S((t - t0)/tr) for t0 <= t < t0 + tr; V after, with
 //          S = (1 - cos(pi tau))/2 (cosine), 3 tau^2 - 2 tau^3 (smoothstep) or tau (linear);
 //   table: a natural cubic spline through (t_k, v_k), constant outside the table.
-// Top motion: U(t) fixed; harmonic U = U0 + A sin(2 pi (t - t0)/T + phi) for t >= t0;
-//   or natural cubic splines through tabulated (t_k, x_k, y_k).
+// Top motion: U(t) fixed; harmonic U_i = U0_i + R(t - t0) A_i sin(2 pi (t - t0)/T + phi_i) per
+//   axis for t >= t0, R(tau) = (1 - cos(pi tau / tr))/2 for tau < tr, else 1 (R = 1 without a
+//   ramp: mooring.md §6); or natural cubic splines through tabulated (t_k, x_k, y_k).
 #pragma once
 
+#include <utility>
 #include <vector>
 
 #include "src/case_spec.h"
@@ -58,6 +60,7 @@ class TopMotion {
   std::vector<double> Breakpoints() const;
 
  private:
+  std::pair<double, double> Ramp(double tau) const;
   TopMotionSpec spec_;
   CubicSpline x_, y_;
 };

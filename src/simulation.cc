@@ -76,7 +76,7 @@ class OutputSampler {
     const SpectralMesh& mesh = model_.mesh();
     const int n = mesh.n;
     SimulationResult& r = *result_;
-    auto wall = [&](int j) { return w.te[j] + sys.rho * sys.g * sys.a * w.py[j] / w.e[j]; };
+    auto wall = [&](int j) { return sys.WallTension(w.te[j], w.py[j], w.e[j]); };
     double stretched = 0.0, min_te = w.te[0];
     bool slack = false;  // some node compressed (e < 1) or pushing (Te < 0, compression = allow)
     for (int j = 0; j <= n; ++j) {
@@ -146,7 +146,8 @@ SimulationResult Simulate(const CaseSpec& spec) {
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   sampler.Finish();
 
-  if (result.max_node_y_m > 1e-9)
+  // With water.surface_y_m the line may leave the water (mooring.md §5): no warning then.
+  if (!IsGiven(spec.water.surface_y_m) && result.max_node_y_m > 1e-9)
     result.warnings.push_back("a node rose to y = " + FormatNumber(result.max_node_y_m) +
                               " m, above the water surface: the model assumes y <= 0 (model.md §8)");
   if (IsGiven(result.first_slack_time_s)) {

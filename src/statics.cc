@@ -114,6 +114,43 @@ VectorX<double> SaggedLineState(const CableModel<double>& model, double t, Vec2 
   return y;
 }
 
+bool GroundedLineState(const CableModel<double>& model, double t, Vec2 anchor, double floor_y, VectorX<double>* y) {
+  const SpectralMesh& mesh = model.mesh();
+  const StateLayout& layout = model.layout();
+  const Vec2 top = model.system().top.Position(t);
+  const double length = model.lambda0(), span = top[0] - anchor[0], height = top[1] - floor_y;
+  if (!(height > 0) || std::fabs(span) < 1e-3 * length || !(model.system().CableWetWeight() > 0)) return false;
+  const double reach = std::fabs(span);
+  // The suspended length and span of a catenary with parameter a whose vertex is on the
+  // floor: l_s = sqrt(h^2 + 2 h a), x_s = a asinh(l_s / a); the rest lies on the floor.
+  auto suspended = [&](double a) { return std::sqrt(height * height + 2.0 * height * a); };
+  auto gap = [&](double a) {  // the reach of the line minus the span: increases with a
+    const double ls = suspended(a);
+    return length - ls + a * std::asinh(ls / a) - reach;
+  };
+  const double a_max = (length * length - height * height) / (2.0 * height);  // all suspended
+  if (!(a_max > 0) || gap(a_max) < 0 || gap(1e-9 * length) > 0) return false;
+  double lo = 1e-9 * length, hi = a_max;
+  for (int it = 0; it < 200; ++it) {
+    const double mid = std::sqrt(lo * hi);
+    (gap(mid) > 0 ? hi : lo) = mid;
+  }
+  const double a = std::sqrt(lo * hi), grounded = length - suspended(a), dir = span > 0 ? 1.0 : -1.0;
+  *y = VectorX<double>::Zero(model.Size());
+  for (int j = layout.first_free_node(); j <= layout.last_free_node(); ++j) {
+    const double s = mesh.sigma[j] * length;
+    Vec2 p = {anchor[0] + dir * s, floor_y};
+    if (s > grounded) {
+      const double r = s - grounded;
+      p = {anchor[0] + dir * (grounded + a * std::asinh(r / a)), floor_y + std::sqrt(a * a + r * r) - a};
+    }
+    (*y)[layout.Position(j, 0)] = p[0];
+    (*y)[layout.Position(j, 1)] = p[1];
+  }
+  if (model.has_length_state()) (*y)[layout.Length()] = model.lambda0();
+  return true;
+}
+
 StaticSolution SolveStatics(const CableModel<double>& model, double t, const VectorX<double>& guess,
                             StaticConstraint constraint) {
   const std::vector<int> free = FreeCoordinates(model.layout(), constraint);
@@ -136,7 +173,11 @@ StaticSolution SolveStatics(const CableModel<double>& model, double t, const Vec
     model.Jacobian(t, y.data(), &jacobian);
     for (size_t i = 0; i < free.size(); ++i)
       for (size_t k = 0; k < free.size(); ++k) block(i, k) = jacobian(offset + free[i], free[k]);
-    const Eigen::VectorXd step = block.fullPivLu().solve(-r);
+    // Partial pivoting is blocked and fast (a 257-node mooring line's block is 512 x 512:
+    // full pivoting took three quarters of its statics); full pivoting only where the
+    // block is (nearly) singular and partial pivoting returns no finite step.
+    Eigen::VectorXd step = block.partialPivLu().solve(-r);
+    if (!step.allFinite()) step = block.fullPivLu().solve(-r);
     solution.iterations = iter;
     if (!step.allFinite()) break;
     if (step.lpNorm<Eigen::Infinity>() < 1e-11 * length_scale) {
@@ -152,8 +193,12 @@ StaticSolution SolveStatics(const CableModel<double>& model, double t, const Vec
     for (int k = 0; k < 30 && !accepted; ++k) {
       trial = y;
       for (size_t i = 0; i < free.size(); ++i) trial[free[i]] += alpha * step[i];
-      r_trial = Residual(model, t, trial, free, &f);
-      accepted = std::isfinite(r_trial.norm()) && r_trial.norm() < (1.0 - 1e-4 * alpha) * r0;
+      try {
+        r_trial = Residual(model, t, trial, free, &f);
+        accepted = std::isfinite(r_trial.norm()) && r_trial.norm() < (1.0 - 1e-4 * alpha) * r0;
+      } catch (const NumericalError&) {  // a trial shape the model refuses (a node stretched 100x)
+        accepted = false;
+      }
       if (!accepted) alpha *= 0.5;
     }
     if (!accepted) break;

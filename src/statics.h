@@ -40,4 +40,10 @@ VectorX<double> StraightLineState(const CableModel<double>& model, double t, Vec
 // e, sagging in the direction of the cable's wet weight.
 VectorX<double> SaggedLineState(const CableModel<double>& model, double t, Vec2 sphere, double stretch);
 
+// A line anchored at `anchor` on the floor y = floor_y, lying along it towards the top and
+// rising to the top as the inextensible catenary whose vertex is the touch-down point
+// (the grounded part frictionless, tension constant). False where no such shape exists (the
+// line too short to touch the floor, a top not above it, or a buoyant line).
+bool GroundedLineState(const CableModel<double>& model, double t, Vec2 anchor, double floor_y, VectorX<double>* y);
+
 }  // namespace cablefit

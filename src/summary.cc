@@ -95,12 +95,13 @@ std::string FormatSummary(const SimulationResult& r) {
   }
   Line(&out, "wall time (integration)", Format("%.3f s", r.wall_time_s));
 
-  if (r.max_node_y_m > 0.0) {
+  const bool above_surface = !IsGiven(r.spec.water.surface_y_m) && r.max_node_y_m > 0.0;
+  if (above_surface) {
     out += Format("warning: a node rose %.6g m above the water surface; the model assumes y <= 0\n",
                   r.max_node_y_m);
   }
   for (const std::string& w : r.warnings) out += "warning: " + w + '\n';
-  if (r.warnings.empty() && !(r.max_node_y_m > 0.0)) Line(&out, "warnings", "none");
+  if (r.warnings.empty() && !above_surface) Line(&out, "warnings", "none");
   return out;
 }
 

@@ -22,7 +22,10 @@ namespace {
 
 // The unit a key's suffix names, for "must be a positive number of newtons".
 std::string UnitOf(std::string_view key) {
+  // Longest first where one suffix ends another ("_N_m" before "_m").
   static const std::pair<std::string_view, std::string_view> kSuffixes[] = {
+      {"_Pa_per_m", "pascals per metre"},      {"_N_m", "newtons per metre"},
+      {"_m2", "square metres"},
       {"_kg_m3", "kilograms per cubic metre"}, {"_kg_m", "kilograms per metre"},
       {"_m_s2", "metres per second squared"},  {"_m_s", "metres per second"},
       {"_Ns", "newton-seconds"},                {"_kg", "kilograms"},

@@ -84,7 +84,7 @@ endfunction()
 
 # The discretisation, statics, spectral elements (K = 1 against the replaced kernel), the
 # state layout, the anchored end, small-amplitude modes.
-cablefit_test_group(kernel_test FILES collocation_test statics_test sem_test modes_test)
+cablefit_test_group(kernel_test FILES collocation_test statics_test sem_test modes_test seabed_test)
 cablefit_test_group(integrators_test FILES integrators_test integrator_limits_test LIBS Ceres::ceres)
 # The integrators on the cable model: kernel code, with the kernel's sanitizer checks (../CMakeLists.txt).
 target_compile_options(integrators_test PRIVATE ${CABLEFIT_NUMERIC_SANITIZE_OPTIONS})
@@ -93,7 +93,7 @@ target_compile_options(integrators_test PRIVATE ${CABLEFIT_NUMERIC_SANITIZE_OPTI
 # derivatives against differences; the same templates run under the sanitizers through
 # the libraries' instantiations in every simulate and fit test, and these two were a
 # tenth of the sanitizer tree's compile time.
-cablefit_test_group(dynamics_test FILES dynamics_test NUMERIC)
+cablefit_test_group(dynamics_test FILES dynamics_test lindahl_test NUMERIC)
 cablefit_test_group(jet_test FILES jet_test LIBS Ceres::ceres NUMERIC)
 # The case-file, experiment-file and CSV readers: bundled files, CSV forms, bad inputs,
 # and the reader bugs found while fuzzing (fuzz/, docs/reliability.md) on their inputs.

@@ -162,6 +162,23 @@ std::vector<BadCase> BadCases() {
       {"degree_one", AddLine(base, "numerics", "degree = 1"), "degree = 1", {"numerics.degree = 1"}},
       {"mesh_too_large", AddLine(base, "numerics", "elements = 40\ndegree = 9"), "elements = 40",
        {"numerics.elements = 40", "361 nodes", "at most 321"}},
+      // The mooring line's keys (mooring.md §3-6).
+      {"seabed_without_floor", AddLine(base, "seabed", "friction = 0.3"), "[seabed]",
+       {"missing required key seabed.y_m"}},
+      {"seabed_negative_stiffness", AddLine(base, "seabed", "y_m = -2.0\nstiffness_Pa_per_m = -3e9"),
+       "stiffness_Pa_per_m", {"seabed.stiffness_Pa_per_m = -3e+09", "positive number of pascals per metre"}},
+      {"seabed_negative_friction", AddLine(base, "seabed", "y_m = -2.0\nfriction = -0.3"), "friction = -0.3",
+       {"seabed.friction = -0.3"}},
+      {"displaced_area_and_weight",
+       AddLine(base, "cable", "displaced_area_m2 = 1e-5\nweight_in_water_N_m = 0.699"), "weight_in_water_N_m",
+       {"cable.weight_in_water_N_m", "not both"}},
+      {"weight_in_water_above_weight_in_air", AddLine(base, "cable", "weight_in_water_N_m = 0.2"),
+       "weight_in_water_N_m", {"cable.weight_in_water_N_m = 0.2", "displace no water"}},
+      {"thinning_unknown", AddLine(base, "cable", "thinning = \"steel\""), "thinning",
+       {"cable.thinning = \"steel\"", "poisson"}},
+      {"circle_without_ramp",
+       AddLine(base, "top", "kind = \"harmonic\"\namplitude_m = [0.2, 0.2]\nperiod_s = 3.5\nphase_deg = [90, 180]"),
+       "phase_deg", {"top.phase_deg", "must be 0 or 180", "ramp_s"}},
   };
 }
 

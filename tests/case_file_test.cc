@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <numbers>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -165,7 +167,8 @@ TEST(DocExample, ParsesWithEveryKey) {
   EXPECT_EQ(spec.top.kind, TopMotionKind::kHarmonic);
   EXPECT_EQ(spec.top.amplitude_m, (Vec2{0.0, 0.02}));
   EXPECT_DOUBLE_EQ(spec.top.period_s, 2.0);
-  EXPECT_DOUBLE_EQ(spec.top.phase_rad, 0.0);
+  EXPECT_DOUBLE_EQ(spec.top.phase_rad[0], 0.0);
+  EXPECT_DOUBLE_EQ(spec.top.phase_rad[1], 0.0);
   EXPECT_DOUBLE_EQ(spec.top.start_s, 1.0);
   EXPECT_DOUBLE_EQ(spec.model.smooth_strain_scale, 1e-4);
   EXPECT_TRUE(spec.model.rotation_term);
@@ -192,6 +195,39 @@ TEST(CaseFile, AnchoredEndAndSpectralMesh) {
   EXPECT_EQ(plain.end0, EndKind::kSphere);
   EXPECT_EQ(plain.numerics.elements, 1);
   EXPECT_EQ(plain.numerics.Degree(), plain.numerics.nodes - 1);
+}
+
+// The mooring line's keys (mooring.md §3-6) in the bundled Lindahl cases.
+TEST(PaperCases, LindahlMooringChain) {
+  for (const char* name : {"lindahl_T3.5s", "lindahl_T1.25s"}) {
+    const CaseSpec spec = ReadDataCase(name);
+    EXPECT_EQ(spec.end0, EndKind::kAnchor) << name;
+    EXPECT_EQ(spec.anchor.position_m, (Vec2{0.0, 0.0}));
+    EXPECT_DOUBLE_EQ(spec.cable.diameter_m, 0.0022);
+    // weight_in_water_N_m = 0.699: A_b = (m - w / g) / rho.
+    EXPECT_DOUBLE_EQ(spec.cable.displaced_area_m2, (0.0818 - 0.699 / 9.81) / 1000.0);
+    EXPECT_EQ(spec.cable.added_mass_area, AddedMassArea::kDiameterDisc);
+    EXPECT_EQ(spec.cable.thinning, Thinning::kNone);
+    EXPECT_DOUBLE_EQ(spec.cable.Ct, 0.5 / std::numbers::pi);  // on d in the file
+    EXPECT_DOUBLE_EQ(spec.water.surface_y_m, 3.0);
+    EXPECT_TRUE(spec.seabed.present);
+    EXPECT_DOUBLE_EQ(spec.seabed.y_m, 0.0);
+    EXPECT_DOUBLE_EQ(spec.seabed.stiffness_Pa_per_m, 3e9);
+    EXPECT_DOUBLE_EQ(spec.seabed.friction, 0.3);
+    EXPECT_FALSE(IsGiven(spec.seabed.smoothing_m));
+    EXPECT_EQ(spec.top.kind, TopMotionKind::kHarmonic);
+    EXPECT_DOUBLE_EQ(spec.top.phase_rad[0], std::numbers::pi / 2);
+    EXPECT_DOUBLE_EQ(spec.top.phase_rad[1], std::numbers::pi);
+    EXPECT_DOUBLE_EQ(spec.top.ramp_s, spec.top.period_s);
+  }
+  // A case without them: no seabed, no surface, the disc's areas, thinning (existing files).
+  const CaseSpec plain = ParseCaseText(kBase, "base.toml");
+  EXPECT_FALSE(plain.seabed.present);
+  EXPECT_FALSE(IsGiven(plain.water.surface_y_m));
+  EXPECT_FALSE(IsGiven(plain.cable.displaced_area_m2));
+  EXPECT_EQ(plain.cable.thinning, Thinning::kPoisson);
+  EXPECT_EQ(plain.cable.added_mass_area, AddedMassArea::kDisplaced);
+  EXPECT_EQ(plain.top.ramp_s, 0.0);
 }
 
 TEST(CaseFile, CtInDiameterConventionIsDividedByPi) {

@@ -18,6 +18,7 @@
 #include "src/initial_state.h"
 #include "src/integrate.h"
 #include "src/simulation.h"
+#include "tests/model_under_test.h"
 #include "tests/test_support.h"
 
 namespace cablefit {
@@ -28,15 +29,7 @@ namespace dynamics_test {
 using testing::Material;
 using testing::VerificationCase;
 
-struct ModelUnderTest {
-  CableSystem sys;
-  SpectralMesh col;
-  InitialState init;
-  CableModel<double> model;
-  explicit ModelUnderTest(const CaseSpec& spec)
-      : sys(MakeCableSystem(spec)), col(MakeSpectralMesh(spec.numerics)),
-        init(MakeInitialState(spec, sys, col)), model(sys, sys.coefficients, col, init.lambda0) {}
-};
+using testing::ModelUnderTest;
 
 // ---------------------------------------------------------------------------------------
 // (e) Energy.

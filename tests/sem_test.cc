@@ -27,7 +27,9 @@
 #include "src/initial_state.h"
 #include "src/simulation.h"
 #include "src/spectral_mesh.h"
+#include "tests/csv_table.h"
 #include "tests/eigenvalues.h"
+#include "tests/model_under_test.h"
 #include "tests/test_support.h"
 
 namespace cablefit {
@@ -42,31 +44,8 @@ const char* const kBundledCases[] = {
     "meggitt_rubber_anchor_last_moordyn", "ward_nylon_reelin", "ward_nylon_reelin_moordyn",
     "ward_rubber_payout", "ward_rubber_payout_moordyn"};
 
-// A CSV of numbers with one header line (lines starting with '#' skipped).
-struct Table {
-  std::vector<std::string> header;
-  std::vector<std::vector<double>> rows;
-};
-
-Table ReadTable(const std::string& path) {
-  std::ifstream in(path);
-  EXPECT_TRUE(in.good()) << path;
-  Table t;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::stringstream cells(line);
-    std::string cell;
-    if (t.header.empty()) {
-      while (std::getline(cells, cell, ',')) t.header.push_back(cell);
-      continue;
-    }
-    std::vector<double> row;
-    while (std::getline(cells, cell, ',')) row.push_back(std::strtod(cell.c_str(), nullptr));
-    t.rows.push_back(row);
-  }
-  return t;
-}
+using testing::ReadTable;
+using testing::Table;
 
 TEST(SpectralMesh, OneElementIsTheCollocationBitForBit) {
   for (int nodes : {3, 10, 16, 64}) {
@@ -260,17 +239,13 @@ struct Catenary {
 };
 
 Catenary SolveTwoFixedPoints(int elements, int degree) {
-  const CaseSpec spec = TwoFixedPoints(elements, degree);
-  const CableSystem sys = MakeCableSystem(spec);
-  const SpectralMesh mesh = MakeSpectralMesh(spec.numerics);
-  const InitialState init = MakeInitialState(spec, sys, mesh);
-  const CableModel<double> model(sys, sys.coefficients, mesh, init.lambda0);
-  VectorX<double> f(model.Size());
-  const CableWorkspace<double>& w = model.Evaluate(0.0, init.y.data(), f.data());
-  const int n = mesh.n;
+  testing::ModelUnderTest built(TwoFixedPoints(elements, degree));
+  const CableWorkspace<double>& w = built.AtRest();
+  const CableModel<double>& model = built.model;
+  const int n = built.col.n;
   EXPECT_DOUBLE_EQ(w.px[0], 0.0);
   EXPECT_DOUBLE_EQ(w.py[0], -10.0);
-  Catenary c{w.te[n] * w.tx[n], w.te[n] * w.ty[n], w.te[n], w.te[0], {}, model.Size(), mesh.num_nodes()};
+  Catenary c{w.te[n] * w.tx[n], w.te[n] * w.ty[n], w.te[n], w.te[0], {}, model.Size(), built.col.num_nodes()};
   for (int j = 0; j <= n; ++j) c.horizontal_at_nodes.push_back(w.te[j] * w.tx[j]);
   return c;
 }
