@@ -31,7 +31,7 @@ int GridPoints(const MeasuredHistory& h, double lower, double upper) {
 }  // namespace
 
 std::vector<TimeShiftScan> ScanTimeShifts(const std::vector<Experiment>& experiments, const HistorySigmas& sigmas,
-                                          Layout* layout, std::ostream* progress) {
+                                          Layout* layout, std::ostream* progress, double max_requests) {
   std::vector<TimeShiftScan> scans;
   for (size_t e = 0; e < experiments.size(); ++e) {
     const Experiment& experiment = experiments[e];
@@ -42,9 +42,11 @@ std::vector<TimeShiftScan> ScanTimeShifts(const std::vector<Experiment>& experim
     struct Pending {
       int clock;
       std::vector<size_t> histories;
-      size_t first_request, samples;  // samples: of its histories together
+      size_t first_request, samples;  // samples: of its histories together, per grid point
       int points;
       double lower, upper;
+      size_t stride = 1;  // every stride-th sample of each history (kMaxScanRequests)
+      size_t all_samples = 0;
     };
     std::vector<Pending> pending;
     std::vector<SampleRequest> requests;
@@ -58,19 +60,24 @@ std::vector<TimeShiftScan> ScanTimeShifts(const std::vector<Experiment>& experim
         it = pending.end() - 1;
       }
       it->histories.push_back(h);
-      it->samples += experiment.histories[h].time_s.size();
+      it->all_samples += experiment.histories[h].time_s.size();
       // The finest grid any of its histories asks for.
       it->points = std::max(it->points, GridPoints(experiment.histories[h], it->lower, it->upper));
     }
     if (pending.empty()) continue;
     for (Pending& p : pending) {
+      const double requested = static_cast<double>(p.points + 1) * static_cast<double>(p.all_samples);
+      p.stride = static_cast<size_t>(std::max(1.0, std::ceil(requested / max_requests)));
+      p.samples = 0;
+      for (size_t h : p.histories) p.samples += (experiment.histories[h].time_s.size() + p.stride - 1) / p.stride;
       p.first_request = requests.size();
       const double start = layout->parameters[ids[kNumCoefficients + p.clock]].start;
       for (int j = 0; j <= p.points; ++j) {
         const double s = j < p.points ? p.lower + (p.upper - p.lower) * j / (p.points - 1) : start;
         for (size_t h : p.histories) {
           const MeasuredHistory& history = experiment.histories[h];
-          for (double t : history.time_s) requests.push_back({history.quantity, t - s});
+          for (size_t i = 0; i < history.time_s.size(); i += p.stride)
+            requests.push_back({history.quantity, history.time_s[i] - s});
         }
       }
     }
@@ -87,15 +94,17 @@ std::vector<TimeShiftScan> ScanTimeShifts(const std::vector<Experiment>& experim
       Parameter& shift = layout->parameters[ids[kNumCoefficients + p.clock]];
       // Grid point j's cost: its histories' squared residuals in units of their sigmas
       // (a shared clock weighs a tension in N against a position in m).
+      // With a stride, the subsample's sum scaled to all the samples.
       auto cost_at = [&](int j) {
         size_t at = p.first_request + static_cast<size_t>(j) * p.samples;
         double sum = 0;
         for (size_t h : p.histories) {
           const MeasuredHistory& history = experiment.histories[h];
           const double sigma = sigmas.sigma[e][h];
-          for (size_t i = 0; i < history.time_s.size(); ++i, ++at) sum += std::pow((history.value[i] - model[at]) / sigma, 2);
+          for (size_t i = 0; i < history.time_s.size(); i += p.stride, ++at)
+            sum += std::pow((history.value[i] - model[at]) / sigma, 2);
         }
-        return sum;
+        return sum * static_cast<double>(p.all_samples) / static_cast<double>(p.samples);
       };
       TimeShiftScan scan;
       scan.history = experiment.name;
@@ -119,8 +128,11 @@ std::vector<TimeShiftScan> ScanTimeShifts(const std::vector<Experiment>& experim
       shift.start = scan.best_s;
       if (progress != nullptr) {
         char line[256];
-        std::snprintf(line, sizeof line, "time shift scan: %s: %d points over [%.4g, %.4g] s: start %.4g s -> %.4g s\n",
-                      scan.history.c_str(), scan.points, scan.lower_s, scan.upper_s, scan.start_s, scan.best_s);
+        char every[64] = "";
+        if (p.stride > 1) std::snprintf(every, sizeof every, " (every %zuth sample)", p.stride);
+        std::snprintf(line, sizeof line, "time shift scan: %s: %d points over [%.4g, %.4g] s%s: start %.4g s -> %.4g s\n",
+                      scan.history.c_str(), scan.points, scan.lower_s, scan.upper_s, every, scan.start_s,
+                      scan.best_s);
         *progress << line;
       }
       scans.push_back(scan);

@@ -29,13 +29,21 @@
 namespace cablefit {
 
 inline constexpr int kMaxScanPoints = 4001;
+// At most this many model samples per scanned clock (64 MB of requests, 32 MB of values):
+// a 1 kHz record of 14 s scanned over a 3.5 s period asks for 4001 x 14001 = 56 million
+// (1.3 GB); the scan then uses every k-th sample of each history (k = 14 there, still 70
+// samples a period) and scales the subsample's cost to all of them. The local solve uses
+// every sample.
+inline constexpr double kMaxScanRequests = 4e6;
 
 // TimeShiftScan (one scanned shift) is in fit/fit.h, a part of the result.
 
 // Scans every free shift of `layout` (sigmas: the starting ones, StartingSigmas) and moves its start to the scan's best point (a
 // shift the scan cannot evaluate, the model failing at the start values, keeps its start).
 // Prints one line per shift on `progress` (may be null).
+// max_requests: the subsampling budget per clock (tests lower it).
 std::vector<TimeShiftScan> ScanTimeShifts(const std::vector<Experiment>& experiments, const HistorySigmas& sigmas,
-                                          Layout* layout, std::ostream* progress);
+                                          Layout* layout, std::ostream* progress,
+                                          double max_requests = kMaxScanRequests);
 
 }  // namespace cablefit

@@ -102,6 +102,28 @@ TEST(BundledExperiments, WardRubberPayoutSynthetic) {
                        "top_tension_N");
 }
 
+// The project's first measured record: 1 kHz, windowed to the first 14 s so that every
+// sample stays inside the case's 28 s at any shift of its one-period range.
+TEST(BundledExperiments, LindahlMeasuredRecord) {
+  const Experiment e = ReadBundled("lindahl_T3.5s");
+  EXPECT_EQ(e.case_path, kSourceDir + "/data/cases/lindahl_T3.5s.toml");
+  EXPECT_EQ(e.spec.end0, EndKind::kAnchor);
+  EXPECT_TRUE(e.spec.seabed.present);
+  ASSERT_EQ(e.histories.size(), 1u);
+  const MeasuredHistory& h = e.histories[0];
+  EXPECT_EQ(h.quantity, Quantity::kTopTension);
+  EXPECT_EQ(h.file, kSourceDir + "/data/lindahl/top_tension_T3.5s_R0.2m.csv");
+  ASSERT_EQ(h.time_s.size(), 14000u);  // 0 to 14 s every 1 ms; the record has no t = 7.500 s
+  EXPECT_DOUBLE_EQ(h.time_s.front(), 0.0);
+  EXPECT_DOUBLE_EQ(h.value.front(), 50.556453);
+  EXPECT_DOUBLE_EQ(h.time_s.back(), 14.0);
+  EXPECT_FALSE(IsGiven(h.sigma));  // estimated
+  EXPECT_TRUE(h.fit_time_shift);
+  EXPECT_EQ(h.time_shift_lower_s, -14.0);
+  EXPECT_EQ(h.time_shift_upper_s, -10.5);
+  EXPECT_LE(h.time_s.back() - h.time_shift_lower_s, e.spec.numerics.duration_s);
+}
+
 TEST(BundledExperiments, WardNylonReelInSyntheticConvertsLbfToNewtons) {
   const Experiment e = ReadBundled("ward_nylon_reelin_synthetic");
   EXPECT_EQ(e.spec.name, "ward_nylon_reelin");

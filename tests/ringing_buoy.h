@@ -16,7 +16,7 @@
 
 namespace cablefit::testing {
 
-inline Experiment RingingBuoy(double clock_offset_s, unsigned seed) {
+inline Experiment RingingBuoy(double clock_offset_s, unsigned seed, int samples = 100) {
   Experiment e;
   e.name = "buoy";
   e.spec = ReadCaseFile(DataPath("data/cases/meggitt_nylon_buoy_relaxation.toml"));
@@ -30,7 +30,7 @@ inline Experiment RingingBuoy(double clock_offset_s, unsigned seed) {
   h.label = "anchor tension";
   h.quantity = Quantity::kTopTension;
   h.file = "(simulated)";
-  for (int k = 0; k < 100; ++k) h.time_s.push_back(0.1 + 0.85 * k / 99);
+  for (int k = 0; k < samples; ++k) h.time_s.push_back(0.1 + 0.85 * k / (samples - 1));
   std::vector<SampleRequest> requests;
   for (double t : h.time_s) requests.push_back({h.quantity, t - clock_offset_s});
   h.value = SampleModel(e.spec, truth, requests).value;

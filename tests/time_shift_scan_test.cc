@@ -12,6 +12,9 @@
 #include <vector>
 
 #include "fit/fit.h"
+#include "fit/parameter_layout.h"
+#include "fit/sigma_estimate.h"
+#include "fit/time_shift_scan.h"
 #include "tests/ringing_buoy.h"
 
 namespace cablefit {
@@ -23,8 +26,8 @@ constexpr double kOffset_s = 0.03;
 
 // The ringing buoy (tests/ringing_buoy.h) on a clock `kOffset_s` ahead, its shift free in
 // [-0.1, 0.1] s from 0.
-Experiment BuoyExperiment() {
-  Experiment e = testing::RingingBuoy(kOffset_s, 21);
+Experiment BuoyExperiment(int samples = 100) {
+  Experiment e = testing::RingingBuoy(kOffset_s, 21, samples);
   MeasuredHistory& h = e.histories[0];
   h.fit_time_shift = true;
   h.time_shift_s = 0.0;
@@ -77,6 +80,26 @@ TEST(TimeShiftScan, FindsTheOffsetTheLocalSolveAloneMisses) {
   EXPECT_LE(std::fabs(scan.best_s - kOffset_s), (scan.upper_s - scan.lower_s) / (scan.points - 1));
   EXPECT_LT(scan.best_cost, scan.start_cost);
   EXPECT_TRUE(local.time_shift_scans.empty());
+}
+
+// A dense record (4000 samples, every 0.2 ms: the grid asks for 1883 points x 4000
+// samples) scanned with a budget of 2e5 model samples (kMaxScanRequests is 4e6; a small
+// one keeps the test fast) uses every 38th sample, 106 of them, and still lands within one
+// grid step of the offset (the reference: the offset the data were made with), its best
+// cost well below the start's.
+TEST(TimeShiftScan, DenseRecordIsScannedOnASubsample) {
+  FitSettings settings;
+  settings.free = {true, false, false, false, true, false};
+  const std::vector<Experiment> experiments = {BuoyExperiment(4000)};
+  Layout layout = MakeLayout(experiments, settings);
+  const std::vector<TimeShiftScan> scans = ScanTimeShifts(experiments, StartingSigmas(experiments, layout), &layout, nullptr, 2e5);
+  ASSERT_EQ(scans.size(), 1u);
+  const TimeShiftScan& scan = scans[0];
+  // The grid (half the sample spacing) times the samples exceeds the budget 30-fold.
+  EXPECT_GT((scan.points + 1.0) * 4000, 30 * 2e5) << scan.points;
+  EXPECT_LE(std::fabs(scan.best_s - kOffset_s), (scan.upper_s - scan.lower_s) / (scan.points - 1));
+  EXPECT_GT(scan.start_cost, 5 * scan.best_cost);
+  EXPECT_GT(scan.best_cost, 0.0);
 }
 
 }  // namespace time_shift_scan_test
