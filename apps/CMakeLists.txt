@@ -6,7 +6,7 @@
 #                      apps/analysis_exec.cc), which is built with it.
 # cablefit_cli: the parser and dispatch (the one file with CLI11) and simulate, compiled once.
 add_library(cablefit_cli OBJECT cablefit_main.cc command_line.cc simulate_command.cc)
-target_link_libraries(cablefit_cli PUBLIC cablefit_sim CLI11::CLI11)
+target_link_libraries(cablefit_cli PUBLIC cablefit_sim cablefit_fit_record CLI11::CLI11)
 
 add_executable(cablefit-analysis coefficient_selection.cc fit_command.cc interrupt.cc report_command.cc report_builder.cc)
 target_link_libraries(cablefit-analysis PRIVATE cablefit_cli cablefit_fit cablefit_reports cablefit_handbook cablefit_sim)

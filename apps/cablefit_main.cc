@@ -48,7 +48,19 @@ CLI::App* AddSimulateCommand(CLI::App* app, SimulateOptions* options) {
       ->check(CLI::PositiveNumber);
   command->add_option("--rtol", options->rtol, "Override numerics.rtol (adaptive schemes)")
       ->check(CLI::Range(1e-14, 0.1));
-  command->footer("Exit codes: 0 ok, 1 usage, 2 input (case file), 3 numerical, 4 output I/O.");
+  CLI::Option* coefficients = command->add_option(
+      "--coefficients", options->coefficients_path,
+      "Predict with a fit's coefficients: FIT_DIR or FIT_DIR/fit.json; its free, identifiable values replace the "
+      "case file's where their cable or sphere group is the case's");
+  command->add_option("--cable-group", options->cable_group,
+                      "With --coefficients: the fit's cable group to take (default: the case's cable, 'cable d=... mm, "
+                      "... g/m')")
+      ->needs(coefficients);
+  command->add_option("--sphere-group", options->sphere_group,
+                      "With --coefficients: the fit's sphere group to take (default: that of a fitted experiment on "
+                      "this case file)")
+      ->needs(coefficients);
+  command->footer("Exit codes: 0 ok, 1 usage, 2 input (case file, fit.json), 3 numerical, 4 output I/O.");
   return command;
 }
 

@@ -26,6 +26,10 @@ struct SimulateOptions {
   std::string integrator;
   double step_s = 0.0;
   double rtol = 0.0;
+  // A fit's coefficients instead of the case file's (fit/fitted_coefficients.h): its
+  // fit.json or its directory; the groups to take them from (empty: the case's own).
+  std::string coefficients_path;
+  std::string cable_group, sphere_group;
 };
 
 void RunSimulate(const SimulateOptions& options, const std::string& command_line);

@@ -2,9 +2,12 @@
 #include <filesystem>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "apps/command_line.h"
 #include "apps/commands.h"
+#include "fit/fit_json.h"
+#include "fit/fitted_coefficients.h"
 #include "src/atomic_file.h"
 #include "src/case_file.h"
 #include "src/enum_names.h"
@@ -60,6 +63,12 @@ void RunSimulate(const SimulateOptions& options, const std::string& command_line
 
   CaseSpec spec = ReadCaseFile(options.case_path);
   ApplyNumericsOverrides(options, &spec);
+  std::vector<std::string> coefficient_lines;
+  if (!options.coefficients_path.empty()) {
+    std::string fit_json = options.coefficients_path;
+    if (std::filesystem::is_directory(fit_json)) fit_json = (std::filesystem::path(fit_json) / "fit.json").string();
+    coefficient_lines = ApplyFittedCoefficients(ReadFitJson(fit_json), {options.cable_group, options.sphere_group}, &spec);
+  }
   const SimulationResult result = [&] {
     try {
       return Simulate(spec);
@@ -71,6 +80,10 @@ void RunSimulate(const SimulateOptions& options, const std::string& command_line
   if (options.quiet) {
     for (const std::string& w : result.warnings) std::cerr << "cablefit: warning: " << w << '\n';
   } else {
+    if (!coefficient_lines.empty()) {
+      std::cout << "coefficients from " << options.coefficients_path << ":\n";
+      for (const std::string& line : coefficient_lines) std::cout << "  " << line << '\n';
+    }
     std::cout << FormatSummary(result);
   }
   WriteResultHdf5(result, out_path, command_line);

@@ -6,10 +6,17 @@ target_include_directories(cablefit_experiment PUBLIC ${CABLEFIT_SOURCE_DIR})
 target_link_libraries(cablefit_experiment PUBLIC cablefit_case PRIVATE tomlplusplus::tomlplusplus)
 cablefit_fuzz_coverage(cablefit_experiment)
 
+# cablefit_fit_record: fit.json read back, and its coefficients applied to a case (for
+# `cablefit simulate --coefficients`), without Ceres, so that the light `cablefit` binary
+# can link it (issue 11: simulate maps no library it does not use).
+add_library(cablefit_fit_record fit_json.cc fitted_coefficients.cc)
+target_include_directories(cablefit_fit_record PUBLIC ${CABLEFIT_SOURCE_DIR})
+target_link_libraries(cablefit_fit_record PUBLIC cablefit_experiment cablefit_sim PRIVATE nlohmann_json::nlohmann_json)
+
 # cablefit_fit: parameter identification; depends on the readers, the simulator library
 # and Ceres.
-add_library(cablefit_fit active_set.cc chi_square.cc experiment_cost.cc fit.cc fit_json.cc fit_output.cc fit_problem.cc goodness_of_fit.cc bootstrap.cc local_solve.cc multi_start.cc profile_likelihood.cc
+add_library(cablefit_fit active_set.cc chi_square.cc experiment_cost.cc fit.cc fit_output.cc fit_problem.cc goodness_of_fit.cc bootstrap.cc local_solve.cc multi_start.cc profile_likelihood.cc
             numeric_experiment_cost.cc parameter_layout.cc sigma_estimate.cc student_t.cc time_shift_scan.cc uncertainty.cc)
 cablefit_numeric_sources(experiment_cost.cc uncertainty.cc)
 target_include_directories(cablefit_fit PUBLIC ${CABLEFIT_SOURCE_DIR})
-target_link_libraries(cablefit_fit PUBLIC cablefit_experiment cablefit_sim Ceres::ceres PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+target_link_libraries(cablefit_fit PUBLIC cablefit_fit_record cablefit_experiment cablefit_sim Ceres::ceres PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)

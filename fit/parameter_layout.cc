@@ -1,6 +1,8 @@
 // Parameters, groups, start values and bounds of a joint fit (see parameter_layout.h).
 #include "fit/parameter_layout.h"
 
+#include "fit/fitted_coefficients.h"
+
 #include <cmath>
 #include <map>
 #include <utility>
@@ -15,9 +17,7 @@ double TypicalScale(const std::string& /*coefficient*/, double start) {
 }
 
 std::string CableGroup(const Experiment& e) {
-  if (!e.cable_group.empty()) return e.cable_group;
-  return "cable d=" + FormatNumber(e.spec.cable.diameter_m * 1000, 4) + " mm, " +
-         FormatNumber(e.spec.cable.mass_per_length_kg_m * 1000, 4) + " g/m";
+  return e.cable_group.empty() ? DefaultCableGroup(e.spec.cable) : e.cable_group;
 }
 
 std::string SphereGroup(const Experiment& e) {

@@ -103,6 +103,43 @@ TEST_F(CliTest, SimulatesABundledCaseEndToEnd) {
   EXPECT_TRUE(Temporaries().empty());
 }
 
+// A prediction with a fit's coefficients (issue 12): the rubber payout's fitted EA and CD
+// replace the case file's in `simulate CASE --coefficients FIT_DIR` (the fit's experiment
+// runs on that very case file, so its sphere group is the case's); the summary says what was
+// applied, and the fit.json is an input of the result. A case on another cable gets an
+// input error that names the groups.
+TEST_F(CliTest, SimulateWithAFitsCoefficients) {
+  REQUIRE_BINARY();
+  const json fit = FitRubberPayout("payout_fit");
+  ASSERT_FALSE(fit.is_null());
+  std::string ea, cd;
+  for (const json& p : fit["parameters"]) {
+    if (p["coefficient"] == "EA") ea = FormatNumber(p["value"].get<double>());
+    if (p["coefficient"] == "CD") cd = FormatNumber(p["value"].get<double>());
+  }
+  const std::string payout = CABLEFIT_SOURCE_DIR "/data/cases/ward_rubber_payout.toml";
+  const fs::path out = dir_ / "predicted.h5", csv = dir_ / "predicted.csv";
+  const CommandResult r = RunCablefit("simulate " + ShellQuote(payout) + " --coefficients payout_fit --out " +
+                                      ShellQuote(out.string()) + " --csv " + ShellQuote(csv.string()));
+  ASSERT_EQ(r.exit_code, kExitOk) << r.out << r.err;
+  EXPECT_NE(r.out.find("EA [cable d=4.04 mm, 13.7 g/m]: 9 -> " + ea + " N (fitted)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("CD [sphere of ward_rubber_payout_synthetic]: 0.5 -> " + cd + " 1 (fitted)"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("CLm [sphere of ward_rubber_payout_synthetic]: fixed in the fit"), std::string::npos) << r.out;
+  std::ifstream in(csv);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("payout_fit/fit.json"), std::string::npos) << "the fit.json is an input:\n" << text.substr(0, 600);
+
+  const std::string reelin = CABLEFIT_SOURCE_DIR "/data/cases/ward_nylon_reelin.toml";
+  const CommandResult other = RunCablefit("simulate " + ShellQuote(reelin) + " --coefficients payout_fit/fit.json --out x.h5");
+  EXPECT_EQ(other.exit_code, kExitInput) << other.out << other.err;
+  EXPECT_NE(other.err.find("no fitted coefficient"), std::string::npos) << other.err;
+  EXPECT_NE(other.err.find("'cable d=4.04 mm, 13.7 g/m'"), std::string::npos) << other.err;
+  EXPECT_NE(other.err.find("this case's cable group is 'cable d=1.5 mm, 1.18 g/m'"), std::string::npos) << other.err;
+  EXPECT_FALSE(fs::exists(dir_ / "x.h5"));
+}
+
 TEST_F(CliTest, DivergingRunExitsNumericalAndWritesNothing) {
   REQUIRE_BINARY();
   // RK4 at a 0.01 s step on the nylon reel-in is ~6x beyond its stability limit.
