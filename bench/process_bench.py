@@ -1,0 +1,98 @@
+#!/usr/bin/python3
+"""Whole-process benchmark of every bundled case, as a user runs it (issue 16).
+
+For `cablefit --version` (the start-up row) and each case file in data/cases/ with its own
+numerics: the median wall time of R whole processes, the cases run in alternation (one run
+of each in turn, R rounds, so that a slow minute of this machine falls on all of them),
+and the max error of the top tension against a finer run of the same case, relative to
+the reference's peak. The reference refines what the case uses: one-element cases N = 40
+nodes with BS3 at rtol 1e-10; spectral-element cases twice the elements with the case's
+own integrator (an adaptive scheme at rtol 1e-10 is impractical under the seabed's contact
+stiffness). Prints a Markdown table; docs/performance.md records its output.
+
+Usage: bench/process_bench.py [--cablefit build/apps/cablefit] [--runs 11] [--cases NAME ...]
+"""
+import argparse
+import glob
+import os
+import statistics
+import subprocess
+import tempfile
+import time
+
+import h5py
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def case_path(name):
+    return os.path.join(ROOT, "data", "cases", name + ".toml")
+
+
+def elements_of(name):
+    """The case file's numerics.elements (1 if absent): its mesh kind."""
+    with open(case_path(name)) as f:
+        for line in f:
+            key = line.split("#")[0].strip().replace(" ", "")
+            if key.startswith("elements="):
+                return int(key.split("=")[1])
+    return 1
+
+
+def top_tension(path):
+    with h5py.File(path, "r") as f:
+        return f["time_s"][:], f["top/tension_N"][:]
+
+
+def timed(cmd):
+    start = time.perf_counter()
+    proc = subprocess.run(cmd, capture_output=True, text=True)
+    return time.perf_counter() - start, proc
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--cablefit", default=os.path.join(ROOT, "build", "apps", "cablefit"))
+    p.add_argument("--runs", type=int, default=11)
+    p.add_argument("--cases", nargs="+",
+                   default=sorted(os.path.basename(c)[:-5] for c in glob.glob(os.path.join(ROOT, "data", "cases", "*.toml"))))
+    a = p.parse_args()
+    tmp = tempfile.mkdtemp(prefix="cablefit-process-bench-")
+
+    errors = {}
+    for case in a.cases:
+        out, ref = os.path.join(tmp, case + ".h5"), os.path.join(tmp, case + "_ref.h5")
+        elements = elements_of(case)
+        finer = (["--nodes", "40", "--integrator", "bs3", "--rtol", "1e-10"] if elements == 1
+                 else ["--elements", str(2 * elements)])
+        for path, extra in ((out, []), (ref, finer)):
+            _, proc = timed([a.cablefit, "simulate", case_path(case), "--out", path, "--quiet"] + extra)
+            if proc.returncode != 0:
+                raise SystemExit(f"{case} {' '.join(extra)}: {proc.stderr.strip()}")
+        (t, v), (tr, vr) = top_tension(out), top_tension(ref)
+        n = min(len(t), len(tr))
+        errors[case] = (np.max(np.abs(v[:n] - vr[:n])) / np.max(np.abs(vr[:n])), " ".join(finer))
+
+    commands = {"--version": [a.cablefit, "--version"]}
+    for case in a.cases:
+        commands[case] = [a.cablefit, "simulate", case_path(case), "--out", os.path.join(tmp, case + ".h5"), "--quiet"]
+    times = {name: [] for name in commands}
+    for _ in range(a.runs):
+        for name, cmd in commands.items():
+            seconds, proc = timed(cmd)
+            if proc.returncode != 0:
+                raise SystemExit(f"{name}: {proc.stderr.strip()}")
+            times[name].append(seconds)
+
+    print(f"| command | median wall time of {a.runs} (ms) | min (ms) | max top-tension error / peak | reference |")
+    print("|---|---|---|---|---|")
+    for name in commands:
+        median, fastest = 1e3 * statistics.median(times[name]), 1e3 * min(times[name])
+        error, reference = errors.get(name, (None, ""))
+        shown = f"{error:.2e}" if error is not None else "-"
+        print(f"| {name} | {median:.1f} | {fastest:.1f} | {shown} | {reference} |")
+
+
+if __name__ == "__main__":
+    main()
