@@ -252,7 +252,7 @@ void ReadCable(const Context& context, const toml::table& root, const WaterSpec&
     const double area = (cable->mass_per_length_kg_m - w / water.gravity_m_s2) / water.density_kg_m3;
     if (!(area > 0))
       s.Fail("weight_in_water_N_m", "is at least the weight in air, " +
-                                        FormatDouble(cable->mass_per_length_kg_m * water.gravity_m_s2) +
+                                        FormatNumber(cable->mass_per_length_kg_m * water.gravity_m_s2) +
                                         " N/m: the line would displace no water");
     cable->displaced_area_m2 = area;
   }

@@ -281,6 +281,11 @@ std::map<std::string, Preparation> Preparations() {
   p["B64"] = {[](W w) { w.Edit("case.toml", "bad.toml", "nodes = 10", "nodes = 10\nelements = 4"); }};
   p["B65"] = {[](W w) { w.Edit("case.toml", "bad.toml", "nodes = 10", "elements = 100\ndegree = 6"); }};
   p["B66"] = {[](W) {}};
+  p["B67"] = {[](W w) { w.Edit("case.toml", "bad.toml", "[winch]", "[seabed]\nfriction = 0.3\n\n[winch]"); }};
+  p["B68"] = {[](W w) { w.Edit("case.toml", "bad.toml", "\nCm = 1.0", "\nCm = 1.0\nweight_in_water_N_m = 0.2"); }};
+  p["B69"] = {[](W w) {
+    w.Edit("case.toml", "bad.toml", "[winch]", "[seabed]\ny_m = -2.0\nstiffness_Pa_per_m = 0\n\n[winch]");
+  }};
   p["B62"] = {[](W w) {
     w.Edit("exp.toml", "bad_exp.toml", "sigma = 0.0438",
            "sigma = 0.0438\ntime_shift = \"free\"\ntime_shift_s = 0.2\ntime_shift_range_s = [-0.1, 0.1]");
