@@ -74,9 +74,10 @@ struct CableSystem {
   // Tw = Te - p A, p = rho g (y_w - y) the pressure at the node (0 in air), A the
   // cross-section (a / e thinning, A_b for a constant one; model.md §1.1, §3 "Outputs").
   double WallTension(double te, double y, double e) const {
-    const double area = thinning == Thinning::kPoisson ? a_displaced / e : a_displaced;
-    if (!has_surface) return te + rho * g * area * y;  // the surface at y = 0 (model.md §0)
-    return te - rho * g * std::max(surface_y - y, 0.0) * area;
+    const bool thin = thinning == Thinning::kPoisson;
+    // The surface at y = 0 (model.md §0), in the order of operations it always had.
+    if (!has_surface) return thin ? te + rho * g * a_displaced * y / e : te + rho * g * a_displaced * y;
+    return te - rho * g * std::max(surface_y - y, 0.0) * (thin ? a_displaced / e : a_displaced);
   }
 };
 

@@ -220,7 +220,9 @@ StaticSolution SolveStatics(const CableModel<double>& model, double t, const Vec
     const double mx = sys.mass + model.coefficients().CLm * sys.rho * sys.volume;
     const bool weak = sys.options.sphere_node == SphereNode::kWeak;
     const double omega0 = weak ? ws.lambda * model.mesh().weight[0] : 0.0;
-    const double alpha = mx + omega0 * sys.m, beta = omega0 * model.coefficients().Cm * sys.rho * sys.a;
+    // m_a of a wholly submerged, thinning line at the sphere's node (a sphere on a chain or
+    // at the surface would carry m_a s_m phi there: src/distributed_loads.h).
+    const double alpha = mx + omega0 * sys.m, beta = omega0 * model.coefficients().Cm * sys.rho * sys.a_added_mass;
     const double nx = ws.ty[0], ny = -ws.tx[0], an = ax * nx + ay * ny;
     solution.holding_force_N = {-(alpha * ax + beta * an * nx), -(alpha * ay + beta * an * ny)};
     if (constraint == StaticConstraint::kHeldX) solution.holding_force_N[1] = 0.0;
