@@ -75,6 +75,14 @@ CableSystem MakeCableSystem(const CaseSpec& spec) {
     const double weight = std::max(std::fabs((s.m - s.rho * s.a_displaced) * s.g), 1e-3 * s.m * s.g);
     b.smoothing = IsGiven(bed.smoothing_m) ? bed.smoothing_m : 0.1 * weight / b.stiffness;
     RequirePositive(b.smoothing, where + "seabed.smoothing_m");
+    // The line starts above the floor: an end held inside it would be pushed on for ever.
+    if (spec.end0 == EndKind::kAnchor && spec.anchor.position_m[1] < bed.y_m - s.d0)
+      throw InputError(where + "anchor.position_m = [" + FormatNumber(spec.anchor.position_m[0]) + ", " +
+                       FormatNumber(spec.anchor.position_m[1]) + "] is below seabed.y_m = " + FormatNumber(bed.y_m));
+    const Vec2 top = TopMotion(spec.top).Position(0.0);
+    if (top[1] < bed.y_m)
+      throw InputError(where + "the top starts at y = " + FormatNumber(top[1]) + " m, below seabed.y_m = " +
+                       FormatNumber(bed.y_m));
   }
   s.end0 = spec.end0;
   if (spec.end0 == EndKind::kSphere) {

@@ -13,9 +13,11 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
 
 #include "src/cable_model.h"
 #include "src/cable_system.h"
+#include "src/error.h"
 #include "src/initial_state.h"
 #include "src/integrate.h"
 #include "src/schedules.h"
@@ -113,6 +115,31 @@ TEST(SeabedStatics, SmoothingAndStiffness) {
   const double soft = StaticTop(spec).tension;
   EXPECT_GT(std::fabs(soft - reference), 1e-6);
   EXPECT_LT(std::fabs(soft - reference), 1e-3 * reference);
+}
+
+// An end held inside the floor is an input error naming the keys (the contact would push
+// on it for ever); an anchor on it (within a diameter) is the normal case.
+TEST(SeabedInputs, EndsBelowTheFloorAreInputErrors) {
+  CaseSpec spec = LindahlAtRest(4, 4, false);
+  spec.anchor.position_m = {0.0, -0.5};
+  EXPECT_THROW(
+      {
+        try {
+          MakeCableSystem(spec);
+        } catch (const InputError& e) {
+          EXPECT_NE(std::string(e.what()).find("anchor.position_m = [0, -0.5] is below seabed.y_m = 0"),
+                    std::string::npos)
+              << e.what();
+          throw;
+        }
+      },
+      InputError);
+  spec = LindahlAtRest(4, 4, false);
+  spec.top.position_m = {32.554, -1.0};
+  EXPECT_THROW(MakeCableSystem(spec), InputError);
+  spec = LindahlAtRest(4, 4, false);
+  spec.anchor.position_m = {0.0, -0.001};  // within the chain's 2.2 mm
+  EXPECT_NO_THROW(MakeCableSystem(spec));
 }
 
 // (f) A line between two fixed points, its middle lying on the floor through the anchor,
