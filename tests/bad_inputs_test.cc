@@ -283,6 +283,7 @@ std::map<std::string, Preparation> Preparations() {
   p["B66"] = {[](W) {}};
   p["B67"] = {[](W w) { w.Edit("case.toml", "bad.toml", "[winch]", "[seabed]\nfriction = 0.3\n\n[winch]"); }};
   p["B68"] = {[](W w) { w.Edit("case.toml", "bad.toml", "\nCm = 1.0", "\nCm = 1.0\nweight_in_water_N_m = 0.2"); }};
+  p["B70"] = {[](W) {}};
   p["B69"] = {[](W w) {
     w.Edit("case.toml", "bad.toml", "[winch]", "[seabed]\ny_m = -2.0\nstiffness_Pa_per_m = 0\n\n[winch]");
   }};

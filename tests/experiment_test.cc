@@ -105,7 +105,7 @@ TEST(BundledExperiments, WardRubberPayoutSynthetic) {
 // The project's first measured record: 1 kHz, windowed to the first 14 s so that every
 // sample stays inside the case's 28 s at any shift of its one-period range.
 TEST(BundledExperiments, LindahlMeasuredRecord) {
-  const Experiment e = ReadBundled("lindahl_T3.5s");
+  const Experiment e = ReadBundled("not_yet_fitted/lindahl_T3.5s");
   EXPECT_EQ(e.case_path, kSourceDir + "/data/cases/lindahl_T3.5s.toml");
   EXPECT_EQ(e.spec.end0, EndKind::kAnchor);
   EXPECT_TRUE(e.spec.seabed.present);
