@@ -94,7 +94,7 @@ class ActiveSet {
 
 ActiveSetSolve SolveWithActiveSet(FitProblem& fit, const ceres::Solver::Options& options,
                                   const StopRequestWatcher& stop, bool release_at_end, std::ostream* progress,
-                                  std::vector<std::string>* warnings) {
+                                  std::vector<std::string>* warnings, CostRoughnessWatcher* roughness) {
   ActiveSet set(fit, options.num_threads);
   ActiveSetSolve solve;
   {  // The start: hold what sits on a bound with the gradient pushing outward.
@@ -123,7 +123,18 @@ ActiveSetSolve SolveWithActiveSet(FitProblem& fit, const ceres::Solver::Options&
                             [&](std::size_t w) { return set.GradientInSolve(watched_ids[w]); });
     ceres::Solver::Options round_options = options;
     round_options.callbacks.push_back(&touch);
+    if (roughness != nullptr) {
+      roughness->Reset();
+      round_options.callbacks.push_back(roughness);
+    }
     ceres::Solve(round_options, fit.problem(), &solve.summary);
+    solve.stopped_on_roughness = roughness != nullptr && roughness->fired() && !touch.stalled() &&
+                                 solve.summary.termination_type == ceres::USER_SUCCESS;
+    if (solve.stopped_on_roughness) {  // an optimum to within the noise: converged, as far as it can
+      solve.summary.termination_type = ceres::CONVERGENCE;
+      solve.summary.message = "a step's predicted gain fell below the cost's roughness (" +
+                              FormatNumber(roughness->roughness(), 3) + ")";
+    }
     if (round == 0) solve.first_cost = solve.summary.initial_cost;
     solve.iterations += static_cast<int>(solve.summary.iterations.size()) - 1;
     // Stopped by a request (not by convergence that a late request merely followed).

@@ -24,13 +24,15 @@ struct ActiveSetSolve {
   // False if holds and releases did not settle within 2 n + 2 rounds (n free parameters).
   bool settled = true;
   std::vector<bool> held_at_bound;  // per parameter of the layout, at the end
+  bool stopped_on_roughness = false;  // the last solve ended by the roughness watcher
 };
 
 // Solves fit's problem (built) from its current values with options (plus the watcher).
 // release_at_end: the final pass, which releases parameters the data pull inward.
 // Progress lines go to progress (if not null); a set that did not settle adds a warning.
+// roughness (may be null): a watcher of a rough cost; a solve it ends counts as converged.
 ActiveSetSolve SolveWithActiveSet(FitProblem& fit, const ceres::Solver::Options& options,
                                   const StopRequestWatcher& stop, bool release_at_end, std::ostream* progress,
-                                  std::vector<std::string>* warnings);
+                                  std::vector<std::string>* warnings, CostRoughnessWatcher* roughness = nullptr);
 
 }  // namespace cablefit

@@ -92,8 +92,8 @@ struct Context {
 
 const std::vector<std::string_view> kHistoryKeys = {
     "label",       "file",     "quantity", "column", "time_column", "headerless",   "time_units",
-    "value_units", "window_s", "sigma",    "sort",   "time_shift",  "time_shift_s", "time_shift_range_s",
-    "provenance"};
+    "value_units", "window_s", "value_window", "sigma", "sort", "time_shift", "time_shift_s",
+    "time_shift_range_s", "provenance"};
 
 // An array of two finite numbers, the first below the second (window_s,
 // time_shift_range_s); `form` describes it in the message, e.g. "[from, to] in seconds".
@@ -189,6 +189,11 @@ MeasuredHistory ReadHistory(const Context& context, const toml::table& table, st
   // Window, checked for its form before the data are read.
   std::optional<std::pair<double, double>> window;
   if (s.Has("window_s")) window = IncreasingPair(s, "window_s", "[from, to] in seconds");
+  // Value window, in the column's units like sigma: keeps the samples of one regime (the
+  // taut part of a mooring line's cycle, docs/mooring.md).
+  std::optional<std::pair<double, double>> value_window;
+  if (s.Has("value_window"))
+    value_window = IncreasingPair(s, "value_window", "[from, to] in the value column's units");
 
   // Time shift: the history's own, else the experiment's clock.
   const ShiftKeys own = ReadShiftKeys(s);
@@ -212,16 +217,26 @@ MeasuredHistory ReadHistory(const Context& context, const toml::table& table, st
   }
   history.warnings = std::move(csv.warnings);
   std::vector<unsigned> lines;
+  std::size_t in_time_window = 0;
   for (std::size_t i = 0; i < csv.time_s.size(); ++i) {
     if (window && (csv.time_s[i] < window->first || csv.time_s[i] > window->second)) continue;
+    ++in_time_window;
+    const double v = csv.value[i] / csv.value_unit.to_si;  // compared in the file's unit
+    if (value_window && (v < value_window->first || v > value_window->second)) continue;
     history.time_s.push_back(csv.time_s[i]);
     history.value.push_back(csv.value[i]);
     lines.push_back(csv.line[i]);
   }
-  if (history.time_s.empty()) {
+  if (in_time_window == 0) {
     s.Fail("window_s", "leaves no samples: the data of " + history.file + " span " +
                            FormatDouble(csv.time_s.front()) + " to " +
                            FormatDouble(csv.time_s.back()) + " s");
+  }
+  if (history.time_s.empty()) {
+    s.Fail("value_window", "leaves no samples: no value of " + history.file +
+                               (window ? " within window_s" : "") + " lies in [" +
+                               FormatDouble(value_window->first) + ", " +
+                               FormatDouble(value_window->second) + "] " + csv.value_unit.spelling);
   }
 
   // The simulation must cover the data (model time t - shift) after its end: at its start
@@ -327,7 +342,8 @@ Experiment ParseExperimentText(const std::string& text, const std::string& path)
   // model dozens of times; an implicit scheme with large steps suits stiff cases).
   {
     const TomlSection n =
-        OpenSection(path, root, "numerics", /*required=*/false, {"nodes", "elements", "degree", "integrator", "step_s"});
+        OpenSection(path, root, "numerics", /*required=*/false,
+                    {"nodes", "elements", "degree", "integrator", "step_s", "derivatives", "difference_step"});
     NumericsSpec& numerics = experiment.spec.numerics;
     ReadMesh(n, &numerics);
     if (n.Has("integrator")) {
@@ -338,6 +354,16 @@ Experiment ParseExperimentText(const std::string& text, const std::string& path)
     if (n.Has("step_s") && numerics.step_s > numerics.duration_s) {
       n.Fail("step_s", "must not exceed the case's numerics.duration_s = " +
                            FormatDouble(numerics.duration_s) + " s (" + experiment.case_path + ")");
+    }
+    experiment.derivatives.method = n.Enum<DerivativeMethod>(
+        "derivatives", {{"dual", DerivativeMethod::kDual}, {"central_differences", DerivativeMethod::kCentralDifferences}},
+        "dual", {.suggest = true});
+    if (n.Has("difference_step")) {
+      if (experiment.derivatives.method != DerivativeMethod::kCentralDifferences)
+        n.Fail("difference_step", "is the step of central differences: it needs derivatives = \"central_differences\"");
+      experiment.derivatives.relative_step = n.OptionalNumber("difference_step", TomlSection::Range::kPositive, 0.0);
+      if (!(experiment.derivatives.relative_step <= 0.1))
+        n.Fail("difference_step", "is relative to each coefficient: at most 0.1, e.g. 0.01");
     }
   }
 

@@ -22,6 +22,24 @@ const char* QuantityName(Quantity q);
 // inside it.
 inline constexpr double kFreeTimeShiftMargin_s = 0.5;
 
+// How a fit differentiates an experiment's model with respect to the coefficients
+// ([numerics] derivatives, docs/experiment-format.md). Dual numbers are exact and the
+// default. Central differences with a step well above the model's small-scale roughness
+// are for a model whose response is smooth on the scale of the coefficients' uncertainty
+// but not below it: a mooring chain's slack phase, where a change of 1e-9 in Cn grows to
+// 1e-3 N and the duals grow with it (docs/mooring.md, "The slack phase").
+enum class DerivativeMethod { kDual, kCentralDifferences };
+
+// The relative step of the central differences unless the experiment gives one: on the
+// Lindahl chain the taut part's response to a relative change of 1e-2 in Cn is ~0.1 N,
+// 10-100 times the roughness that the slack phase leaves there.
+inline constexpr double kDefaultDifferenceStep = 1e-2;
+
+struct Derivatives {
+  DerivativeMethod method = DerivativeMethod::kDual;
+  double relative_step = kDefaultDifferenceStep;  // of each coefficient (0.01 absolute for a 0)
+};
+
 struct MeasuredHistory {
   std::string file;        // the CSV file it was read from (as resolved)
   std::string label;       // unique within the experiment; default: the quantity name
@@ -66,6 +84,7 @@ struct Experiment {
   // length, the sphere group is the experiment's own.
   std::string cable_group;
   std::string sphere_group;
+  Derivatives derivatives;  // [numerics] derivatives, difference_step
 };
 
 // Reads and validates an experiment file and everything it names. Throws InputError

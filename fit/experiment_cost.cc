@@ -3,6 +3,7 @@
 
 #include <ceres/jet.h>
 
+#include <cmath>
 #include <exception>
 #include <future>
 #include <system_error>
@@ -85,6 +86,10 @@ void ExperimentCost::EvaluateWithDerivatives(double const* const* parameters, co
   values->assign(requests.size(), 0.0);
   derivatives->assign(requests.size(), {});
   const CaseSpec& spec = experiment_.spec;
+  if (experiment_.derivatives.method == DerivativeMethod::kCentralDifferences) {
+    DifferenceDerivatives(c, directions, requests, values, rates, derivatives);
+    return;
+  }
   // The cost of a pass grows with its Jet size K (each operation carries 1 + K numbers),
   // so each pass gets the smallest K that holds its directions, and on two threads the
   // directions are split evenly: 4 as 2 + 2 (Jet2 both) rather than 3 + 1, 3 as 2 + 1.
@@ -121,6 +126,69 @@ void ExperimentCost::EvaluateWithDerivatives(double const* const* parameters, co
   }
   other.get();  // rethrows the other chunk's failure; waits for it in any case
   if (failure) std::rethrow_exception(failure);
+}
+
+void ExperimentCost::DifferenceDerivatives(const double coefficients[kNumCoefficients],
+                                           const std::vector<int>& directions,
+                                           const std::vector<SampleRequest>& requests, std::vector<double>* values,
+                                           std::vector<double>* rates,
+                                           std::vector<std::array<double, kNumCoefficients>>* derivatives) const {
+  // The points: the centre, then c_k + h and c_k - h for each direction k, h relative to
+  // c_k. Every coefficient is >= 0, so where c_k - h would be negative the difference is
+  // a forward one from the centre.
+  struct Point {
+    std::array<double, kNumCoefficients> c;
+  };
+  std::vector<Point> points(1);
+  std::copy_n(coefficients, kNumCoefficients, points[0].c.begin());
+  std::vector<double> steps;
+  std::vector<bool> central;
+  for (int k : directions) {
+    const double h = experiment_.derivatives.relative_step * (coefficients[k] != 0.0 ? std::fabs(coefficients[k]) : 0.01);
+    Point up = points[0], down = points[0];
+    up.c[k] += h;
+    down.c[k] -= h;
+    steps.push_back(h);
+    central.push_back(down.c[k] >= 0.0);
+    points.push_back(up);
+    if (central.back()) points.push_back(down);
+  }
+  std::vector<ModelSamples<double>> samples(points.size());
+  auto run = [&](std::size_t i) {
+    const auto& c = points[i].c;
+    samples[i] = SampleModel(experiment_.spec, Coefficients<double>{c[0], c[1], c[2], c[3], c[4], c[5]}, requests);
+  };
+  // On two threads (a fit with a thread to spare): the odd points on the other one. Each
+  // point is its own simulation, so the split does not change a bit.
+  std::future<void> other;
+  if (parallel_directions_ && points.size() > 1) {
+    try {
+      other = std::async(std::launch::async, [&] {
+        for (std::size_t i = 1; i < points.size(); i += 2) run(i);
+      });
+    } catch (const std::system_error&) {  // no thread to be had: all of them here
+    }
+  }
+  std::exception_ptr failure;
+  try {
+    for (std::size_t i = 0; i < points.size(); ++i)
+      if (!other.valid() || i % 2 == 0) run(i);
+  } catch (...) {
+    failure = std::current_exception();
+  }
+  if (other.valid()) other.get();  // rethrows the other thread's failure
+  if (failure) std::rethrow_exception(failure);
+
+  *values = samples[0].value;
+  *rates = samples[0].time_derivative;
+  std::size_t next = 1;
+  for (std::size_t d = 0; d < directions.size(); ++d) {
+    const ModelSamples<double>& up = samples[next++];
+    const ModelSamples<double>& down = central[d] ? samples[next++] : samples[0];
+    const double width = central[d] ? 2.0 * steps[d] : steps[d];
+    for (std::size_t i = 0; i < requests.size(); ++i)
+      (*derivatives)[i][directions[d]] = (up.value[i] - down.value[i]) / width;
+  }
 }
 
 void ExperimentCost::Values(double const* const* parameters, const std::vector<SampleRequest>& requests,

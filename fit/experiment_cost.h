@@ -5,9 +5,10 @@
 // Parameter blocks, all of size 1: the six coefficients EA, Cn, Ct, Cm, CD, CLm (in that
 // order; shared with other experiments by passing the same pointers), then one time shift
 // per clock (HistoryClocks, fit/experiment.h: one for the histories on the experiment's
-// clock, one for each history with its own), each in units of its scale (p = scale u). Jacobians are exact: dual numbers
-// (ceres::Jet) through the simulation for the coefficients Ceres asks for, the dense
-// output's time derivative for the shifts. Evaluate never throws:
+// clock, one for each history with its own), each in units of its scale (p = scale u).
+// Jacobians: dual numbers (ceres::Jet) through the simulation for the coefficients Ceres
+// asks for (exact), or central differences where the experiment asks for them
+// ([numerics] derivatives); the dense output's time derivative for the shifts. Evaluate never throws:
 // a failed simulation (e.g. an unphysical trial step) returns false, which Ceres treats
 // as an unsuccessful step, and its message is kept for the report.
 #pragma once
@@ -73,6 +74,12 @@ class ExperimentCost final : public ceres::CostFunction {
                                const std::array<bool, 6>& wanted, std::vector<double>* values,
                                std::vector<double>* rates,
                                std::vector<std::array<double, 6>>* derivatives) const;
+  // The same by central differences of simulations in double (Derivatives, fit/experiment.h),
+  // the values and time derivatives from the centre's.
+  void DifferenceDerivatives(const double coefficients[kNumCoefficients], const std::vector<int>& directions,
+                             const std::vector<SampleRequest>& requests, std::vector<double>* values,
+                             std::vector<double>* rates,
+                             std::vector<std::array<double, kNumCoefficients>>* derivatives) const;
   int HistoryOf(int residual) const {
     return static_cast<int>(std::upper_bound(offsets_.begin(), offsets_.end(), residual) - offsets_.begin()) - 1;
   }

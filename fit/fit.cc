@@ -24,6 +24,7 @@
 #include "fit/parameter_layout.h"
 #include "fit/profile_likelihood.h"
 #include "fit/sigma_estimate.h"
+#include "fit/cost_roughness.h"
 #include "fit/solver_callbacks.h"
 #include "fit/time_shift_scan.h"
 #include "fit/uncertainty.h"
@@ -309,6 +310,18 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
   if (!result.converged && !result.interrupted)
     result.warnings.push_back("the fit did not converge (" + local.solve.summary.message +
                               "): the standard errors and intervals of these parameters are not valid");
+  result.cost_roughness = local.cost_roughness;
+  result.stopped_on_roughness = local.solve.stopped_on_roughness;
+  // cost = 1/2 sum r^2: a change of epsilon is sqrt(2 epsilon) standard errors along one
+  // parameter, which is how well a rough cost locates its optimum; below 0.01 of one (a
+  // smooth cost, whose "roughness" is its curvature over the probe) that is no news.
+  if (result.stopped_on_roughness && std::sqrt(2.0 * result.cost_roughness) >= 0.01) {
+    result.warnings.push_back(
+        "the cost is rough: a change of " + FormatNumber(kRoughnessProbe) + " in one scaled parameter moves it by up to " +
+        FormatNumber(result.cost_roughness, 3) + ", and the fit stopped where a step's predicted gain fell below that: "
+        "each parameter is located only to within about " + FormatNumber(std::sqrt(2.0 * result.cost_roughness), 2) +
+        " standard errors (before any allowance for autocorrelation)");
+  }
 
   const int threads = std::max(1, settings.threads);
   const Uncertainty u = EstimateUncertainty(fit, local.solve.held_at_bound, threads, sigmas, &result.warnings);

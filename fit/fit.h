@@ -134,6 +134,10 @@ struct FitResult {
   std::string termination;
   bool converged = false;
   bool interrupted = false;  // stopped by FitSettings::stop_requested (never converged)
+  // Where an experiment asks for central differences: the final pass's cost roughness
+  // (fit/cost_roughness.h), and whether the solve stopped on it; NaN otherwise.
+  double cost_roughness = kNotGiven;
+  bool stopped_on_roughness = false;
   double wall_time_s = 0.0;
   // The 95% intervals are value +- interval_factor * std_error: Student's t quantile
   // t_{0.975, interval_dof} when some sigma was estimated from the residuals (dof: those

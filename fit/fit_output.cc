@@ -167,6 +167,8 @@ std::string FitJson(const FitResult& r, const std::vector<Experiment>& experimen
   doc["solver"] = {{"initial_cost", r.initial_cost}, {"final_cost", r.final_cost},
                    {"iterations", r.iterations},     {"termination", r.termination},
                    {"converged", r.converged},       {"interrupted", r.interrupted},
+                   {"cost_roughness", Number(r.cost_roughness)},
+                   {"stopped_on_roughness", r.stopped_on_roughness},
                    {"wall_time_s", r.wall_time_s}};
   json exps = json::array();
   for (const Experiment& e : experiments) {
@@ -208,7 +210,11 @@ std::string FitJson(const FitResult& r, const std::vector<Experiment>& experimen
                   {"safety", m.numerics.safety},
                   {"rtol", m.numerics.rtol},
                   {"atol", m.numerics.atol},
-                  {"smooth_strain_scale", Number(m.model.smooth_strain_scale)}};
+                  {"smooth_strain_scale", Number(m.model.smooth_strain_scale)},
+                  {"derivatives", e.derivatives.method == DerivativeMethod::kDual ? "dual" : "central_differences"},
+                  {"difference_step", e.derivatives.method == DerivativeMethod::kDual
+                                          ? json(nullptr)
+                                          : json(e.derivatives.relative_step)}};
     }
     // The inputs as they were when fitted, by absolute path and digest: a report made
     // later, or elsewhere, finds them and can tell whether they changed since.

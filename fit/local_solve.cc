@@ -3,9 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
+#include "fit/cost_roughness.h"
 #include "fit/solver_callbacks.h"
 #include "fit/time_shift_scan.h"
+#include "src/error.h"
 
 namespace cablefit {
 
@@ -47,6 +50,7 @@ LocalSolve SolveLocally(const std::vector<Experiment>& experiments, Layout layou
   StopRequestWatcher stop(settings.stop_requested);
   options.callbacks.push_back(&stop);
 
+  const bool rough = UsesCentralDifferences(experiments);
   const int passes = local.sigmas.any_estimated ? 2 : 1;
   for (int pass = 0; pass < passes; ++pass) {
     const bool final_pass = pass + 1 == passes;
@@ -54,6 +58,15 @@ LocalSolve SolveLocally(const std::vector<Experiment>& experiments, Layout layou
     if (progress != nullptr && passes > 1)
       *progress << (pass == 0 ? "pass 1: sigma from 1% of each history's range\n"
                               : "pass 2: sigma estimated from the pass-1 residuals\n");
+    // A model the experiments call rough: its cost's roughness in this pass's units.
+    std::unique_ptr<CostRoughnessWatcher> roughness;
+    if (rough) {
+      roughness = std::make_unique<CostRoughnessWatcher>(MeasureCostRoughness(fit, options.num_threads));
+      if (progress != nullptr)
+        *progress << "cost roughness " << FormatNumber(roughness->roughness(), 3) << " (the largest change of "
+                  << "the cost under a change of " << FormatNumber(kRoughnessProbe) << " in one scaled parameter)\n";
+      if (final_pass) local.cost_roughness = roughness->roughness();
+    }
     ceres::Solver::Options pass_options = options;
     // A pass that only prepares the sigma estimate stops at a relative cost change of
     // 1e-5 per iteration instead of 1e-8. That is the floor of what it can resolve: the
@@ -63,7 +76,7 @@ LocalSolve SolveLocally(const std::vector<Experiment>& experiments, Layout layou
     // (1/sqrt(2 n), 4% for n = 300), and the final values by < 0.05 standard errors
     // against 1e-6 (docs/performance.md).
     if (!final_pass) pass_options.function_tolerance = std::max(options.function_tolerance, 1e-5);
-    local.solve = SolveWithActiveSet(fit, pass_options, stop, final_pass, progress, &local.warnings);
+    local.solve = SolveWithActiveSet(fit, pass_options, stop, final_pass, progress, &local.warnings, roughness.get());
     local.iterations += local.solve.iterations;
     local.active_set_settled = local.active_set_settled && local.solve.settled;
     if (local.solve.first_cost < 0 || !std::isfinite(local.solve.first_cost)) {

@@ -33,6 +33,9 @@ struct LocalSolve {
   std::vector<std::string> warnings;
   int iterations = 0;               // of every pass
   double initial_cost = 0.0;        // at the start of the final pass, in its sigma units
+  // The final pass's cost roughness (fit/cost_roughness.h), measured where an experiment
+  // asks for central differences; NaN otherwise.
+  double cost_roughness = kNotGiven;
   bool interrupted = false;
   bool active_set_settled = true;
   bool converged = false;

@@ -75,6 +75,30 @@ class StopRequestWatcher : public ceres::IterationCallback {
   const std::atomic<bool>* stop_;
 };
 
+// Ends a solve on a rough cost (fit/cost_roughness.h) once a step's predicted gain, the
+// quadratic model's cost change cost_change / relative_decrease, falls below the cost's
+// roughness: such a step's outcome is noise, and the point is an optimum to within it.
+// Inactive for a roughness of 0 or NaN (a smooth cost, or one not measured).
+class CostRoughnessWatcher : public ceres::IterationCallback {
+ public:
+  explicit CostRoughnessWatcher(double roughness) : roughness_(roughness) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    if (s.iteration == 0 || !s.step_is_valid || !(roughness_ > 0.0)) return ceres::SOLVER_CONTINUE;
+    if (s.relative_decrease == 0.0 || !std::isfinite(s.relative_decrease)) return ceres::SOLVER_CONTINUE;
+    const double predicted = s.cost_change / s.relative_decrease;
+    if (!(std::fabs(predicted) < roughness_)) return ceres::SOLVER_CONTINUE;
+    fired_ = true;
+    return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+  }
+  double roughness() const { return roughness_; }
+  bool fired() const { return fired_; }
+  void Reset() { fired_ = false; }
+
+ private:
+  double roughness_;
+  bool fired_ = false;
+};
+
 class ProgressPrinter : public ceres::IterationCallback {
  public:
   explicit ProgressPrinter(std::ostream* out) : out_(out) {}

@@ -296,9 +296,14 @@ template <typename S>
       ldvx[k] = dvx;
       ldvy[k] = dvy;
       S eps = LawStrain<S>(le[k], opt.law);
-      if (opt.axial_damping_Ns > 0)  // Kelvin–Voigt: c_v de/dt, de/dt = t . D V / lambda
+      const bool damped = opt.axial_damping_Ns > 0;
+      const bool damped_when_slack = damped && opt.axial_damping_when_slack;
+      // Kelvin–Voigt: c_v de/dt, de/dt = t . D V / lambda; before compression handling
+      // (a slack segment is undamped) unless the case asks for it also when slack.
+      if (damped && !damped_when_slack)
         eps += (opt.axial_damping_Ns / c_.EA) * (ltx[k] * dvx + lty[k] * dvy) * inv_lambda;
-      const S te = c_.EA * CompressionHandled<S>(eps, opt.compression, sys_.smooth_delta);
+      S te = c_.EA * CompressionHandled<S>(eps, opt.compression, sys_.smooth_delta);
+      if (damped_when_slack) te += opt.axial_damping_Ns * (ltx[k] * dvx + lty[k] * dvy) * inv_lambda;
       lte[k] = te;
       lfx[k] = te * ltx[k];
       lfy[k] = te * lty[k];

@@ -447,7 +447,7 @@ void ReadInitial(const Context& context, const toml::table& root, const Vec2& to
 void ReadModel(const Context& context, const toml::table& root, ModelOptions* model) {
   const TomlSection s = OpenSection(context.file, root, "model", false,
                    {"law", "compression", "smooth_strain_scale", "axial_damping_Ns",
-                    "rotation_term", "sphere_node"});
+                    "axial_damping_when_slack", "rotation_term", "sphere_node"});
   model->law = s.Enum<ConstitutiveLaw>(
       "law", {{"P", ConstitutiveLaw::kPaper}, {"L", ConstitutiveLaw::kLinear}}, "P");
   std::string compression;
@@ -461,6 +461,7 @@ void ReadModel(const Context& context, const toml::table& root, ModelOptions* mo
         s.OptionalNumber("smooth_strain_scale", Range::kPositive, model->smooth_strain_scale);
   }
   model->axial_damping_Ns = s.OptionalNumber("axial_damping_Ns", Range::kNonNegative, 0.0);
+  model->axial_damping_when_slack = s.Bool("axial_damping_when_slack", false);
   model->rotation_term = s.Bool("rotation_term", true);
   model->sphere_node = s.Enum<SphereNode>(
       "sphere_node", {{"weak", SphereNode::kWeak}, {"strong", SphereNode::kStrong}}, "weak");

@@ -155,6 +155,10 @@ struct ModelOptions {
   // to exp(-1000) when taut and the rubber and nylon cases need no tuning (model.md §5).
   double smooth_strain_scale = kNotGiven;
   double axial_damping_Ns = 0.0;  // Kelvin-Voigt c_v de/dt, added before compression handling
+  // The damping force c_v de/dt also acts in a slack segment (added after compression
+  // handling, as MoorDyn does): a slack stretch is then still dissipative, which keeps a
+  // chain's snap from amplifying round-off (docs/mooring.md, "The slack phase").
+  bool axial_damping_when_slack = false;
   bool rotation_term = true;      // added-mass rotation term (model.md §1.2)
   SphereNode sphere_node = SphereNode::kWeak;
 };

@@ -214,6 +214,9 @@ TEST(PaperCases, LindahlMooringChain) {
     EXPECT_DOUBLE_EQ(spec.seabed.y_m, 0.0);
     EXPECT_DOUBLE_EQ(spec.seabed.stiffness_Pa_per_m, 3e9);
     EXPECT_DOUBLE_EQ(spec.seabed.friction, 0.3);
+    EXPECT_DOUBLE_EQ(spec.seabed.friction_velocity_m_s, 0.05);
+    EXPECT_DOUBLE_EQ(spec.model.axial_damping_Ns, 1.0);
+    EXPECT_TRUE(spec.model.axial_damping_when_slack);
     EXPECT_FALSE(IsGiven(spec.seabed.smoothing_m));
     EXPECT_EQ(spec.top.kind, TopMotionKind::kHarmonic);
     EXPECT_DOUBLE_EQ(spec.top.phase_rad[0], std::numbers::pi / 2);
@@ -228,6 +231,7 @@ TEST(PaperCases, LindahlMooringChain) {
   EXPECT_EQ(plain.cable.thinning, Thinning::kPoisson);
   EXPECT_EQ(plain.cable.added_mass_area, AddedMassArea::kDisplaced);
   EXPECT_EQ(plain.top.ramp_s, 0.0);
+  EXPECT_FALSE(plain.model.axial_damping_when_slack);
 }
 
 TEST(CaseFile, CtInDiameterConventionIsDividedByPi) {

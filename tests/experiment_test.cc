@@ -103,7 +103,8 @@ TEST(BundledExperiments, WardRubberPayoutSynthetic) {
 }
 
 // The project's first measured record: 1 kHz, windowed to the first 14 s so that every
-// sample stays inside the case's 28 s at any shift of its one-period range.
+// sample stays inside the case's 28 s at any shift of its one-period range, and to the
+// taut part of each cycle (value_window).
 TEST(BundledExperiments, LindahlMeasuredRecord) {
   const Experiment e = ReadBundled("not_yet_fitted/lindahl_T3.5s");
   EXPECT_EQ(e.case_path, kSourceDir + "/data/cases/lindahl_T3.5s.toml");
@@ -113,10 +114,13 @@ TEST(BundledExperiments, LindahlMeasuredRecord) {
   const MeasuredHistory& h = e.histories[0];
   EXPECT_EQ(h.quantity, Quantity::kTopTension);
   EXPECT_EQ(h.file, kSourceDir + "/data/lindahl/top_tension_T3.5s_R0.2m.csv");
-  ASSERT_EQ(h.time_s.size(), 14000u);  // 0 to 14 s every 1 ms; the record has no t = 7.500 s
+  // 0 to 14 s every 1 ms (the record has no t = 7.500 s), those of 15 N and more: counted
+  // with numpy from the CSV.
+  ASSERT_EQ(h.time_s.size(), 8337u);
   EXPECT_DOUBLE_EQ(h.time_s.front(), 0.0);
   EXPECT_DOUBLE_EQ(h.value.front(), 50.556453);
-  EXPECT_DOUBLE_EQ(h.time_s.back(), 14.0);
+  for (double v : h.value) ASSERT_GE(v, 15.0);
+  EXPECT_EQ(e.derivatives.method, DerivativeMethod::kCentralDifferences);
   EXPECT_FALSE(IsGiven(h.sigma));  // estimated
   EXPECT_TRUE(h.fit_time_shift);
   EXPECT_EQ(h.time_shift_lower_s, -14.0);
@@ -239,6 +243,12 @@ TEST(ExperimentNumerics, OverridesAndErrors) {
   EXPECT_EQ(e.spec.numerics.nodes, 12);
   EXPECT_EQ(e.spec.numerics.integrator, IntegratorKind::kSdirk3);
   EXPECT_DOUBLE_EQ(e.spec.numerics.step_s, 0.002);
+  EXPECT_EQ(e.derivatives.method, DerivativeMethod::kDual);
+  WriteText(dir / "differences.toml",
+            head + "[numerics]\nderivatives = \"central_differences\"\ndifference_step = 0.003\n\n" + history);
+  const Experiment d = ReadExperimentFile((dir / "differences.toml").string());
+  EXPECT_EQ(d.derivatives.method, DerivativeMethod::kCentralDifferences);
+  EXPECT_DOUBLE_EQ(d.derivatives.relative_step, 0.003);
   const std::pair<std::string, std::string> bad[] = {
       {"[numerics]\nnodes = 2\n", "numerics.nodes = 2"},
       {"[numerics]\nintegrator = \"euler\"\n", "numerics.integrator"},
@@ -256,6 +266,27 @@ TEST(ExperimentNumerics, OverridesAndErrors) {
       EXPECT_NE(message.find(expected), std::string::npos) << message;
     }
   }
+}
+
+// value_window keeps the samples whose value lies in it, compared in the column's unit
+// (as sigma is given): here lbf, 1 lbf = 4.448 N, so [1, 1.05] lbf keeps 4.5 N and 4.6 N
+// and leaves 4.3 N and 4.9 N out; window_s applies first.
+TEST(ExperimentValueWindow, KeepsTheSamplesInRangeInTheColumnsUnit) {
+  const auto dir = ScratchDir("value_window");
+  WriteText(dir / "h.csv",
+            "time_s,top_tension_lbf\n0.1,0.96669\n0.2,1.01164\n0.3,1.03412\n0.4,1.10157\n0.5,1.02\n");
+  const std::string text = "[experiment]\nname = \"v\"\ncase = \"" + kSourceDir +
+                           "/data/cases/ward_rubber_payout.toml\"\n\n[[history]]\nfile = \"h.csv\"\n"
+                           "quantity = \"top_tension\"\ncolumn = \"top_tension_lbf\"\nsigma = 0.01\n"
+                           "window_s = [0.0, 0.45]\nvalue_window = [1.0, 1.05]\n";
+  WriteText(dir / "v.toml", text);
+  const Experiment e = ReadExperimentFile((dir / "v.toml").string());
+  ASSERT_EQ(e.histories.size(), 1u);
+  const MeasuredHistory& h = e.histories[0];
+  ASSERT_EQ(h.time_s.size(), 2u);
+  EXPECT_DOUBLE_EQ(h.time_s[0], 0.2);
+  EXPECT_DOUBLE_EQ(h.time_s[1], 0.3);
+  EXPECT_NEAR(h.value[0], 1.01164 * 4.4482216152605, 1e-12);
 }
 
 // [experiment]'s time_shift keys are one clock for every history that gives none of its

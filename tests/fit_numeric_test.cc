@@ -24,6 +24,7 @@
 #include "fit/fit.h"
 #include "src/model_sampler.h"
 #include "fit/numeric_experiment_cost.h"
+#include "fit/solver_callbacks.h"
 #include "src/case_file.h"
 #include "tests/test_support.h"
 
@@ -118,6 +119,103 @@ TEST(NumericJacobian, WrapperKeepsTheInnerCostsErrors) {
   std::vector<double> r(inner->num_residuals());
   EXPECT_FALSE(wrapped->Evaluate(blocks, r.data(), nullptr));
   EXPECT_FALSE(inner->last_error().empty());
+}
+
+// [numerics] derivatives = "central_differences" (fit/experiment.h): the cost's own
+// difference Jacobian against its dual one at the payout's start values. A central
+// difference with h = 1e-3 c errs by ~(h k)^2 / 6 relative (k the column's relative
+// nonlinearity, a few here) plus the residuals' round-off over h: 1e-4 of the column's
+// largest entry bounds both (measured: 1e-6 to 2e-5). At Ct = 0 the difference is a
+// forward one from the centre (no negative Ct is simulated), h = 1e-3 x 0.01, which errs
+// by ~h k / 2: measured 1.2e-3 of the column, bounded by 3e-3.
+double WorstColumnError(const Experiment& dual, const Experiment& differences, int column) {
+  const ExperimentCost exact(dual, {dual.histories[0].sigma});
+  const ExperimentCost numeric(differences, {differences.histories[0].sigma});
+  const CableSpec& c = dual.spec.cable;
+  double params[7] = {c.EA_N, c.Cn, c.Ct, c.Cm, dual.spec.sphere.CD, dual.spec.sphere.CLm, 0.0};
+  const double* blocks[7];
+  for (int k = 0; k < 7; ++k) blocks[k] = &params[k];
+  const int m = exact.num_residuals();
+  std::vector<double> r(m), r_numeric(m), j_exact(m), j_numeric(m);
+  double* jacobians_exact[7] = {};
+  double* jacobians_numeric[7] = {};
+  jacobians_exact[column] = j_exact.data();
+  jacobians_numeric[column] = j_numeric.data();
+  EXPECT_TRUE(exact.Evaluate(blocks, r.data(), jacobians_exact));
+  EXPECT_TRUE(numeric.Evaluate(blocks, r_numeric.data(), jacobians_numeric));
+  double worst = 0, largest = 0;
+  for (int i = 0; i < m; ++i) {
+    // The centre is a simulation in double, the dual pass's values are its Jets' real
+    // parts: the same equations in other arithmetic (measured: 2e-10 relative).
+    EXPECT_NEAR(r_numeric[i], r[i], 1e-9 * std::fabs(r[i]) + 1e-14) << "residual " << i;
+    worst = std::max(worst, std::fabs(j_numeric[i] - j_exact[i]));
+    largest = std::max(largest, std::fabs(j_exact[i]));
+  }
+  EXPECT_GT(largest, 0.0);
+  return worst / largest;
+}
+
+TEST(CentralDifferences, JacobianMatchesTheDualOne) {
+  Experiment dual = NoiseFreePayout();
+  Experiment differences = dual;
+  differences.derivatives = {DerivativeMethod::kCentralDifferences, 1e-3};
+  for (int column : {0, 2, 4}) {  // EA, Ct, CD (the fit's free set: the data barely see Cn)
+    const double error = WorstColumnError(dual, differences, column);
+    EXPECT_LT(error, 1e-4) << "column " << column;
+    std::printf("column %d: %.1e\n", column, error);
+  }
+  dual.spec.cable.Ct = 0.0;
+  differences.spec.cable.Ct = 0.0;
+  const double forward = WorstColumnError(dual, differences, 2);
+  EXPECT_LT(forward, 3e-3);
+  std::printf("Ct = 0, forward: %.1e\n", forward);
+}
+
+// A fit by differences on the smooth payout ends where the exact one does (1e-6, as the
+// wrapper's test above) and measures its cost's "roughness" as what it is on a smooth
+// cost, the curvature over the probe, C'' d^2 / 2 ~ 1e-12 C'' (measured 3e-8 at a start
+// cost of 175): the watcher may end the solve at that predicted gain, 2e-4 standard
+// errors, and the fit does not call the cost rough.
+TEST(CentralDifferences, SmoothFitMeasuresNoRoughness) {
+  Experiment e = NoiseFreePayout();
+  double exact_s = 0, differences_s = 0;
+  const FitResult exact = FitPayout(e, false, &exact_s);
+  e.derivatives = {DerivativeMethod::kCentralDifferences, 1e-3};
+  const FitResult differences = FitPayout(e, false, &differences_s);
+  EXPECT_TRUE(differences.converged) << differences.termination;
+  ASSERT_TRUE(IsGiven(differences.cost_roughness));
+  EXPECT_LT(differences.cost_roughness, 1e-6);
+  EXPECT_LT(differences.final_cost, 1e-10);
+  for (const std::string& w : differences.warnings) EXPECT_EQ(w.find("rough"), std::string::npos) << w;
+  EXPECT_FALSE(IsGiven(exact.cost_roughness));  // not measured for dual derivatives
+  for (size_t i = 0; i < exact.parameters.size(); ++i) {
+    if (!exact.parameters[i].free) continue;
+    EXPECT_NEAR(differences.parameters[i].value / exact.parameters[i].value, 1.0, 1e-6) << exact.parameters[i].name;
+  }
+  std::printf("roughness %.1e at a start cost of %.3g; exact %.2f s, differences %.2f s\n", differences.cost_roughness,
+              differences.initial_cost, exact_s, differences_s);
+}
+
+// The watcher ends a solve once a step's predicted gain, cost_change / relative_decrease,
+// is below the roughness, never at iteration 0, and not at all for a roughness of NaN.
+TEST(CostRoughnessWatcher, StopsWhenThePredictedGainIsBelowTheRoughness) {
+  ceres::IterationSummary s;
+  s.iteration = 3;
+  s.step_is_valid = true;
+  s.cost_change = 0.05;
+  s.relative_decrease = 0.5;  // predicted gain 0.1
+  CostRoughnessWatcher coarse(0.2), fine(0.05), unmeasured(kNotGiven);
+  EXPECT_EQ(coarse(s), ceres::SOLVER_TERMINATE_SUCCESSFULLY);
+  EXPECT_TRUE(coarse.fired());
+  EXPECT_EQ(fine(s), ceres::SOLVER_CONTINUE);
+  EXPECT_EQ(unmeasured(s), ceres::SOLVER_CONTINUE);
+  s.cost_change = -0.05;  // a rejected step: the same prediction
+  s.relative_decrease = -0.5;
+  EXPECT_EQ(fine(s), ceres::SOLVER_CONTINUE);
+  s.iteration = 0;
+  coarse.Reset();
+  EXPECT_EQ(coarse(s), ceres::SOLVER_CONTINUE);
+  EXPECT_FALSE(coarse.fired());
 }
 
 }  // namespace fit_numeric_test

@@ -231,5 +231,44 @@ TEST(TopMotion, RampedCircleStartsAtRestAndIsSmooth) {
   }
 }
 
+// The Kelvin-Voigt damping in a slack segment (docs/case-format.md,
+// model.axial_damping_when_slack). The chain at rest, then every free node pulled halfway
+// towards the anchor (the law's strain e - 1 ~ -0.5: slack) and moving on towards it with
+// v = -r q, so that de/dt = t . D V / lambda = -r e at every point of the lower half. The
+// tension there is the smoothed law's EA delta softplus(...) ~ 0 plus, only when asked,
+// c_v de/dt = -c_v r e (a push): exact arithmetic of one right-hand side, so the tolerance
+// is the softplus's leftover, EA delta exp(-0.5 / delta) = 0, and round-off.
+double SlackTension(bool damped_when_slack, int node, double* stretch) {
+  CaseSpec spec = LindahlAtRest(4, 4, false);
+  spec.model.axial_damping_Ns = 2.0;
+  spec.model.axial_damping_when_slack = damped_when_slack;
+  testing::ModelUnderTest built(spec);
+  const StateLayout& layout = built.model.layout();
+  const double r = 0.1;  // 1/s
+  VectorX<double> y = built.init.y;
+  for (int j = 1; j < built.col.n; ++j)
+    for (int axis = 0; axis < 2; ++axis) {
+      y[layout.Position(j, axis)] *= 0.5;
+      y[layout.Velocity(j, axis)] = -r * y[layout.Position(j, axis)];
+    }
+  VectorX<double> rates(built.model.Size());
+  const CableWorkspace<double>& w = built.model.Evaluate(0.0, y.data(), rates.data());
+  *stretch = w.e[node];
+  return w.te[node];
+}
+
+TEST(SlackDamping, PushesInASlackSegmentOnlyWhenAsked) {
+  // Inside elements (an interface's tension is gathered from both sides, its stretch is
+  // not), in the lower half of 17 nodes, away from the top's element.
+  for (int node : {2, 5, 6, 10}) {
+    double e_off = 0, e_on = 0;
+    const double off = SlackTension(false, node, &e_off);
+    const double on = SlackTension(true, node, &e_on);
+    ASSERT_LT(e_off, 0.6) << "node " << node << " is not slack";
+    EXPECT_NEAR(off, 0.0, 1e-12) << "node " << node;
+    EXPECT_NEAR(on, -2.0 * 0.1 * e_on, 1e-12) << "node " << node;
+  }
+}
+
 }  // namespace seabed_test
 }  // namespace cablefit
