@@ -18,6 +18,7 @@
 #include "src/model_sampler.h"
 #include "reports/handbook.h"
 #include "reports/handbook_comparison.h"
+#include "reports/record_gaps.h"
 #include "reports/reynolds.h"
 #include "src/error.h"
 #include "src/result_writer.h"
@@ -265,21 +266,42 @@ ExperimentReport BuildExperiment(const RecordedExperiment& recorded, const Handb
       if (rh.label == h.label) sigma = rh.sigma;
     // A history the metrics cannot judge (a model with no dynamic part, a constant data
     // record) keeps NaN metrics and says why, rather than losing the whole report.
+    auto no_metrics = [&](ComparisonMetrics* out) {
+      *out = ComparisonMetrics{};
+      const double nan = std::nan("");
+      for (double* x : {&out->lag_s, &out->lag_correlation, &out->rms_error, &out->normalised_rms_error,
+                        &out->peak_error, &out->steady_state_error, &out->measured_settling_time_s,
+                        &out->computed_settling_time_s})
+        *x = nan;
+      for (SpragueGeers* sg : {&out->sprague_geers, &out->sprague_geers_raw}) *sg = {nan, nan, nan};
+      for (Russell* ru : {&out->russell, &out->russell_raw}) *ru = {nan, nan, nan};
+      out->t1 = g.t1;
+      out->t2 = g.t2;
+      out->dt = g.dt;
+    };
+    // A record with gaps (value_window): the grid would fill them by interpolation, so only
+    // the RMS error at the measured samples is computed, and the report says so.
+    const RecordGaps gaps = h.value_window_dropped > 0 ? FindGaps(h.time_s) : RecordGaps{};
+    if (gaps.count > 0)
+      warnings->push_back(experiment.name + "/" + h.label + ": the data have " + std::to_string(gaps.count) +
+                          " gap(s), the largest " + FormatNumber(gaps.largest_s, 3) +
+                          " s (value_window left out " + std::to_string(h.value_window_dropped) +
+                          " samples): the metrics that need a continuous record "
+                          "(lag, peak, settling, Sprague-Geers, Russell, extrema) are not computed; the RMS "
+                          "error is over the measured samples");
     auto compare = [&](const UniformSignal& model, const char* which, ComparisonMetrics* out) {
+      if (gaps.count > 0) {
+        no_metrics(out);
+        out->rms_error = RmsErrorAtSamples(h.time_s, h.value, model);
+        double lo = h.value.front(), hi = h.value.front();
+        for (double v : h.value) lo = std::min(lo, v), hi = std::max(hi, v);
+        out->normalised_rms_error = hi > lo ? out->rms_error / (hi - lo) : std::nan("");
+        return;
+      }
       try {
         *out = CompareHistories(data, model, OptionsFor(h.quantity, data, model, sigma));
       } catch (const InputError& e) {
-        *out = ComparisonMetrics{};
-        const double nan = std::nan("");
-        for (double* x : {&out->lag_s, &out->lag_correlation, &out->rms_error, &out->normalised_rms_error,
-                          &out->peak_error, &out->steady_state_error, &out->measured_settling_time_s,
-                          &out->computed_settling_time_s})
-          *x = nan;
-        for (SpragueGeers* sg : {&out->sprague_geers, &out->sprague_geers_raw}) *sg = {nan, nan, nan};
-        for (Russell* ru : {&out->russell, &out->russell_raw}) *ru = {nan, nan, nan};
-        out->t1 = g.t1;
-        out->t2 = g.t2;
-        out->dt = g.dt;
+        no_metrics(out);
         warnings->push_back(experiment.name + "/" + h.label + ": no metrics for the model with " + which +
                             " coefficients: " + e.what());
       }

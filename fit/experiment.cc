@@ -222,7 +222,10 @@ MeasuredHistory ReadHistory(const Context& context, const toml::table& table, st
     if (window && (csv.time_s[i] < window->first || csv.time_s[i] > window->second)) continue;
     ++in_time_window;
     const double v = csv.value[i] / csv.value_unit.to_si;  // compared in the file's unit
-    if (value_window && (v < value_window->first || v > value_window->second)) continue;
+    if (value_window && (v < value_window->first || v > value_window->second)) {
+      ++history.value_window_dropped;
+      continue;
+    }
     history.time_s.push_back(csv.time_s[i]);
     history.value.push_back(csv.value[i]);
     lines.push_back(csv.line[i]);

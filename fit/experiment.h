@@ -3,6 +3,7 @@
 // its measurement standard deviation and provenance (docs/experiment-format.md).
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,9 @@ struct MeasuredHistory {
   double ShiftUpper() const { return IsGiven(time_shift_upper_s) ? time_shift_upper_s : time_shift_s + kFreeTimeShiftMargin_s; }
   std::string provenance;
   std::vector<std::string> warnings;  // e.g. "time steps backwards at line 17; sorted"
+  // Samples inside window_s that value_window left out: the record then has gaps
+  // (reports/record_gaps.h).
+  std::size_t value_window_dropped = 0;
 };
 
 // The clock of each history of `e` as an index: the histories on the experiment's clock

@@ -1,7 +1,7 @@
 # Validation reports (issue 4). Depends on the simulator library only (src <- reports);
 # apps/ joins fit outputs and reports.
 # cablefit_metrics: phase, amplitude, Sprague-Geers and Russell metrics (metrics.h).
-add_library(cablefit_metrics metrics.cc)
+add_library(cablefit_metrics metrics.cc record_gaps.cc)
 target_include_directories(cablefit_metrics PUBLIC ${CABLEFIT_SOURCE_DIR})
 target_link_libraries(cablefit_metrics PUBLIC cablefit_sim)
 # cablefit_handbook: handbook correlations and data/handbook.toml (handbook.h).

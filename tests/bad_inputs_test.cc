@@ -284,6 +284,15 @@ std::map<std::string, Preparation> Preparations() {
   p["B67"] = {[](W w) { w.Edit("case.toml", "bad.toml", "[winch]", "[seabed]\nfriction = 0.3\n\n[winch]"); }};
   p["B68"] = {[](W w) { w.Edit("case.toml", "bad.toml", "\nCm = 1.0", "\nCm = 1.0\nweight_in_water_N_m = 0.2"); }};
   p["B70"] = {[](W) {}};
+  p["B71"] = {[](W w) {
+    w.Edit("exp.toml", "bad_exp.toml", "sigma = 0.0438", "sigma = 0.0438\nvalue_window = [500.0, 600.0]");
+  }};
+  p["B72"] = {[](W w) {
+    w.Edit("exp.toml", "bad_exp.toml", "sigma = 0.0438", "sigma = 0.0438\n\n[numerics]\ndifference_step = 0.01");
+  }};
+  p["B73"] = {[](W w) {
+    w.Edit("exp.toml", "bad_exp.toml", "sigma = 0.0438", "sigma = 0.0438\n\n[numerics]\nderivatives = \"finite\"");
+  }};
   p["B69"] = {[](W w) {
     w.Edit("case.toml", "bad.toml", "[winch]", "[seabed]\ny_m = -2.0\nstiffness_Pa_per_m = 0\n\n[winch]");
   }};

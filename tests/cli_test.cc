@@ -373,6 +373,46 @@ TEST_F(CliTest, ReportOfAnEarlierFitJsonSaysWhatItLacks) {
   EXPECT_NE(report.find("fit.json records no input digests"), std::string::npos) << report;
 }
 
+// A history with a value_window has gaps, which a uniform grid would fill by
+// interpolation: the report computes only the RMS error, at the measured samples, and says
+// why. The bundled payout's digitized tension with its 0.8-1.9 s dip (below 3.5 N) cut
+// out. Reference: fit.json's rms_residual, the same differences at the same samples with
+// the model there exactly; the report's model is linear between its grid points (4000
+// intervals over the record, 1.2 ms here), which moves the RMS by ~1e-4 of it, bounded by
+// 1e-3.
+TEST_F(CliTest, ReportOfAValueWindowedHistoryComputesOnlyItsRmsError) {
+  REQUIRE_BINARY();
+  std::ifstream in(CABLEFIT_SOURCE_DIR "/data/experiments/ward_rubber_payout_synthetic.toml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {"\"../cases/", "\"" CABLEFIT_SOURCE_DIR "/data/cases/"},
+           {"\"../synthetic/", "\"" CABLEFIT_SOURCE_DIR "/data/synthetic/"},
+           {"sort = false", "sort = false\nvalue_window = [3.5, 5.0]"}}) {
+    const size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  }
+  WriteText(dir_ / "windowed.toml", text);
+  CommandResult r = RunCablefit("fit windowed.toml --free EA,CD --quiet --out vw");
+  ASSERT_EQ(r.exit_code, kExitOk) << r.err;
+  std::ifstream fit_in(dir_ / "vw" / "fit.json");
+  const json fit = json::parse(fit_in);
+  const double fitted_rms = fit["experiments"][0]["histories"][0]["rms_residual"].get<double>();
+  r = RunCablefit("report vw --quiet --handbook " + ShellQuote(CABLEFIT_SOURCE_DIR "/data/handbook.toml") +
+                  " --out rep");
+  ASSERT_EQ(r.exit_code, kExitOk) << r.err;
+  std::ifstream markdown(dir_ / "rep" / "report.md");
+  const std::string report((std::istreambuf_iterator<char>(markdown)), std::istreambuf_iterator<char>());
+  EXPECT_NE(report.find("the data have 1 gap(s)"), std::string::npos) << report;
+  EXPECT_NE(report.find("the RMS error is over the measured samples"), std::string::npos) << report;
+  std::ifstream metrics_in(dir_ / "rep" / "metrics.json");
+  const json metrics = json::parse(metrics_in);
+  const json& fitted = metrics["fits"][0]["experiments"][0]["histories"][0]["fitted"];
+  EXPECT_TRUE(fitted["lag_s"].is_null()) << fitted.dump();
+  EXPECT_TRUE(fitted["sprague_geers"]["M"].is_null()) << fitted.dump();
+  EXPECT_NEAR(fitted["rms_error"].get<double>() / fitted_rms, 1.0, 1e-3);
+}
+
 // fit, report and validate run in cablefit-analysis beside cablefit (apps/analysis_exec.cc).
 // Without it, cablefit says so (kExitIo, naming the file) and still simulates and
 // answers --version; an analysis executable of another version than the cablefit that
