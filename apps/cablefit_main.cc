@@ -121,6 +121,10 @@ CLI::App* AddReportCommand(CLI::App* app, ReportOptions* options) {
       "report", "Write a validation report (index.html, report.md, metrics.json) for one or more fit directories");
   command->add_option("FIT_DIR", options->fit_dirs, "Output directories of `cablefit fit` (with fit.json)")->required();
   command->add_option("--out,-o", options->out_dir, "Report directory (default reports/out)");
+  command->add_option("--predict", options->predict,
+                      "Experiment files that were not in the fit, to predict with its coefficients (one FIT_DIR; "
+                      "the fit's free, identifiable values where their cable or sphere group is the experiment "
+                      "case's; free clocks scanned, nothing else fitted)");
   command->add_option("--handbook", options->handbook, "Handbook coefficients (default: the bundled data/handbook.toml)")
       ->capture_default_str();
   command->add_flag("--quiet,-q", options->quiet, "No progress lines");
@@ -170,7 +174,7 @@ int Main(int argc, char** argv) {
       "Examples:\n"
       "  cablefit simulate CASE [--out RESULT.h5] [--csv RESULT.csv] [--quiet]\n"
       "  cablefit fit EXPERIMENT [EXPERIMENT ...] [--free Cn,CD] [--fix EA] [--out DIR]\n"
-      "  cablefit report FIT_DIR [FIT_DIR ...] [--out DIR]\n"
+      "  cablefit report FIT_DIR [FIT_DIR ...] [--predict EXPERIMENT ...] [--out DIR]\n"
       "  cablefit validate [--only NAME,...] [--out reports/out]\n"
       "  cablefit simulate --help, cablefit fit --help, ...");
 

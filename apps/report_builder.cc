@@ -12,8 +12,13 @@
 #include <optional>
 #include <ostream>
 
+#include "fit/coefficient_table.h"
 #include "fit/experiment.h"
 #include "fit/fit_json.h"
+#include "fit/fitted_coefficients.h"
+#include "fit/parameter_layout.h"
+#include "fit/sigma_estimate.h"
+#include "fit/time_shift_scan.h"
 #include "src/enum_names.h"
 #include "src/model_sampler.h"
 #include "reports/handbook.h"
@@ -146,6 +151,8 @@ Figure ResidualFigure(const HistoryReport& h, const UniformSignal& data, const U
 
 // Digests of the experiment's inputs as fitted (fit.json) and now; a changed file is a
 // warning, since the report re-reads it.
+std::vector<FileProvenance> FilesNow(const Experiment& experiment);
+
 std::vector<FileProvenance> InputFiles(const RecordedExperiment& recorded, const Experiment& experiment,
                                        std::vector<std::string>* warnings) {
   std::vector<FileProvenance> files;
@@ -174,6 +181,11 @@ std::vector<FileProvenance> InputFiles(const RecordedExperiment& recorded, const
   }
   // A fit.json from before digests were recorded: today's digests, said as such.
   warnings->push_back(experiment.name + ": fit.json records no input digests; those listed are of the files now");
+  return FilesNow(experiment);
+}
+
+std::vector<FileProvenance> FilesNow(const Experiment& experiment) {
+  std::vector<FileProvenance> files;
   files.push_back({"experiment", experiment.path, Sha256File(experiment.path)});
   files.push_back({"case", experiment.case_path, Sha256File(experiment.case_path)});
   for (const MeasuredHistory& h : experiment.histories) {
@@ -207,11 +219,15 @@ void ApplyFitNumerics(const RecordedExperiment& recorded, Experiment* experiment
   experiment->spec.model.smooth_strain_scale = n.smooth_strain_scale;
 }
 
+// prediction: an experiment that was not in the fit (BuildPrediction), integrated with its
+// own numerics, its files as they are now.
 ExperimentReport BuildExperiment(const RecordedExperiment& recorded, const Handbook& handbook,
-                                 std::ostream* progress, std::vector<std::string>* warnings) {
+                                 std::ostream* progress, std::vector<std::string>* warnings,
+                                 bool prediction = false) {
   Experiment experiment = ReadExperimentFile(recorded.path);
-  ApplyFitNumerics(recorded, &experiment, warnings);
+  if (!prediction) ApplyFitNumerics(recorded, &experiment, warnings);
   ExperimentReport er;
+  er.prediction = prediction;
   er.name = experiment.name;
   er.description = experiment.description;
   if (progress) *progress << "  report: " << experiment.name << '\n';
@@ -312,11 +328,59 @@ ExperimentReport BuildExperiment(const RecordedExperiment& recorded, const Handb
     hr.residual_svg = RenderSvg(ResidualFigure(hr, data, model_handbook, model_fitted, h.quantity));
     er.histories.push_back(std::move(hr));
   }
-  er.files = InputFiles(recorded, experiment, warnings);
+  er.files = prediction ? FilesNow(experiment) : InputFiles(recorded, experiment, warnings);
   return er;
 }
 
-FitReport BuildFit(const std::string& dir, const Handbook& handbook, std::ostream* progress) {
+// A prediction (issue 12): an experiment that was not in the fit, simulated with its case
+// file's coefficients and with the fit's where their cable or sphere group is its case's
+// (fit/fitted_coefficients.h, as `simulate --coefficients`). Nothing is fitted: a free
+// clock is scanned over its range at the predicted coefficients (fit/time_shift_scan.h;
+// a record in periodic steady state has no other), a fixed one kept.
+ExperimentReport BuildPrediction(const FitRecord& fit, const std::string& path, const Handbook& handbook,
+                                 std::ostream* progress, std::vector<std::string>* warnings) {
+  Experiment experiment = ReadExperimentFile(path);
+  CaseSpec predicted = experiment.spec;
+  const std::vector<std::string> applied =
+      ApplyFittedCoefficients(fit, {experiment.cable_group, experiment.sphere_group}, &predicted);
+  RecordedExperiment recorded;
+  recorded.name = experiment.name;
+  recorded.path = path;
+  recorded.case_path = experiment.case_path;
+  recorded.coefficients = CaseCoefficients(predicted);
+  std::vector<double> shifts;
+  bool any_free = false;
+  for (const MeasuredHistory& h : experiment.histories) {
+    shifts.push_back(h.time_shift_s);
+    any_free = any_free || h.fit_time_shift;
+  }
+  if (any_free) {
+    Experiment scanned = experiment;
+    scanned.spec = predicted;
+    const std::vector<Experiment> one{scanned};
+    FitSettings settings;
+    settings.free.fill(false);
+    Layout layout = MakeLayout(one, settings);
+    ScanTimeShifts(one, StartingSigmas(one, layout), &layout, progress);
+    const std::vector<int> clocks = HistoryClocks(experiment.histories);
+    for (size_t h = 0; h < experiment.histories.size(); ++h)
+      if (experiment.histories[h].fit_time_shift)
+        shifts[h] = layout.parameters[layout.blocks[0][kNumCoefficients + clocks[h]]].start;
+  }
+  for (size_t h = 0; h < experiment.histories.size(); ++h) {
+    RecordedHistory r;
+    r.label = experiment.histories[h].label;
+    r.sigma = experiment.histories[h].sigma;
+    r.time_shift_s = shifts[h];
+    recorded.histories.push_back(r);
+  }
+  ExperimentReport er = BuildExperiment(recorded, handbook, progress, warnings, /*prediction=*/true);
+  er.coefficients_applied = applied;
+  return er;
+}
+
+FitReport BuildFit(const std::string& dir, const std::vector<std::string>& predictions, const Handbook& handbook,
+                   std::ostream* progress) {
   const FitRecord record = ReadFitJson((std::filesystem::path(dir) / "fit.json").string());
   FitReport f;
   f.fit_dir = dir;
@@ -346,6 +410,10 @@ FitReport BuildFit(const std::string& dir, const Handbook& handbook, std::ostrea
       }
     f.coefficients.push_back(c);
   }
+  for (const std::string& path : predictions) {
+    if (progress) *progress << "  prediction: " << path << '\n';
+    f.experiments.push_back(BuildPrediction(record, path, handbook, progress, &f.warnings));
+  }
   return f;
 }
 
@@ -362,8 +430,11 @@ Report BuildReport(const ReportInputs& inputs) {
   r.command_line = inputs.command_line;
   r.kinematic_viscosity_m2_s = handbook.kinematic_viscosity_m2_s;
   r.water_temperature_C = handbook.water_temperature_C;
+  if (!inputs.predictions.empty() && inputs.fit_dirs.size() != 1)
+    throw InputError("--predict takes one fit directory (whose coefficients predict), not " +
+                     std::to_string(inputs.fit_dirs.size()));
   for (const std::string& dir : inputs.fit_dirs) {
-    r.fits.push_back(BuildFit(dir, handbook, inputs.progress));
+    r.fits.push_back(BuildFit(dir, inputs.predictions, handbook, inputs.progress));
     const std::string fit_json = (std::filesystem::path(dir) / "fit.json").string();
     r.files.push_back({"fit", fit_json, Sha256File(fit_json)});
   }

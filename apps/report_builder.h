@@ -15,6 +15,9 @@ namespace cablefit {
 
 struct ReportInputs {
   std::vector<std::string> fit_dirs;  // each with fit.json (and fit.h5)
+  // Experiments to predict with the coefficients of the one fit (report --predict): each
+  // is reported with the fit's experiments, marked as a prediction.
+  std::vector<std::string> predictions;
   std::string handbook_path;          // data/handbook.toml
   std::string title = "cablefit validation report";
   std::string command_line;

@@ -21,9 +21,13 @@ namespace cablefit::app {
 
 void RunReport(const ReportOptions& options, const std::string& command_line,
                const std::vector<std::string>& notes) {
+  if (!options.predict.empty() && options.fit_dirs.size() != 1)
+    throw UsageError("--predict takes one fit directory, whose coefficients predict; got " +
+                     std::to_string(options.fit_dirs.size()));
   ReportInputs inputs;
   inputs.notes = notes;
   inputs.fit_dirs = options.fit_dirs;
+  inputs.predictions = options.predict;
   inputs.handbook_path = options.handbook;
   inputs.command_line = command_line;
   inputs.progress = options.quiet ? nullptr : &std::cout;

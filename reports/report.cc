@@ -231,7 +231,14 @@ std::string ReportHtml(const Report& r) {
       o << "</table>\n";
     }
     for (const ExperimentReport& e : f.experiments) {
-      o << "<h3>" << Escape(e.name) << "</h3>\n<p>" << Escape(e.description) << "</p>\n";
+      o << "<h3>" << Escape(e.name) << (e.prediction ? ": prediction (not in this fit)" : "") << "</h3>\n<p>"
+        << Escape(e.description) << "</p>\n";
+      if (e.prediction) {
+        o << "<p>Simulated with the case file's coefficients and with this fit's where their group is this "
+             "case's (\"fitted\" below: predicted); nothing fitted but a free clock:</p>\n<ul>\n";
+        for (const std::string& line : e.coefficients_applied) o << "<li>" << Escape(line) << "</li>\n";
+        o << "</ul>\n";
+      }
       if (!e.reynolds.empty()) {
         o << "<p>Reynolds numbers of the fitted simulation (5th / 50th / 95th percentile while moving): ";
         for (size_t k = 0; k < e.reynolds.size(); ++k)
@@ -302,7 +309,14 @@ std::string ReportMarkdown(const Report& r) {
       }
     }
     for (const ExperimentReport& e : f.experiments) {
-      o << "\n### " << e.name << "\n\n" << e.description << "\n\n";
+      o << "\n### " << e.name << (e.prediction ? ": prediction (not in this fit)" : "") << "\n\n"
+        << e.description << "\n\n";
+      if (e.prediction) {
+        o << "Simulated with the case file's coefficients and with this fit's where their group is this case's "
+             "(\"fitted\" below: predicted); nothing fitted but a free clock:\n\n";
+        for (const std::string& line : e.coefficients_applied) o << "- " << line << "\n";
+        o << "\n";
+      }
       for (const HistoryReport& h : e.histories) {
         o << "#### " << h.label << " (" << h.quantity << ", " << h.unit << ")\n\n| metric | handbook | fitted |\n|---|---|---|\n";
         for (const MetricLine& line : kMetricLines)
@@ -392,6 +406,8 @@ std::string ReportJson(const Report& r) {
         reynolds.push_back({{"what", re.what}, {"p5", Number(re.low)}, {"p50", Number(re.typical)}, {"p95", Number(re.high)}});
       experiments.push_back({{"name", e.name},
                              {"description", e.description},
+                             {"prediction", e.prediction},
+                             {"coefficients_applied", e.coefficients_applied},
                              {"reynolds", reynolds},
                              {"histories", histories},
                              {"files", files_json(e.files)}});

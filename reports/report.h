@@ -48,6 +48,10 @@ struct CoefficientRow {
 
 struct ExperimentReport {
   std::string name, description;
+  // Not in the fit: simulated with its coefficients where their groups are this case's
+  // (`report --predict`); coefficients_applied says which, one line each.
+  bool prediction = false;
+  std::vector<std::string> coefficients_applied;
   std::vector<ReynoldsRange> reynolds;  // from the fitted simulation
   std::vector<HistoryReport> histories;
   std::vector<FileProvenance> files;

@@ -413,6 +413,50 @@ TEST_F(CliTest, ReportOfAValueWindowedHistoryComputesOnlyItsRmsError) {
   EXPECT_NEAR(fitted["rms_error"].get<double>() / fitted_rms, 1.0, 1e-3);
 }
 
+// report --predict: experiments that were not in the fit, simulated with its coefficients.
+// Predicting the fitted experiment itself reproduces its fitted metrics (reference: the
+// same report's fitted section). The prediction integrates with the case's own numerics,
+// RK4 at the step the stability estimate gives at the predicted coefficients, the fit at
+// the step it froze at its start values: the two discretisation errors differ (measured:
+// the RMS error by 2.8e-6 of itself), far inside 1e-4. The MoorDyn payout shares the
+// cable group (EA is applied) but not the sphere group (CD is not). One fit directory only;
+// an experiment whose case shares no group is an input error.
+TEST_F(CliTest, ReportPredictsExperimentsOutsideTheFit) {
+  REQUIRE_BINARY();
+  ASSERT_FALSE(FitRubberPayout("fp").is_null());
+  const std::string handbook = " --handbook " + ShellQuote(CABLEFIT_SOURCE_DIR "/data/handbook.toml");
+  const std::string fitted = ShellQuote(CABLEFIT_SOURCE_DIR "/data/experiments/ward_rubber_payout_synthetic.toml");
+  const std::string moordyn = ShellQuote(CABLEFIT_SOURCE_DIR "/data/experiments/ward_rubber_payout_moordyn.toml");
+  CommandResult r = RunCablefit("report fp --quiet --predict " + fitted + " " + moordyn + handbook + " --out rep");
+  ASSERT_EQ(r.exit_code, kExitOk) << r.err;
+  std::ifstream metrics_in(dir_ / "rep" / "metrics.json");
+  const json experiments = json::parse(metrics_in)["fits"][0]["experiments"];
+  ASSERT_EQ(experiments.size(), 3u);
+  EXPECT_FALSE(experiments[0]["prediction"].get<bool>());
+  EXPECT_TRUE(experiments[0]["coefficients_applied"].empty());
+  EXPECT_TRUE(experiments[1]["prediction"].get<bool>());
+  EXPECT_TRUE(experiments[2]["prediction"].get<bool>());
+  const double fit_rms = experiments[0]["histories"][0]["fitted"]["rms_error"].get<double>();
+  const double predicted_rms = experiments[1]["histories"][0]["fitted"]["rms_error"].get<double>();
+  EXPECT_NEAR(predicted_rms / fit_rms, 1.0, 1e-4);
+  const std::string applied = experiments[2]["coefficients_applied"].dump();
+  EXPECT_NE(applied.find("EA [cable d=4.04 mm, 13.7 g/m]: 9 -> "), std::string::npos) << applied;
+  EXPECT_NE(applied.find("not this case's sphere group"), std::string::npos) << applied;
+  std::ifstream markdown(dir_ / "rep" / "report.md");
+  const std::string report((std::istreambuf_iterator<char>(markdown)), std::istreambuf_iterator<char>());
+  EXPECT_NE(report.find("### ward_rubber_payout_moordyn: prediction (not in this fit)"), std::string::npos);
+
+  r = RunCablefit("report fp fp --quiet --predict " + moordyn + handbook + " --out rep2");
+  EXPECT_EQ(r.exit_code, kExitUsage) << r.err;
+  EXPECT_NE(r.err.find("--predict takes one fit directory"), std::string::npos) << r.err;
+  const std::string lindahl =
+      ShellQuote(CABLEFIT_SOURCE_DIR "/data/experiments/not_yet_fitted/lindahl_T3.5s.toml");
+  r = RunCablefit("report fp --quiet --predict " + lindahl + handbook + " --out rep3");
+  EXPECT_EQ(r.exit_code, kExitInput) << r.err;
+  EXPECT_NE(r.err.find("no fitted coefficient"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "rep3"));
+}
+
 // fit, report and validate run in cablefit-analysis beside cablefit (apps/analysis_exec.cc).
 // Without it, cablefit says so (kExitIo, naming the file) and still simulates and
 // answers --version; an analysis executable of another version than the cablefit that
