@@ -84,7 +84,13 @@ UniformSignal OnGrid(const std::vector<double>& values, size_t offset, const Gri
   return s;
 }
 
-MetricOptions OptionsFor(Quantity q, const UniformSignal& data, const UniformSignal& model, double sigma) {
+// period_s: the top's harmonic period (NaN if it has none): amplitude errors are % of the
+// data's range, and the lag is searched within half a period (MetricOptions::period_s
+// says why) with per-cycle errors. in_steady_state: the window starts after the motion's
+// ramp (a record of the periodic steady state, the Lindahl test's): no static value
+// precedes it, so both signals' reference is the model's mean over the window.
+MetricOptions OptionsFor(Quantity q, const UniformSignal& data, const UniformSignal& model, double sigma,
+                         double period_s, bool in_steady_state) {
   MetricOptions o;
   // The static value before the transient, for both signals: the model's at the window's
   // start. The data's first sample would be a noisy estimate of it (a digitized point;
@@ -93,6 +99,13 @@ MetricOptions OptionsFor(Quantity q, const UniformSignal& data, const UniformSig
   // the error it is.
   o.measured_steady = model.value.front();
   o.computed_steady = model.value.front();
+  const bool periodic = std::isfinite(period_s) && period_s > 0;
+  if (periodic) o.period_s = period_s;
+  if (periodic && in_steady_state) {
+    double mean = 0;
+    for (double v : model.value) mean += v;
+    o.measured_steady = o.computed_steady = mean / static_cast<double>(model.value.size());
+  }
   o.noise_sigma = sigma;
   const auto [lo, hi] = std::minmax_element(data.value.begin(), data.value.end());
   const double range = *hi - *lo;
@@ -104,7 +117,7 @@ MetricOptions OptionsFor(Quantity q, const UniformSignal& data, const UniformSig
   double plateau = 0;
   for (size_t i = data.value.size() - tail; i < data.value.size(); ++i) plateau += data.value[i];
   plateau = std::fabs(plateau / static_cast<double>(tail));
-  o.amplitude_reference = IsTension(q) && plateau > 0.1 * range ? plateau : range;
+  o.amplitude_reference = IsTension(q) && plateau > 0.1 * range && !periodic ? plateau : range;
   if (!(o.amplitude_reference > 0)) o.amplitude_reference = 1.0;
   return o;
 }
@@ -298,6 +311,9 @@ ExperimentReport BuildExperiment(const RecordedExperiment& recorded, const Handb
     // A record with gaps (value_window): the grid would fill them by interpolation, so only
     // the RMS error at the measured samples is computed, and the report says so.
     const RecordGaps gaps = h.value_window_dropped > 0 ? FindGaps(h.time_s) : RecordGaps{};
+    const TopMotionSpec& top = experiment.spec.top;
+    const double period_s = top.kind == TopMotionKind::kHarmonic ? top.period_s : std::nan("");
+    const bool in_steady_state = g.t1 - hr.time_shift_s > top.start_s + top.ramp_s;
     if (gaps.count > 0)
       warnings->push_back(experiment.name + "/" + h.label + ": the data have " + std::to_string(gaps.count) +
                           " gap(s), the largest " + FormatNumber(gaps.largest_s, 3) +
@@ -315,7 +331,7 @@ ExperimentReport BuildExperiment(const RecordedExperiment& recorded, const Handb
         return;
       }
       try {
-        *out = CompareHistories(data, model, OptionsFor(h.quantity, data, model, sigma));
+        *out = CompareHistories(data, model, OptionsFor(h.quantity, data, model, sigma, period_s, in_steady_state));
       } catch (const InputError& e) {
         no_metrics(out);
         warnings->push_back(experiment.name + "/" + h.label + ": no metrics for the model with " + which +

@@ -283,6 +283,67 @@ std::vector<long> PairInOrder(const std::vector<Extremum>& measured, const std::
   return match;
 }
 
+// The parabola through sample i and its neighbours: its vertex (offset in samples clamped
+// to [-1/2, 1/2]); the sample itself at an end of the signal.
+Extremum ParabolaVertex(const UniformSignal& s, size_t i, bool maximum) {
+  Extremum e{s.Time(i), s.value[i], maximum};
+  if (i == 0 || i + 1 >= s.value.size()) return e;
+  const double before = s.value[i - 1], at = s.value[i], after = s.value[i + 1];
+  const double curvature = before - 2.0 * at + after;  // nonzero for a strict extremum; guarded anyway
+  const double offset = curvature != 0 ? std::clamp(0.5 * (before - after) / curvature, -0.5, 0.5) : 0.0;
+  e.time_s += offset * s.dt;
+  e.value = at - 0.25 * (before - after) * offset;
+  return e;
+}
+
+// The largest (maximum) or smallest sample of s on [first, last], refined.
+Extremum ExtremeOn(const UniformSignal& s, size_t first, size_t last, bool maximum) {
+  size_t best = first;
+  for (size_t i = first + 1; i <= last; ++i)
+    if (maximum ? s.value[i] > s.value[best] : s.value[i] < s.value[best]) best = i;
+  return ParabolaVertex(s, best, maximum);
+}
+
+// Per-cycle errors of a periodic response (MetricOptions::period_s): periods centred on the
+// data's maxima, from its largest sample in the window's first period on, and on its
+// minima, from its smallest; those whole inside the window.
+std::vector<CycleErrors> PerCycleErrors(const UniformSignal& m, const UniformSignal& c, double period,
+                                        double reference) {
+  std::vector<CycleErrors> out;
+  const double t1 = m.t0, t2 = m.End(), tolerance = 1e-9 * m.dt;
+  if (t2 - t1 < period || period < 4.0 * m.dt) return out;  // no whole cycle, or none resolved
+  const size_t last = m.value.size() - 1;
+  const size_t first_period_last = std::min(last, static_cast<size_t>(std::floor(period / m.dt + 1e-9)));
+  for (const bool maximum : {true, false}) {
+    const double first = ExtremeOn(m, 0, first_period_last, maximum).time_s;
+    for (int k = 0;; ++k) {
+      const double lo = first + (k - 0.5) * period, hi = first + (k + 0.5) * period;
+      if (hi > t2 + tolerance) break;
+      if (lo < t1 - tolerance) continue;
+      const size_t i_lo = static_cast<size_t>(std::max(0.0, std::ceil((lo - t1) / m.dt - 1e-9)));
+      const size_t i_hi = std::min(last, static_cast<size_t>(std::floor((hi - t1) / m.dt + 1e-9)));
+      const Extremum em = ExtremeOn(m, i_lo, i_hi, maximum), ec = ExtremeOn(c, i_lo, i_hi, maximum);
+      CycleErrors e;
+      e.maximum = maximum;
+      e.t_start = lo;
+      e.t_end = hi;
+      e.measured_time_s = em.time_s;
+      e.measured = em.value;
+      e.computed_time_s = ec.time_s;
+      e.computed = ec.value;
+      e.error = ec.value - em.value;
+      e.error_pct = e.error / reference * 100.0;
+      e.time_error_s = ec.time_s - em.time_s;
+      std::vector<double> difference(i_hi - i_lo + 1);
+      for (size_t i = i_lo; i <= i_hi; ++i) difference[i - i_lo] = c.value[i] - m.value[i];
+      e.rms_error = std::sqrt(Psi(difference, difference));  // the trapezoid mean, as the record's
+      out.push_back(e);
+    }
+  }
+  std::sort(out.begin(), out.end(), [](const CycleErrors& a, const CycleErrors& b) { return a.t_start < b.t_start; });
+  return out;
+}
+
 void CheckOptional(double x, const std::string& name, bool positive) {
   if (std::isnan(x)) return;
   if (!std::isfinite(x) || (positive && !(x > 0)))
@@ -454,13 +515,7 @@ std::vector<Extremum> FindExtrema(const UniformSignal& signal, double min_promin
     Extremum e;
     e.maximum = maximum;
     if (run.first == run.last) {
-      // Parabola through the sample and its neighbours: vertex offset in samples, in (-1/2, 1/2).
-      const size_t i = run.first;
-      const double before = x[i - 1], at = x[i], after = x[i + 1];
-      const double curvature = before - 2.0 * at + after;  // nonzero for a strict extremum; guarded anyway
-      const double offset = curvature != 0 ? std::clamp(0.5 * (before - after) / curvature, -0.5, 0.5) : 0.0;
-      e.time_s = signal.Time(i) + offset * signal.dt;
-      e.value = at - 0.25 * (before - after) * offset;
+      e = ParabolaVertex(signal, run.first, maximum);
     } else {
       e.time_s = 0.5 * (signal.Time(run.first) + signal.Time(run.last));
       e.value = run.value;
@@ -489,6 +544,7 @@ ComparisonMetrics CompareHistories(const UniformSignal& measured, const UniformS
     throw InputError(where + ": MetricOptions::noise_sigma = " + Num(options.noise_sigma) +
                      ": must be >= 0 and finite (or NaN: not given)");
   CheckOptional(options.max_pair_gap_s, "max_pair_gap_s", true);
+  CheckOptional(options.period_s, "period_s", true);
   if (!(options.settling_band > 0 && options.settling_band < 1))
     throw InputError(where + ": MetricOptions::settling_band = " + Num(options.settling_band) +
                      ": must be in (0, 1) (0.02: the 2% band)");
@@ -516,7 +572,8 @@ ComparisonMetrics CompareHistories(const UniformSignal& measured, const UniformS
                      " throughout: no dynamic part to compare (phase and S&G/Russell undefined)");
 
   // Phase.
-  const double max_lag = std::isnan(options.max_lag_s) ? 0.25 * (out.t2 - out.t1) : options.max_lag_s;
+  double max_lag = std::isnan(options.max_lag_s) ? 0.25 * (out.t2 - out.t1) : options.max_lag_s;
+  if (!std::isnan(options.period_s)) max_lag = std::min(max_lag, 0.5 * options.period_s);
   out.lag_s = CrossCorrelationLag(measured_dynamic, computed_dynamic, max_lag, &out.lag_correlation);
 
   // Extrema, above the noise: the same threshold for both signals (one yardstick).
@@ -593,6 +650,7 @@ ComparisonMetrics CompareHistories(const UniformSignal& measured, const UniformS
   const PsiValues raw = ComputePsi(measured, computed, where + " (raw signals)");
   out.sprague_geers_raw = SpragueGeersFrom(raw);
   out.russell_raw = RussellFrom(raw);
+  if (!std::isnan(options.period_s)) out.cycles = PerCycleErrors(measured, computed, options.period_s, out.amplitude_reference);
   return out;
 }
 

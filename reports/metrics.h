@@ -10,6 +10,9 @@
 //               normalised RMS errors; 2% settling times.
 //   Sprague & Geers (2004): M = sqrt(psi_cc/psi_mm) - 1, P = acos(psi_mc/sqrt(psi_mm psi_cc))/pi,
 //               C = sqrt(M^2 + P^2);
+//   periodic (MetricOptions::period_s = P): |tau*| <= P/2, and per cycle the largest
+//               (smallest) value of each signal within a period centred on the data's k-th
+//               maximum (minimum): errors c - m in value, % of the reference and time;
 //   Russell (1997): r = (psi_cc - psi_mm)/sqrt(psi_cc psi_mm), RM = sign(r) log10(1 + |r|),
 //               RP = P, RC = sqrt(pi/4 (RM^2 + RP^2)),
 // with psi_xy = 1/(t2 - t1) integral x y dt (trapezoid rule). Sources: Sprague & Geers,
@@ -117,6 +120,28 @@ struct MetricOptions {
   // The settling band: +-settling_band x the signal's largest excursion from its final
   // value (mean of the last 10%), widened to 2 noise_sigma when that is larger.
   double settling_band = 0.02;
+  // The period of a periodic response (a harmonic top's), if it is one. A periodic signal
+  // matches itself a period later, and a measured record's cycles differ a little, so the
+  // correlation of a shifted copy can peak a whole period from the shift: the lag is
+  // searched within half a period (and within max_lag_s), where it is defined. Given: the
+  // per-cycle errors (ComparisonMetrics::cycles) are computed.
+  double period_s = std::numeric_limits<double>::quiet_NaN();
+};
+
+// A periodic response's extreme value in one cycle (MetricOptions::period_s): the cycle is
+// the period [t_start, t_end] centred on the data's k-th maximum (or minimum: those cycles
+// are centred on the data's minima, since a sinusoid's minimum lies on the edge of a
+// maximum's period, where the two signals' could fall at opposite ends). In it, each
+// signal's largest (smallest) sample, refined by a parabola through it and its neighbours.
+struct CycleErrors {
+  bool maximum = true;  // else the cycle of a minimum
+  double t_start = 0.0, t_end = 0.0;
+  double measured_time_s = 0.0, measured = 0.0;
+  double computed_time_s = 0.0, computed = 0.0;
+  double error = 0.0;         // computed - measured (signal units)
+  double error_pct = 0.0;     // error / amplitude_reference x 100
+  double time_error_s = 0.0;  // t_c - t_m (positive: the model lags)
+  double rms_error = 0.0;     // of c - m over [t_start, t_end] (trapezoid mean)
 };
 
 struct ComparisonMetrics {
@@ -141,6 +166,9 @@ struct ComparisonMetrics {
   Russell russell;                 // of the dynamic parts
   SpragueGeers sprague_geers_raw;  // of the raw signals, labelled as such in reports
   Russell russell_raw;
+  // With MetricOptions::period_s: the cycles of the maxima and of the minima that lie
+  // whole inside the window, by t_start.
+  std::vector<CycleErrors> cycles;
 };
 
 // Everything above for two signals on the same grid.

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -89,7 +90,20 @@ json MetricsJson(const ComparisonMetrics& m) {
       out.push_back({{"kind", e.maximum ? "maximum" : "minimum"}, {"time_s", Number(e.time_s)}, {"value", Number(e.value)}});
     return out;
   };
+  json cycles = json::array();
+  for (const CycleErrors& c : m.cycles)
+    cycles.push_back({{"kind", c.maximum ? "maximum" : "minimum"},
+                      {"window_s", {Number(c.t_start), Number(c.t_end)}},
+                      {"measured_time_s", Number(c.measured_time_s)},
+                      {"measured_value", Number(c.measured)},
+                      {"computed_time_s", Number(c.computed_time_s)},
+                      {"computed_value", Number(c.computed)},
+                      {"error", Number(c.error)},
+                      {"error_pct", Number(c.error_pct)},
+                      {"time_error_s", Number(c.time_error_s)},
+                      {"rms_error", Number(c.rms_error)}});
   return {{"window_s", {Number(m.t1), Number(m.t2)}},
+          {"cycles", cycles},
           {"lag_correlation", Number(m.lag_correlation)},
           {"unpaired_measured_extrema", unpaired(m.unpaired_measured)},
           {"unpaired_computed_extrema", unpaired(m.unpaired_computed)},
@@ -117,6 +131,27 @@ table{border-collapse:collapse;margin:.6em 0;font-size:.9em}td,th{border:1px sol
 th{background:#eef2f8}td.l,th.l{text-align:left}.warn{background:#fff4e0;border-left:4px solid #e67814;padding:.4em .8em;margin:.4em 0}
 .ok{color:#176b2c}.bad{color:#b01c1c}figure{margin:1em 0}figcaption{font-size:.85em;color:#555}
 code{font-size:.9em}.small{font-size:.85em;color:#555})";
+
+// Per cycle of a periodic response, handbook / fitted in each cell: both models share the
+// cycles (they are the data's).
+void HtmlCycleTable(std::ostringstream& o, const HistoryReport& h) {
+  const size_t count = std::min(h.handbook.cycles.size(), h.fitted.cycles.size());
+  if (count == 0) return;
+  o << "<table><tr><th class=\"l\">cycle of the data's (handbook / fitted)</th><th>window (s)</th><th>data ("
+    << Escape(h.unit) << ")</th><th>error (% of " << Num(h.fitted.amplitude_reference, 3) << " " << Escape(h.unit)
+    << ")</th><th>time error t<sub>model</sub> &minus; t<sub>data</sub> (s; +: model lags)</th><th>RMS error over the cycle ("
+    << Escape(h.unit) << ")</th></tr>\n";
+  int maxima = 0, minima = 0;
+  for (size_t k = 0; k < count; ++k) {
+    const CycleErrors& a = h.handbook.cycles[k];
+    const CycleErrors& b = h.fitted.cycles[k];
+    o << "<tr><td class=\"l\">" << (b.maximum ? "maximum " : "minimum ") << (b.maximum ? ++maxima : ++minima)
+      << "</td><td>" << Num(b.t_start, 4) << " &ndash; " << Num(b.t_end, 4) << "</td><td>" << Num(b.measured, 4)
+      << "</td><td>" << Pair(a.error_pct, b.error_pct) << "</td><td>" << Pair(a.time_error_s, b.time_error_s)
+      << "</td><td>" << Pair(a.rms_error, b.rms_error) << "</td></tr>\n";
+  }
+  o << "</table>\n";
+}
 
 void HtmlMetricsTable(std::ostringstream& o, const HistoryReport& h) {
   o << "<table><tr><th class=\"l\">metric</th><th>handbook</th><th>fitted</th></tr>\n";
@@ -156,6 +191,7 @@ void HtmlMetricsTable(std::ostringstream& o, const HistoryReport& h) {
         << "</td></tr>\n";
     o << "</table>\n";
   }
+  HtmlCycleTable(o, h);
   const size_t unpaired = h.fitted.unpaired_measured.size() + h.fitted.unpaired_computed.size();
   if (unpaired > 0)
     o << "<p class=\"small\">Extrema without a partner within the pairing gap (fitted model): "
@@ -338,6 +374,22 @@ std::string ReportMarkdown(const Report& r) {
             o << "| " << (p.measured.maximum ? "maximum " : "minimum ") << ++k << " | " << Num(p.measured.time_s) << " | "
               << Num(p.time_error_s, 3) << " | " << Num(p.amplitude_error_pct, 3) << " | "
               << Num(p.amplitude_error_phase_removed_pct, 3) << " |\n";
+          o << "\n";
+        }
+        const size_t cycles = std::min(h.handbook.cycles.size(), h.fitted.cycles.size());
+        if (cycles > 0) {
+          o << "| cycle of the data's (handbook / fitted) | window (s) | data (" << h.unit << ") | error (% of "
+            << Num(h.fitted.amplitude_reference, 3) << " " << h.unit << ") | t_model - t_data (s) | RMS error over the cycle ("
+            << h.unit << ") |\n|---|---|---|---|---|---|\n";
+          int maxima = 0, minima = 0;
+          for (size_t k = 0; k < cycles; ++k) {
+            const CycleErrors& a = h.handbook.cycles[k];
+            const CycleErrors& b = h.fitted.cycles[k];
+            o << "| " << (b.maximum ? "maximum " : "minimum ") << (b.maximum ? ++maxima : ++minima) << " | "
+              << Num(b.t_start, 4) << " - " << Num(b.t_end, 4) << " | " << Num(b.measured, 4) << " | "
+              << Pair(a.error_pct, b.error_pct) << " | " << Pair(a.time_error_s, b.time_error_s) << " | "
+              << Pair(a.rms_error, b.rms_error) << " |\n";
+          }
           o << "\n";
         }
       }

@@ -7,10 +7,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "reports/metrics.h"
+#include "src/error.h"
 #include "tests/metrics_signals.h"
 
 namespace cablefit {
@@ -397,6 +399,71 @@ TEST(CompareHistories, DefaultReferenceIsTheRangeWhenTheSteadyValueVanishes) {
   for (const ExtremumPair& p : r.extrema) EXPECT_LT(std::fabs(p.amplitude_error_pct), 10.0);
 }
 
+// A periodic response whose cycles differ a little (amplitude 1 + 0.05 t), and a model that
+// is its exact copy shifted by 0.9 of a period, c(t) = m(t + 0.9 P): the correlation is 1
+// (the energies are normalised over the overlap) at tau = 0.9 P, and just below 1 at
+// -0.1 P, where the model's cycles meet the data's neighbours. Over a quarter of the 8 P
+// window the search finds 0.9 P (checked: the case the option exists for); with period_s
+// it finds the lag within half a period, -0.1 P. Tolerance 1e-4 P: the amplitude's slope
+// biases the correlation's peak (measured 1.35e-5 P).
+TEST(CompareHistories, PeriodicLagIsSearchedWithinHalfAPeriod) {
+  const double period = 1.0, dt = 1e-3;
+  const auto m = [&](double t) { return (1.0 + 0.05 * t) * std::sin(2.0 * kPi * t / period); };
+  const UniformSignal measured = Sample(m, 0.0, 8.0 * period, dt);
+  const UniformSignal computed = Sample([&](double t) { return m(t + 0.9 * period); }, 0.0, 8.0 * period, dt);
+  MetricOptions options;
+  options.measured_steady = options.computed_steady = 0.0;
+  EXPECT_NEAR(CompareHistories(measured, computed, options).lag_s, 0.9 * period, 1e-3 * dt);
+  options.period_s = period;
+  EXPECT_NEAR(CompareHistories(measured, computed, options).lag_s, -0.1 * period, 1e-4 * period);
+  options.period_s = -1.0;
+  EXPECT_THROW(CompareHistories(measured, computed, options), InputError);
+}
+
+// Per-cycle errors of c(t) = 0.5 + 1.1 sin(w (t - delta)) against m(t) = 0.5 + sin(w t),
+// P = 1 s, delta = 0.0123 s (between samples), on [0, 4 P] at dt = 1 ms. Exactly: each
+// maximum is m 1.5 at t = 1/4 + k, c 1.6 at delta later (error 0.1, 5% of the given
+// reference 2); each minimum m -0.5 at 3/4 + k, c -0.6 (error -0.1); and the RMS of c - m
+// over a period is sqrt((1.1^2 + 1 - 2.2 cos(w delta)) / 2). The periods centred on the
+// maxima at 1.25, 2.25, 3.25 s lie inside [0, 4] (0.25's starts before 0, 4.25's ends
+// after 4), and those on the minima at 0.75, 1.75, 2.75 s: six cycles, by start time.
+// Tolerances: the parabola through three samples of a sine places its vertex within
+// (w dt)^2 dt ~ 4e-8 s and (w dt)^4 ~ 2e-9 of its value (measured 6e-10 s and 2e-11, set
+// to 1e-8 s and 1e-9). The data's extrema lie on samples (k/4 at dt = 1 ms), so each
+// cycle spans exactly one period of samples, over which the trapezoid rule integrates a
+// trigonometric polynomial exactly: the RMS to round-off (measured 2e-14, set to 1e-12).
+TEST(CompareHistories, PerCycleErrorsOfAShiftedScaledSine) {
+  const double period = 1.0, dt = 1e-3, delta = 0.0123, w = 2.0 * kPi / period;
+  const UniformSignal measured = Sample([&](double t) { return 0.5 + std::sin(w * t); }, 0.0, 4.0, dt);
+  const UniformSignal computed =
+      Sample([&](double t) { return 0.5 + 1.1 * std::sin(w * (t - delta)); }, 0.0, 4.0, dt);
+  MetricOptions options;
+  options.period_s = period;
+  options.amplitude_reference = 2.0;
+  options.measured_steady = options.computed_steady = 0.5;  // the lag of the dynamic parts is then delta
+  const ComparisonMetrics r = CompareHistories(measured, computed, options);
+  EXPECT_NEAR(r.lag_s, -delta, 1e-3 * dt);
+  ASSERT_EQ(r.cycles.size(), 6u);
+  const double rms = std::sqrt((1.21 + 1.0 - 2.2 * std::cos(w * delta)) / 2.0);
+  for (size_t k = 0; k < r.cycles.size(); ++k) {
+    const CycleErrors& c = r.cycles[k];
+    const bool maximum = k % 2 == 1;  // 0.75 (min), 1.25 (max), 1.75 (min), ...
+    const double centre = 0.75 + 0.5 * static_cast<double>(k);
+    EXPECT_EQ(c.maximum, maximum) << k;
+    EXPECT_NEAR(c.t_start, centre - 0.5, 1e-8) << k;
+    EXPECT_NEAR(c.t_end, centre + 0.5, 1e-8) << k;
+    EXPECT_NEAR(c.measured_time_s, centre, 1e-8) << k;
+    EXPECT_NEAR(c.measured, maximum ? 1.5 : -0.5, 1e-9) << k;
+    EXPECT_NEAR(c.computed, maximum ? 1.6 : -0.6, 1e-9) << k;
+    EXPECT_NEAR(c.error, maximum ? 0.1 : -0.1, 1e-9) << k;
+    EXPECT_NEAR(c.error_pct, maximum ? 5.0 : -5.0, 1e-7) << k;
+    EXPECT_NEAR(c.time_error_s, delta, 1e-8) << k;
+    EXPECT_NEAR(c.rms_error / rms, 1.0, 1e-12) << k;
+  }
+  // Without a period: no cycles.
+  options.period_s = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(CompareHistories(measured, computed, options).cycles.empty());
+}
 
 }  // namespace compare_histories_test
 }  // namespace cablefit

@@ -291,5 +291,36 @@ TEST(ReportTest, WritesThreeFiles) {
   std::filesystem::remove_all(dir);
 }
 
+// A periodic history's cycles in all three renderings: JSON as given, a table row in the
+// HTML and the Markdown with handbook / fitted in each cell.
+TEST(ReportTest, CyclesAreRenderedInAllThree) {
+  Report r = SmallReport();
+  HistoryReport& h = r.fits[0].experiments[0].histories[0];
+  CycleErrors c;
+  c.maximum = true;
+  c.t_start = 1.5;
+  c.t_end = 5.0;
+  c.measured_time_s = 3.25;
+  c.measured = 51.5;
+  c.computed_time_s = 3.2;
+  c.computed = 52.0;
+  c.error = 0.5;
+  c.error_pct = 0.98;
+  c.time_error_s = -0.05;
+  c.rms_error = 1.25;
+  h.fitted.cycles = {c};
+  c.error_pct = -1.43;
+  h.handbook.cycles = {c};
+  const nlohmann::json j = nlohmann::json::parse(ReportJson(r));
+  const nlohmann::json& cycle = j["fits"][0]["experiments"][0]["histories"][0]["fitted"]["cycles"][0];
+  EXPECT_EQ(cycle["kind"], "maximum");
+  EXPECT_DOUBLE_EQ(cycle["error_pct"].get<double>(), 0.98);
+  EXPECT_DOUBLE_EQ(cycle["window_s"][1].get<double>(), 5.0);
+  EXPECT_TRUE(j["fits"][0]["experiments"][0]["histories"][0]["handbook"]["cycles"].is_array());
+  EXPECT_NE(ReportHtml(r).find("<td>-1.43 / 0.98</td>"), std::string::npos);
+  EXPECT_NE(ReportMarkdown(r).find("| maximum 1 | 1.5 - 5 | 51.5 | -1.43 / 0.98 |"), std::string::npos)
+      << ReportMarkdown(r);
+}
+
 }  // namespace report_test
 }  // namespace cablefit
