@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <numbers>
 #include <optional>
 #include <ostream>
 
@@ -234,6 +235,17 @@ void ApplyFitNumerics(const RecordedExperiment& recorded, Experiment* experiment
 
 // prediction: an experiment that was not in the fit (BuildPrediction), integrated with its
 // own numerics, its files as they are now.
+// The conventions of the case's cable coefficients (reports/report.h).
+CableConventions ConventionsOf(const CableSpec& cable) {
+  CableConventions c;
+  c.construction = NameOf(kCableConstructionNames, cable.construction);
+  c.added_mass_area = NameOf(kAddedMassAreaNames, cable.added_mass_area);
+  c.diameter_m = cable.diameter_m;
+  c.disc_area_m2 = std::numbers::pi * cable.diameter_m * cable.diameter_m / 4.0;
+  c.displaced_area_m2 = IsGiven(cable.displaced_area_m2) ? cable.displaced_area_m2 : c.disc_area_m2;
+  return c;
+}
+
 ExperimentReport BuildExperiment(const RecordedExperiment& recorded, const Handbook& handbook,
                                  std::ostream* progress, std::vector<std::string>* warnings,
                                  bool prediction = false) {
@@ -242,6 +254,7 @@ ExperimentReport BuildExperiment(const RecordedExperiment& recorded, const Handb
   ExperimentReport er;
   er.prediction = prediction;
   er.name = experiment.name;
+  er.cable = ConventionsOf(experiment.spec.cable);
   er.description = experiment.description;
   if (progress) *progress << "  report: " << experiment.name << '\n';
 
@@ -411,6 +424,11 @@ FitReport BuildFit(const std::string& dir, const std::vector<std::string>& predi
   f.correlation = record.correlation;
   for (const RecordedExperiment& e : record.experiments)
     f.experiments.push_back(BuildExperiment(e, handbook, progress, &f.warnings));
+  for (const ExperimentReport& e : f.experiments) {
+    const std::string conventions = DescribeConventions(e.cable);
+    if (std::find(f.conventions.begin(), f.conventions.end(), conventions) == f.conventions.end())
+      f.conventions.push_back(conventions);
+  }
   f.title = f.experiments.size() == 1 ? f.experiments[0].name
                                       : std::to_string(f.experiments.size()) + " experiments jointly (" +
                                             std::filesystem::path(dir).filename().string() + ")";
@@ -421,7 +439,7 @@ FitReport BuildFit(const std::string& dir, const std::vector<std::string>& predi
     // belongs to (a shared cable coefficient: the first of its experiments).
     for (const ExperimentReport& e : f.experiments)
       if (!p.experiments.empty() && e.name == p.experiments.front()) {
-        c.handbook = CompareWithHandbook(handbook, c.coefficient, e.reynolds);
+        c.handbook = CompareWithHandbook(handbook, c.coefficient, e.reynolds, e.cable);
         break;
       }
     f.coefficients.push_back(c);

@@ -137,7 +137,8 @@ const std::initializer_list<std::pair<std::string_view, HandbookCoefficient>> kC
 
 const std::vector<std::string_view> kEntryKeys = {"id",   "coefficient", "body",       "name",   "citation",
                                                   "kind", "correlation", "re_min",     "re_max", "value",
-                                                  "low",  "high",        "convention", "note"};
+                                                  "low",  "high",        "convention", "note",
+                                                  "construction", "added_mass_area"};
 
 // The body a coefficient belongs to, as in the case files: the cable has Cn, Ct and Cm,
 // the sphere CD and CLm (so a sphere's added mass is CLm, never Cm).
@@ -242,6 +243,18 @@ HandbookEntry ReadEntry(const std::string& path, const toml::table& table, std::
                                                          {.required = true, .suggest = true}));
   } else if (s.Has("convention")) {
     s.Fail("convention", "only Ct entries have a convention (force per pi d or per d)");
+  }
+  // A cable entry holds for one construction: a chain's drag is not a cylinder's.
+  if (entry.body == "cable") {
+    entry.construction = NameOf(kCableConstructionNames, s.Enum("construction", kCableConstructionNames, "round"));
+  } else if (s.Has("construction")) {
+    s.Fail("construction", "only cable entries have a construction (round, studless_chain, studlink_chain)");
+  }
+  // Cm on which area: a chain's displaced (steel) area and the disc of its diameter differ.
+  if (entry.coefficient == HandbookCoefficient::kCm) {
+    entry.added_mass_area = NameOf(kAddedMassAreaNames, s.Enum("added_mass_area", kAddedMassAreaNames, "displaced"));
+  } else if (s.Has("added_mass_area")) {
+    s.Fail("added_mass_area", "only Cm entries have an added-mass area (displaced or diameter)");
   }
   entry.note = s.String("note", "");
   s.RejectUnused(condition);  // e.g. a value given to a correlation

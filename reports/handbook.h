@@ -43,6 +43,12 @@ struct HandbookEntry {
   double value = 0.0;
   double low = 0.0, high = 0.0;
   std::string convention;  // Ct: "surface_area" (per pi d) or "diameter"; else empty
+  // Cable entries: the construction they hold for (src/enum_names.h, "round" by default);
+  // a case's cable is compared only with entries of its own construction.
+  std::string construction;
+  // Cm entries: the area Cm refers to, "displaced" (by default) or "diameter" (the disc of
+  // the hydrodynamic diameter); converted to the case's own convention for the comparison.
+  std::string added_mass_area;
   std::string note;        // optional
 };
 

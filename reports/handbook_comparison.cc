@@ -3,8 +3,10 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
 
 #include "src/enum_names.h"
+#include "src/error.h"
 
 namespace cablefit {
 namespace {
@@ -23,7 +25,8 @@ HandbookCoefficient HandbookKind(const std::string& coefficient, bool* known) {
 }  // namespace
 
 std::vector<HandbookComparison> CompareWithHandbook(const Handbook& handbook, const std::string& coefficient,
-                                                    const std::vector<ReynoldsRange>& reynolds) {
+                                                    const std::vector<ReynoldsRange>& reynolds,
+                                                    const CableConventions& cable) {
   bool known = false;
   const HandbookCoefficient kind = HandbookKind(coefficient, &known);
   std::vector<HandbookComparison> out;
@@ -33,6 +36,10 @@ std::vector<HandbookComparison> CompareWithHandbook(const Handbook& handbook, co
     if ((kind == HandbookCoefficient::kCD && r.what == "sphere") || (kind == HandbookCoefficient::kCn && r.what == "cable normal"))
       re = r.typical;
   for (const HandbookEntry* entry : EntriesFor(handbook, kind)) {
+    // Entries made in code may leave the defaults empty.
+    const std::string construction = entry->construction.empty() ? "round" : entry->construction;
+    const std::string added_mass_area = entry->added_mass_area.empty() ? "displaced" : entry->added_mass_area;
+    if (entry->body == "cable" && construction != cable.construction) continue;
     HandbookComparison c;
     c.source = entry->name;
     c.citation = entry->citation;
@@ -63,6 +70,25 @@ std::vector<HandbookComparison> CompareWithHandbook(const Handbook& handbook, co
       c.low /= std::numbers::pi;
       c.high /= std::numbers::pi;
       c.source += " (per d, divided by pi)";
+    }
+    if (kind == HandbookCoefficient::kCm && added_mass_area != cable.added_mass_area) {
+      const auto area = [&](const std::string& on) {
+        return on == "diameter" ? cable.disc_area_m2 : cable.displaced_area_m2;
+      };
+      const double factor = area(added_mass_area) / area(cable.added_mass_area);
+      if (std::isfinite(factor) && factor > 0) {
+        c.value *= factor;
+        c.low *= factor;
+        c.high *= factor;
+        // The same area (a round cable's displaced area is its disc) needs no word.
+        if (std::fabs(factor - 1.0) > 1e-12)
+          c.source += std::string(" (on the ") + (added_mass_area == "diameter" ? "disc of d" : "displaced area") +
+                      ", times " + FormatNumber(factor, 3) + " for this case's " +
+                      (cable.added_mass_area == "diameter" ? "disc of d" : "displaced area") + ")";
+      } else {
+        c.value = c.low = c.high = std::nan("");
+        c.note = "not converted: the case's added-mass areas are not known";
+      }
     }
     out.push_back(c);
   }

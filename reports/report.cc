@@ -224,9 +224,30 @@ void HtmlCoefficients(std::ostringstream& o, const FitReport& f) {
     o << "</td></tr>\n";
   }
   o << "</table>\n";
+  for (const std::string& c : f.conventions) o << "<p class=\"small\">Conventions: " << Escape(c) << ".</p>\n";
 }
 
 }  // namespace
+
+std::string DescribeConventions(const CableConventions& c) {
+  std::string construction = c.construction == "studless_chain"   ? "studless chain"
+                             : c.construction == "studlink_chain" ? "studlink chain"
+                                                                  : "round cable";
+  std::ostringstream o;
+  o << construction << ", d = " << Num(c.diameter_m * 1e3, 4) << " mm: Cn per d (0.5 rho Cn d |u_n| u_n); Ct per unit "
+    << "surface (0.5 rho Ct pi d |u_t| u_t: a Ct given per d, 0.5 rho Ct d |u_t| u_t, is pi times larger); Cm on ";
+  const double ratio = c.displaced_area_m2 / c.disc_area_m2;
+  if (std::fabs(ratio - 1.0) < 1e-9) {
+    o << "the disc of d, which is the displaced area (" << Num(c.disc_area_m2, 4) << " m^2)";
+  } else if (c.added_mass_area == "diameter") {
+    o << "the disc of d (" << Num(c.disc_area_m2, 4) << " m^2), not the displaced area (" << Num(c.displaced_area_m2, 4)
+      << " m^2): on that it would be " << Num(ratio, 3) << " times smaller";
+  } else {
+    o << "the displaced area (" << Num(c.displaced_area_m2, 4) << " m^2), not the disc of d (" << Num(c.disc_area_m2, 4)
+      << " m^2): on that it would be " << Num(ratio, 3) << " times larger";
+  }
+  return o.str();
+}
 
 std::string ReportHtml(const Report& r) {
   std::ostringstream o;
@@ -332,6 +353,7 @@ std::string ReportMarkdown(const Report& r) {
         << Interval(c) << " | "
         << hb << " |\n";
     }
+    for (const std::string& c : f.conventions) o << "\nConventions: " << c << ".\n";
     if (!f.correlation_names.empty()) {
       o << "\nCorrelation matrix:\n\n|  |";
       for (const std::string& n : f.correlation_names) o << " " << n << " |";
@@ -458,6 +480,12 @@ std::string ReportJson(const Report& r) {
         reynolds.push_back({{"what", re.what}, {"p5", Number(re.low)}, {"p50", Number(re.typical)}, {"p95", Number(re.high)}});
       experiments.push_back({{"name", e.name},
                              {"description", e.description},
+                             {"cable",
+                              {{"construction", e.cable.construction},
+                               {"added_mass_area", e.cable.added_mass_area},
+                               {"diameter_m", Number(e.cable.diameter_m)},
+                               {"displaced_area_m2", Number(e.cable.displaced_area_m2)},
+                               {"disc_area_m2", Number(e.cable.disc_area_m2)}}},
                              {"prediction", e.prediction},
                              {"coefficients_applied", e.coefficients_applied},
                              {"reynolds", reynolds},
@@ -481,6 +509,7 @@ std::string ReportJson(const Report& r) {
                     {"warnings", f.warnings},
                     {"correlation", {{"parameters", f.correlation_names}, {"matrix", correlation}}},
                     {"coefficients", coefficients},
+                    {"conventions", f.conventions},
                     {"experiments", experiments}});
   }
   json doc = {{"format", "cablefit-metrics"},

@@ -46,8 +46,23 @@ struct CoefficientRow {
   std::vector<HandbookComparison> handbook;
 };
 
+// The conventions of a case's cable coefficients, which the handbook comparison converts
+// to and the report states beside the fitted values: Cn per d (0.5 rho Cn d |u_n| u_n), Ct
+// per unit surface (0.5 rho Ct pi d |u_t| u_t), Cm on added_mass_area.
+struct CableConventions {
+  std::string construction = "round";       // src/enum_names.h kCableConstructionNames
+  std::string added_mass_area = "displaced";  // kAddedMassAreaNames: the area Cm is on
+  double diameter_m = 0.0;                  // the hydrodynamic diameter d
+  double displaced_area_m2 = 0.0;           // A_b (pi d^2/4 unless the case gives it)
+  double disc_area_m2 = 0.0;                // pi d^2/4
+};
+
+// "Ct per unit surface ...; Cm on the disc of d = 2.2 mm ...": for people.
+std::string DescribeConventions(const CableConventions& c);
+
 struct ExperimentReport {
   std::string name, description;
+  CableConventions cable;
   // Not in the fit: simulated with its coefficients where their groups are this case's
   // (`report --predict`); coefficients_applied says which, one line each.
   bool prediction = false;
@@ -68,6 +83,8 @@ struct FitReport {
   std::vector<std::string> correlation_names;
   std::vector<std::vector<double>> correlation;  // NaN where not given
   std::vector<CoefficientRow> coefficients;
+  // DescribeConventions of each cable in the fit, once each: the fitted values' meaning.
+  std::vector<std::string> conventions;
   std::vector<ExperimentReport> experiments;
 };
 

@@ -213,7 +213,7 @@ void ReadCable(const Context& context, const toml::table& root, const WaterSpec&
   const TomlSection s = OpenSection(context.file, root, "cable", true,
                    {"diameter_m", "mass_per_length_kg_m", "saturated_fibre_density_kg_m3", "EA_N",
                     "Cn", "Ct", "Ct_convention", "Cm", "displaced_area_m2", "weight_in_water_N_m",
-                    "added_mass_area", "thinning"});
+                    "added_mass_area", "thinning", "construction"});
   cable->diameter_m = s.RequiredNumber("diameter_m", Range::kPositive);
   cable->mass_per_length_kg_m = s.RequiredNumber("mass_per_length_kg_m", Range::kPositive);
   cable->saturated_fibre_density_kg_m3 =
@@ -256,11 +256,10 @@ void ReadCable(const Context& context, const toml::table& root, const WaterSpec&
                                         " N/m: the line would displace no water");
     cable->displaced_area_m2 = area;
   }
-  cable->added_mass_area = s.Enum<AddedMassArea>(
-      "added_mass_area", {{"displaced", AddedMassArea::kDisplaced}, {"diameter", AddedMassArea::kDiameterDisc}},
-      "displaced");
+  cable->added_mass_area = s.Enum("added_mass_area", kAddedMassAreaNames, "displaced");
   cable->thinning = s.Enum<Thinning>("thinning", {{"poisson", Thinning::kPoisson}, {"none", Thinning::kNone}},
                                      "poisson");
+  cable->construction = s.Enum("construction", kCableConstructionNames, "round");
 }
 
 void ReadSphere(const Context& context, const toml::table& root, const WaterSpec& water,

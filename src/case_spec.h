@@ -34,6 +34,10 @@ enum class Thinning { kPoisson, kNone };
 // The area Cm refers to: the displaced area (the cable's volume per length) or the disc of
 // the hydrodynamic diameter d0 (the two differ for a chain: a factor 2.8 on Lindahl's).
 enum class AddedMassArea { kDisplaced, kDiameterDisc };
+// What the cable is made as, for which handbook coefficients apply to it (reports/): a
+// round cable, rope or wire (the cylinder's), or a chain of studless or stud links. The
+// model does not use it: a chain's geometry is in its diameters and areas.
+enum class CableConstruction { kRound, kStudlessChain, kStudlinkChain };
 // The condition at the s = 0 end (mooring.md §2); the s = lambda end is always prescribed.
 enum class EndKind { kSphere, kAnchor };
 inline const char* EndName(EndKind kind) { return kind == EndKind::kSphere ? "sphere" : "anchor"; }
@@ -60,6 +64,7 @@ struct CableSpec {
   double displaced_area_m2 = kNotGiven;
   AddedMassArea added_mass_area = AddedMassArea::kDisplaced;
   Thinning thinning = Thinning::kPoisson;
+  CableConstruction construction = CableConstruction::kRound;
 };
 
 struct SphereSpec {

@@ -1,5 +1,5 @@
 // The spellings of the enums that are named in more than one place (the integrators,
-// the measured quantities, the Ct conventions), one table each: readers parse with it
+// the measured quantities, the Ct and added-mass conventions, a cable's construction), one table each: readers parse with it
 // (TomlSection::Enum, the command line, fit.json), writers and messages name values with
 // it, and messages list the spellings in its order.
 #pragma once
@@ -41,6 +41,19 @@ inline constexpr EnumNames<Quantity, 6> kQuantityNames = {{
 inline constexpr EnumNames<CtConvention, 2> kCtConventionNames = {{
     {"surface_area", CtConvention::kSurfaceArea},
     {"diameter", CtConvention::kDiameter},
+}};
+
+// The area a cable's Cm refers to: case files and handbook entries say which.
+inline constexpr EnumNames<AddedMassArea, 2> kAddedMassAreaNames = {{
+    {"displaced", AddedMassArea::kDisplaced},
+    {"diameter", AddedMassArea::kDiameterDisc},
+}};
+
+// What a cable is made as: case files say, handbook entries say which they apply to.
+inline constexpr EnumNames<CableConstruction, 3> kCableConstructionNames = {{
+    {"round", CableConstruction::kRound},
+    {"studless_chain", CableConstruction::kStudlessChain},
+    {"studlink_chain", CableConstruction::kStudlinkChain},
 }};
 
 // The spelling of `value`, or `unknown` for a value outside the table (cast from an int).

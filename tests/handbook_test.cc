@@ -146,12 +146,23 @@ TEST(HandbookFile, BundledFileReadsAndCitesEveryEntry) {
     EXPECT_FALSE(entry.citation.empty()) << entry.id;
     EXPECT_FALSE(entry.name.empty()) << entry.id;
     EXPECT_TRUE(ids.insert(entry.id).second) << "duplicate " << entry.id;
+    // The round cables' Ct are all per surface; the chains' are given per d, as their
+    // sources give them (OrcaFlex's axial drag diameter d/pi, Moody's 0.5 per d).
     if (entry.coefficient == HandbookCoefficient::kCt) {
-      EXPECT_EQ(entry.convention, "surface_area") << entry.id;
+      EXPECT_EQ(entry.convention, entry.construction == "round" ? "surface_area" : "diameter") << entry.id;
     } else {
       EXPECT_EQ(entry.convention, "") << entry.id;
     }
+    EXPECT_EQ(entry.construction.empty(), entry.body == "sphere") << entry.id;
+    EXPECT_EQ(entry.added_mass_area.empty(), entry.coefficient != HandbookCoefficient::kCm) << entry.id;
   }
+  // Each chain's Cn, Ct and Cm, and Moody's hand values for Lindahl's chain.
+  for (const char* id : {"orcaflex_studless_cn", "orcaflex_studless_ct", "orcaflex_studless_cm", "orcaflex_studlink_cn",
+                         "orcaflex_studlink_ct", "orcaflex_studlink_cm", "moody_lindahl_cn", "moody_lindahl_ct",
+                         "moody_lindahl_cm"})
+    EXPECT_NE(FindEntry(handbook, id).construction, "round") << id;
+  EXPECT_EQ(FindEntry(handbook, "moody_lindahl_cm").added_mass_area, "diameter");
+  EXPECT_EQ(FindEntry(handbook, "orcaflex_studless_cm").added_mass_area, "displaced");
   for (HandbookCoefficient c : {HandbookCoefficient::kCn, HandbookCoefficient::kCt, HandbookCoefficient::kCm,
                                 HandbookCoefficient::kCD, HandbookCoefficient::kCLm}) {
     EXPECT_FALSE(EntriesFor(handbook, c).empty()) << HandbookCoefficientName(c);
@@ -485,6 +496,18 @@ TEST_F(BadHandbookFile, CtConvention) {
               {"entry[0].convention = \"area\"", "unknown value"});
   ExpectFails("cd_with_convention", kWater + ConstantEntry("convention = \"surface_area\"\n"),
               {"entry[0].convention = \"surface_area\"", "only Ct entries have a convention"});
+}
+
+// construction and added_mass_area: spelled from their tables, and only where they mean
+// something (a sphere is not a chain; only a Cm is on an area).
+TEST_F(BadHandbookFile, ConstructionAndAddedMassArea) {
+  ExpectFails("cd_with_construction", kWater + ConstantEntry("construction = \"studless_chain\"\n"),
+              {"entry[0].construction = \"studless_chain\"", "only cable entries have a construction"});
+  ExpectFails("bad_construction", kWater + RangeText("low = 0.01\nhigh = 0.03\n", "convention = \"diameter\"\nconstruction = \"chain\"\n"),
+              {"entry[0].construction = \"chain\"", "\"round\", \"studless_chain\", \"studlink_chain\""});
+  ExpectFails("ct_with_added_mass_area",
+              kWater + RangeText("low = 0.01\nhigh = 0.03\n", "convention = \"diameter\"\nadded_mass_area = \"diameter\"\n"),
+              {"entry[0].added_mass_area = \"diameter\"", "only Cm entries have an added-mass area"});
 }
 
 TEST_F(BadHandbookFile, DuplicateAndMalformedIds) {

@@ -72,6 +72,54 @@ Figure SineFigure() {
   return f;
 }
 
+// A chain is compared with the chain's entries only, and a Cm on another area than the
+// case's is converted so that the added mass Cm rho A stays: Lindahl's chain (d = 2.2 mm,
+// the disc 3.801e-6 m^2, its steel 0.0818 / 7800 = 1.0487e-5 m^2) with its Cm on the disc
+// reads OrcaFlex's 1.0 on the displaced area as 1.0 x 1.0487e-5 / 3.801e-6 = 2.759. A round
+// cable sees the cylinder's entries, its Cm unconverted (its displaced area is the disc).
+TEST(HandbookComparisonTest, ChainEntriesAndTheAddedMassArea) {
+  Handbook handbook;
+  auto entry = [](HandbookCoefficient c, const std::string& construction, double value, const std::string& area) {
+    HandbookEntry e;
+    e.coefficient = c;
+    e.body = "cable";
+    e.kind = "constant";
+    e.name = construction + " " + area;
+    e.citation = "test";
+    e.value = value;
+    e.construction = construction;
+    e.added_mass_area = area;
+    return e;
+  };
+  handbook.entries = {entry(HandbookCoefficient::kCm, "round", 1.0, "displaced"),
+                      entry(HandbookCoefficient::kCm, "studless_chain", 1.0, "displaced"),
+                      entry(HandbookCoefficient::kCm, "studless_chain", 3.8, "diameter"),
+                      entry(HandbookCoefficient::kCn, "studless_chain", 2.4, "")};
+  CableConventions chain;
+  chain.construction = "studless_chain";
+  chain.added_mass_area = "diameter";
+  chain.diameter_m = 0.0022;
+  chain.disc_area_m2 = std::numbers::pi * 0.0022 * 0.0022 / 4.0;
+  chain.displaced_area_m2 = 0.0818 / 7800.0;
+  const std::vector<HandbookComparison> cm = CompareWithHandbook(handbook, "Cm", {}, chain);
+  ASSERT_EQ(cm.size(), 2u);
+  EXPECT_NEAR(cm[0].value, 2.759, 5e-4);
+  EXPECT_DOUBLE_EQ(cm[0].value, chain.displaced_area_m2 / chain.disc_area_m2);
+  EXPECT_NE(cm[0].source.find("on the displaced area, times 2.76"), std::string::npos) << cm[0].source;
+  EXPECT_DOUBLE_EQ(cm[1].value, 3.8);
+  EXPECT_EQ(cm[1].source, "studless_chain diameter");
+  EXPECT_EQ(CompareWithHandbook(handbook, "Cn", {}, chain).size(), 1u);
+  CableConventions round;
+  round.diameter_m = 0.004;
+  round.disc_area_m2 = round.displaced_area_m2 = std::numbers::pi * 0.004 * 0.004 / 4.0;
+  const std::vector<HandbookComparison> round_cm = CompareWithHandbook(handbook, "Cm", {}, round);
+  ASSERT_EQ(round_cm.size(), 1u);
+  EXPECT_DOUBLE_EQ(round_cm[0].value, 1.0);
+  EXPECT_TRUE(CompareWithHandbook(handbook, "Cn", {}, round).empty());
+  EXPECT_NE(DescribeConventions(chain).find("2.76 times smaller"), std::string::npos) << DescribeConventions(chain);
+  EXPECT_NE(DescribeConventions(round).find("which is the displaced area"), std::string::npos);
+}
+
 // The SVG inlines: no XML prologue, scalable width, the drawn lines and the escaped title.
 // The handbook beside a fitted coefficient (reports/handbook_comparison.h). References:
 // a Ct given per diameter is cablefit's per-surface Ct times pi, so 0.03 per d is
@@ -99,20 +147,20 @@ TEST(HandbookComparisonTest, CtConventionReynoldsAndUnknownNames) {
   sphere.re_max = 2e5;
   handbook.entries.push_back(sphere);
   const std::vector<ReynoldsRange> reynolds = {{"sphere", 5e3, 1e4, 2e4}};
-  const std::vector<HandbookComparison> ct = CompareWithHandbook(handbook, "Ct", reynolds);
+  const std::vector<HandbookComparison> ct = CompareWithHandbook(handbook, "Ct", reynolds, {});
   ASSERT_EQ(ct.size(), 2u);
   EXPECT_DOUBLE_EQ(ct[0].value, 0.03 / std::numbers::pi);
   EXPECT_NE(ct[0].source.find("divided by pi"), std::string::npos) << ct[0].source;
   EXPECT_DOUBLE_EQ(ct[1].value, 0.01);
-  const std::vector<HandbookComparison> cd = CompareWithHandbook(handbook, "CD", reynolds);
+  const std::vector<HandbookComparison> cd = CompareWithHandbook(handbook, "CD", reynolds, {});
   ASSERT_EQ(cd.size(), 1u);
   EXPECT_DOUBLE_EQ(cd[0].reynolds, 1e4);
   EXPECT_NEAR(cd[0].value, 0.44, 1e-12);
-  const std::vector<HandbookComparison> no_flow = CompareWithHandbook(handbook, "CD", {});
+  const std::vector<HandbookComparison> no_flow = CompareWithHandbook(handbook, "CD", {}, {});
   ASSERT_EQ(no_flow.size(), 1u);
   EXPECT_TRUE(std::isnan(no_flow[0].value));
   EXPECT_NE(no_flow[0].note.find("not evaluated"), std::string::npos);
-  EXPECT_TRUE(CompareWithHandbook(handbook, "shift:top", reynolds).empty());
+  EXPECT_TRUE(CompareWithHandbook(handbook, "shift:top", reynolds, {}).empty());
 }
 
 TEST(FigureTest, SvgIsInlinableAndDrawn) {
