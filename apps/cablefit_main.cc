@@ -66,12 +66,12 @@ CLI::App* AddSimulateCommand(CLI::App* app, SimulateOptions* options) {
 
 CLI::App* AddFitCommand(CLI::App* app, FitOptions* options) {
   CLI::App* command = app->add_subcommand(
-      "fit", "Fit EA, Cn, Ct, Cm, CD (and optionally CLm, time shifts) to one or more experiments jointly");
+      "fit", "Fit EA, Cn, Ct, Cm, CD (and optionally CLm, the seabed's friction, time shifts) to one or more experiments jointly");
   command->add_option("EXPERIMENT", options->experiment_paths, "Experiment files (docs/experiment-format.md)")
       ->required();
   command->add_option("--free", options->free,
-                      "Exactly the coefficients to fit, comma-separated (EA,Cn,Ct,Cm,CD,CLm); the others are "
-                      "held at the case file's values")
+                      "Exactly the coefficients to fit, comma-separated (EA,Cn,Ct,Cm,CD,CLm,friction: the "
+                      "seabed's Coulomb friction); the others are held at the case file's values")
       ->delimiter(',');
   command->add_option("--fix", options->fix,
                       "Coefficients to hold at the case file's values; the rest of the default set (or of --free) "
@@ -108,7 +108,7 @@ CLI::App* AddFitCommand(CLI::App* app, FitOptions* options) {
                     "No scan of the free time shifts before the local solve (benchmark only)")
       ->group("");
   command->footer(
-      "Default: EA, Cn, Ct, Cm, CD free, CLm fixed, each from its case file's value, all >= 0.\n"
+      "Default: EA, Cn, Ct, Cm, CD free, CLm and friction fixed, each from its case file's value, all >= 0.\n"
       "Exit codes: 0 converged, 1 usage, 2 input, 3 numerical (also: did not converge, or a\n"
       "failed check with --strict; the outputs are still written), 4 output I/O, 130\n"
       "interrupted by Ctrl-C (143 by SIGTERM; the best parameters so far are written, marked\n"

@@ -38,7 +38,7 @@ int CaseInsensitiveEditDistance(std::string_view a, std::string_view b) {
 
 int CoefficientIndex(const std::string& raw_name, const std::string& option) {
   const std::string name = Trimmed(raw_name);
-  if (name.empty()) throw UsageError(option + ": an empty coefficient name (one of EA, Cn, Ct, Cm, CD, CLm)");
+  if (name.empty()) throw UsageError(option + ": an empty coefficient name (one of " + CoefficientNameList() + ")");
   int nearest = -1, nearest_distance = 3;
   for (int k = 0; k < kNumCoefficients; ++k) {
     if (name == kCoefficientNames[k]) return k;
@@ -46,7 +46,7 @@ int CoefficientIndex(const std::string& raw_name, const std::string& option) {
     if (d < nearest_distance) nearest = k, nearest_distance = d;
   }
   const std::string hint = nearest >= 0 ? std::string("; did you mean ") + kCoefficientNames[nearest] + "?" : "";
-  throw UsageError(option + " " + name + ": unknown coefficient (one of EA, Cn, Ct, Cm, CD, CLm)" + hint);
+  throw UsageError(option + " " + name + ": unknown coefficient (one of " + CoefficientNameList() + ")" + hint);
 }
 
 std::array<bool, kNumCoefficients> SelectFreeCoefficients(const std::vector<std::string>& free,
@@ -61,6 +61,17 @@ std::array<bool, kNumCoefficients> SelectFreeCoefficients(const std::vector<std:
   std::array<bool, kNumCoefficients> selected = free.empty() ? defaults : named_free;
   for (int k = 0; k < kNumCoefficients; ++k) selected[k] = selected[k] && !named_fixed[k];
   return selected;
+}
+
+std::array<bool, kNumCoefficients> DefaultFreeSet(const std::vector<Experiment>& experiments,
+                                                  const std::array<bool, kNumCoefficients>& fallback) {
+  if (experiments.empty()) return fallback;
+  std::array<bool, kNumCoefficients> set{};
+  for (const Experiment& e : experiments) {
+    const std::array<bool, kNumCoefficients>& own = e.default_free ? *e.default_free : fallback;
+    for (int k = 0; k < kNumCoefficients; ++k) set[k] = set[k] || own[k];
+  }
+  return set;
 }
 
 }  // namespace cablefit::app

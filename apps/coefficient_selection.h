@@ -1,7 +1,9 @@
 // Which coefficients `cablefit fit` frees, from --free and --fix (issue 13):
 //   --free A,B  exactly A and B are free (the others are held at the case file's values);
 //   --fix A,B   A and B are held, the rest of the default set stays free;
-//   neither     the default set (fit/fit.h: EA, Cn, Ct, Cm, CD free, CLm fixed).
+//   neither     the default set: the experiments' own ([fit] free, docs/experiment-format.md;
+//               several experiments: the union), else fit/fit.h's (EA, Cn, Ct, Cm, CD free,
+//               CLm and friction fixed).
 // Names are matched exactly after trimming the spaces around them ("EA, CD" is fine); an
 // unknown name is a usage error that suggests the nearest coefficient ("Cd": "did you
 // mean CD?").
@@ -12,6 +14,7 @@
 #include <vector>
 
 #include "fit/coefficient_table.h"
+#include "fit/experiment.h"
 
 namespace cablefit::app {
 
@@ -22,5 +25,10 @@ int CoefficientIndex(const std::string& name, const std::string& option);
 std::array<bool, kNumCoefficients> SelectFreeCoefficients(const std::vector<std::string>& free,
                                                           const std::vector<std::string>& fix,
                                                           const std::array<bool, kNumCoefficients>& defaults);
+
+// The default free set of a fit of `experiments`: the union of each one's [fit] free, or of
+// `fallback` for one that gives none.
+std::array<bool, kNumCoefficients> DefaultFreeSet(const std::vector<Experiment>& experiments,
+                                                  const std::array<bool, kNumCoefficients>& fallback);
 
 }  // namespace cablefit::app

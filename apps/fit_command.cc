@@ -58,9 +58,11 @@ FitSettings MakeFitSettings(const FitOptions& options) {
 }  // namespace
 
 int RunFit(const FitOptions& options, const std::string& command_line) {
-  const FitSettings settings = MakeFitSettings(options);
+  FitSettings settings = MakeFitSettings(options);  // usage errors before any file is read
   std::vector<Experiment> experiments;
   for (const std::string& path : options.experiment_paths) experiments.push_back(ReadExperimentFile(path));
+  // The experiments' own default free set ([fit] free), now that they are read.
+  settings.free = SelectFreeCoefficients(options.free, options.fix, DefaultFreeSet(experiments, FitSettings{}.free));
   for (const Experiment& e : experiments)
     for (const MeasuredHistory& h : e.histories)
       for (const std::string& w : h.warnings) std::cerr << "cablefit: warning: " << e.name << "/" << h.label << ": " << w << '\n';

@@ -57,10 +57,6 @@ std::string QuantityLabel(Quantity q) {
   return "value";
 }
 
-Coefficients<double> CaseCoefficients(const CaseSpec& s) {
-  return {s.cable.EA_N, s.cable.Cn, s.cable.Ct, s.cable.Cm, s.sphere.CD, s.sphere.CLm};
-}
-
 // One history's comparison grid.
 struct Grid {
   double t1 = 0, t2 = 0, dt = 0;
@@ -261,7 +257,9 @@ ExperimentReport BuildExperiment(const RecordedExperiment& recorded, const Handb
   // "Handbook" model: the case file's coefficients, which are the paper's handbook
   // constants (data/handbook.toml cites them) and the fit's start.
   const Coefficients<double> start = CaseCoefficients(experiment.spec);
-  const Coefficients<double> fitted = recorded.coefficients;
+  Coefficients<double> fitted = recorded.coefficients;
+  // A fit.json from before the friction was a coefficient: the case file's was fitted with.
+  if (std::isnan(fitted.friction)) fitted.friction = start.friction;
   std::map<std::string, double> shifts;
   for (const RecordedHistory& h : recorded.histories)
     shifts[h.label] = std::isfinite(h.time_shift_s) ? h.time_shift_s : 0.0;

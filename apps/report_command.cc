@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "apps/command_line.h"
+#include "apps/coefficient_selection.h"
 #include "apps/commands.h"
 #include "apps/interrupt.h"
 #include "apps/report_builder.h"
@@ -78,7 +79,10 @@ int RunValidate(const ValidateOptions& options, const std::string& command_line)
       all_converged = false;
     };
     try {
-      const FitResult result = Fit(set, settings);
+      // Each fit frees its experiments' own default set ([fit] free), or the standard one.
+      FitSettings these = settings;
+      these.free = DefaultFreeSet(set, FitSettings{}.free);
+      const FitResult result = Fit(set, these);
       const std::string dir = (fits / name).string();
       WriteFitOutputs(dir, result, set, command_line);
       if (!options.quiet) std::cout << FormatFitSummary(result);

@@ -21,6 +21,7 @@
 #include <utility>
 #include <vector>
 
+#include "fit/coefficient_table.h"
 #include "fit/history_csv.h"
 #include "src/case_file.h"
 #include "src/enum_names.h"
@@ -316,7 +317,7 @@ Experiment ParseExperimentText(const std::string& text, const std::string& path)
   experiment.text = text;
   if (IsBlank(experiment.text)) throw InputError(path + ":1:1: empty experiment file");
   const toml::table root = ParseToml(experiment.text, path);
-  RejectUnknownTables(path, root, {"experiment", "history", "numerics"});
+  RejectUnknownTables(path, root, {"experiment", "history", "numerics", "fit"});
 
   // [experiment]
   const TomlSection s =
@@ -367,6 +368,27 @@ Experiment ParseExperimentText(const std::string& text, const std::string& path)
       experiment.derivatives.relative_step = n.OptionalNumber("difference_step", TomlSection::Range::kPositive, 0.0);
       if (!(experiment.derivatives.relative_step <= 0.1))
         n.Fail("difference_step", "is relative to each coefficient: at most 0.1, e.g. 0.01");
+    }
+  }
+
+  // [fit] free = ["Cn", ...]: the record's own default free set.
+  {
+    const TomlSection f = OpenSection(path, root, "fit", /*required=*/false, {"free"});
+    if (f.Has("free")) {
+      const toml::array* names = f.Node("free")->as_array();
+      if (names == nullptr || names->empty())
+        f.Fail("free", "must be a list of coefficient names, e.g. [\"Cn\", \"CD\"] (of " + CoefficientNameList() + ")");
+      std::array<bool, kNumCoefficients> free{};
+      for (std::size_t i = 0; i < names->size(); ++i) {
+        const std::optional<std::string> name = (*names)[i].value<std::string>();
+        int k = -1;
+        for (int j = 0; name && j < kNumCoefficients; ++j)
+          if (*name == kCoefficientNames[j]) k = j;
+        if (k < 0) f.FailElement("free", i, "is not a coefficient (one of " + CoefficientNameList() + ")");
+        if (free[k]) f.FailElement("free", i, "names " + *name + " twice");
+        free[k] = true;
+      }
+      experiment.default_free = free;
     }
   }
 

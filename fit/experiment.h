@@ -3,10 +3,13 @@
 // its measurement standard deviation and provenance (docs/experiment-format.md).
 #pragma once
 
+#include <array>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "src/cable_system.h"
 #include "src/case_spec.h"
 #include "src/quantity.h"
 
@@ -89,6 +92,9 @@ struct Experiment {
   std::string cable_group;
   std::string sphere_group;
   Derivatives derivatives;  // [numerics] derivatives, difference_step
+  // [fit] free: the coefficients this record determines, which `fit` frees when no --free
+  // is given and `validate` frees (in kCoefficientNames order); not given: the default set.
+  std::optional<std::array<bool, kNumCoefficients>> default_free;
 };
 
 // Reads and validates an experiment file and everything it names. Throws InputError

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <exception>
+#include <functional>
 #include <future>
 #include <system_error>
 
@@ -61,7 +62,9 @@ void DualPass(const CaseSpec& spec, const double coefficients[kNumCoefficients],
   Jet c[kNumCoefficients];
   for (int k = 0; k < kNumCoefficients; ++k) c[k] = Jet(coefficients[k]);
   for (size_t d = 0; d < directions.size(); ++d) c[directions[d]].v[static_cast<int>(d)] = 1.0;
-  const ModelSamples<Jet> samples = SampleModel(spec, Coefficients<Jet>{c[0], c[1], c[2], c[3], c[4], c[5]}, requests);
+  Coefficients<Jet> seeded;
+  for (int k = 0; k < kNumCoefficients; ++k) seeded[k] = c[k];
+  const ModelSamples<Jet> samples = SampleModel(spec, seeded, requests);
   if (values != nullptr) {
     for (size_t i = 0; i < requests.size(); ++i) (*values)[i] = samples.value[i].a;
     *rates = samples.time_derivative;
@@ -94,15 +97,21 @@ void ExperimentCost::EvaluateWithDerivatives(double const* const* parameters, co
   // so each pass gets the smallest K that holds its directions, and on two threads the
   // directions are split evenly: 4 as 2 + 2 (Jet2 both) rather than 3 + 1, 3 as 2 + 1.
   // Any split gives the same bits: a derivative direction never mixes with another.
-  auto pass = [&](const std::vector<int>& chunk, std::vector<double>* v, std::vector<double>* r) {
-    if (chunk.size() <= 2) {
-      DualPass<2>(spec, c, chunk, requests, v, r, derivatives);
-    } else if (chunk.size() == 3) {
-      DualPass<3>(spec, c, chunk, requests, v, r, derivatives);
-    } else {
-      DualPass<kNumCoefficients>(spec, c, chunk, requests, v, r, derivatives);
-    }
-  };
+  // Jets of 2, 3 and 6 directions only (each size compiles the kernel once more): a chunk
+  // of all seven runs as six and one.
+  std::function<void(const std::vector<int>&, std::vector<double>*, std::vector<double>*)> pass =
+      [&](const std::vector<int>& chunk, std::vector<double>* v, std::vector<double>* r) {
+        if (chunk.size() <= 2) {
+          DualPass<2>(spec, c, chunk, requests, v, r, derivatives);
+        } else if (chunk.size() == 3) {
+          DualPass<3>(spec, c, chunk, requests, v, r, derivatives);
+        } else if (chunk.size() <= 6) {
+          DualPass<6>(spec, c, chunk, requests, v, r, derivatives);
+        } else {
+          pass(std::vector<int>(chunk.begin(), chunk.begin() + 6), v, r);
+          pass(std::vector<int>(chunk.begin() + 6, chunk.end()), nullptr, nullptr);
+        }
+      };
   if (!parallel_directions_ || directions.size() <= 1) {
     pass(directions, values, rates);
     return;
@@ -156,7 +165,9 @@ void ExperimentCost::DifferenceDerivatives(const double coefficients[kNumCoeffic
   std::vector<ModelSamples<double>> samples(points.size());
   auto run = [&](std::size_t i) {
     const auto& c = points[i].c;
-    samples[i] = SampleModel(experiment_.spec, Coefficients<double>{c[0], c[1], c[2], c[3], c[4], c[5]}, requests);
+    Coefficients<double> at;
+    for (int k = 0; k < kNumCoefficients; ++k) at[k] = c[k];
+    samples[i] = SampleModel(experiment_.spec, at, requests);
   };
   // On two threads (a fit with a thread to spare): the odd points on the other one. Each
   // point is its own simulation, so the split does not change a bit.
@@ -224,8 +235,8 @@ void ExperimentCost::Values(double const* const* parameters, const std::vector<S
     std::lock_guard<std::mutex> lock(cache_mutex_);
     cache_ = {true, key, wanted, values, rates, derivatives};
   } else if (!hit) {
-    auto p = [&](int k) { return scales_[k] * parameters[k][0]; };
-    const Coefficients<double> c{p(0), p(1), p(2), p(3), p(4), p(5)};
+    Coefficients<double> c;
+    for (int k = 0; k < kNumCoefficients; ++k) c[k] = scales_[k] * parameters[k][0];
     const ModelSamples<double> samples = SampleModel(experiment_.spec, c, requests);
     values = samples.value;
     rates = samples.time_derivative;

@@ -71,9 +71,9 @@ class ExperimentCost final : public ceres::CostFunction {
   // Model values, their time derivatives and d value / d coefficient k for the requested
   // coefficients (wanted[k]; derivatives[i][k] stays 0 for the others).
   void EvaluateWithDerivatives(double const* const* parameters, const std::vector<SampleRequest>& requests,
-                               const std::array<bool, 6>& wanted, std::vector<double>* values,
+                               const std::array<bool, kNumCoefficients>& wanted, std::vector<double>* values,
                                std::vector<double>* rates,
-                               std::vector<std::array<double, 6>>* derivatives) const;
+                               std::vector<std::array<double, kNumCoefficients>>* derivatives) const;
   // The same by central differences of simulations in double (Derivatives, fit/experiment.h),
   // the values and time derivatives from the centre's.
   void DifferenceDerivatives(const double coefficients[kNumCoefficients], const std::vector<int>& directions,
@@ -99,9 +99,9 @@ class ExperimentCost final : public ceres::CostFunction {
   struct DerivativeCache {
     bool valid = false;
     std::vector<double> parameters;
-    std::array<bool, 6> wanted{};
+    std::array<bool, kNumCoefficients> wanted{};
     std::vector<double> values, rates;
-    std::vector<std::array<double, 6>> derivatives;
+    std::vector<std::array<double, kNumCoefficients>> derivatives;
   };
   mutable std::mutex cache_mutex_;
   mutable DerivativeCache cache_;

@@ -117,8 +117,7 @@ void AddExperimentResults(FitProblem& fit, const HistorySigmas& sigmas, FitResul
   for (size_t e = 0; e < experiments.size(); ++e) {
     const std::vector<int>& ids = fit.layout().blocks[e];
     Coefficients<double> c;
-    double* fields[kNumCoefficients] = {&c.EA, &c.Cn, &c.Ct, &c.Cm, &c.CD, &c.CLm};
-    for (int k = 0; k < kNumCoefficients; ++k) *fields[k] = fit.Physical(ids[k]);
+    for (int k = 0; k < kNumCoefficients; ++k) c[k] = fit.Physical(ids[k]);
     result->coefficients.push_back(c);
     ExperimentCost* cost = fit.cost(e);
     const std::vector<double*> blocks = fit.Blocks(e);

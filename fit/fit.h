@@ -33,9 +33,10 @@ struct ParameterBounds {
 };
 
 struct FitSettings {
-  // EA, Cn, Ct, Cm, CD free; CLm fixed (the five), in kCoefficientNames order.
-  std::array<bool, 6> free = {true, true, true, true, true, false};
-  std::array<ParameterBounds, 6> bounds;  // user bounds; defaults: >= 0 (EA > 0)
+  // EA, Cn, Ct, Cm, CD free; CLm and the seabed's friction fixed (the five), in
+  // kCoefficientNames order.
+  std::array<bool, kNumCoefficients> free = {true, true, true, true, true, false, false};
+  std::array<ParameterBounds, kNumCoefficients> bounds;  // user bounds; defaults: >= 0 (EA > 0)
   int max_iterations = 50;
   int threads = 2;
   std::ostream* progress = nullptr;  // per-iteration lines (cost, gradient norm, step)

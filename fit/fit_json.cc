@@ -3,6 +3,8 @@
 // finite number").
 #include "fit/fit_json.h"
 
+#include "fit/coefficient_table.h"
+
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -228,8 +230,11 @@ RecordedExperiment ReadExperiment(const json& je, const std::string& path, size_
   e.case_path = OptionalString(je, "case_path", where);
   const json& c = Field(je, "coefficients", where);
   const std::string at = where + ": coefficients";
-  e.coefficients = {FiniteNumber(c, "EA", at), FiniteNumber(c, "Cn", at), FiniteNumber(c, "Ct", at),
-                    FiniteNumber(c, "Cm", at), FiniteNumber(c, "CD", at), FiniteNumber(c, "CLm", at)};
+  // A fit.json from before the seabed's friction was a coefficient has none: NaN, and
+  // whoever re-runs the experiment takes the case file's (RecordedExperiment says so).
+  for (int k = 0; k < kNumCoefficients; ++k)
+    e.coefficients[k] = k == kFrictionIndex && !Has(c, kCoefficientNames[k]) ? std::nan("")
+                                                                              : FiniteNumber(c, kCoefficientNames[k], at);
   if (Has(je, "numerics") && !je["numerics"].is_null())
     e.numerics = ReadNumerics(je["numerics"], where + ": numerics");
   for (const json& h : Array(je, "histories", where))

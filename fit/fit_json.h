@@ -53,7 +53,9 @@ struct RecordedExperiment {
   std::string name;                          // empty if absent
   std::string path;                          // the experiment file, absolute
   std::string case_path;                     // empty if absent
-  Coefficients<double> coefficients;         // at the optimum, all finite
+  // At the optimum, all finite but the friction of a fit.json from before it was a
+  // coefficient: NaN there (the case file's holds, as the report takes it).
+  Coefficients<double> coefficients;
   std::optional<RecordedNumerics> numerics;  // absent (or null) before they were recorded
   std::vector<RecordedHistory> histories;
   std::optional<std::vector<RecordedInput>> files;  // absent before digests were recorded

@@ -194,7 +194,7 @@ std::string FitJson(const FitResult& r, const std::vector<Experiment>& experimen
     const size_t index = static_cast<size_t>(&e - experiments.data());
     if (index < r.coefficients.size()) {
       const Coefficients<double>& c = r.coefficients[index];
-      coefficients = {{"EA", c.EA}, {"Cn", c.Cn}, {"Ct", c.Ct}, {"Cm", c.Cm}, {"CD", c.CD}, {"CLm", c.CLm}};
+      for (int k = 0; k < kNumCoefficients; ++k) coefficients[kCoefficientNames[k]] = c[k];
     }
     // The numerics the model was integrated with at the optimum (ModelCase): with the case
     // file and the coefficients they reproduce the fitted curve (`simulate` of that case).

@@ -14,12 +14,6 @@
 namespace cablefit {
 namespace {
 
-double* CoefficientField(CaseSpec* spec, int k) {
-  double* fields[kNumCoefficients] = {&spec->cable.EA_N, &spec->cable.Cn, &spec->cable.Ct,
-                                      &spec->cable.Cm,   &spec->sphere.CD, &spec->sphere.CLm};
-  return fields[k];
-}
-
 int CoefficientIndex(const std::string& name) {
   for (int k = 0; k < kNumCoefficients; ++k)
     if (name == kCoefficientNames[k]) return k;
@@ -76,11 +70,15 @@ std::vector<std::string> ApplyFittedCoefficients(const FitRecord& fit, const Coe
       lines.push_back(name + ": this case has no sphere, not applied");
       continue;
     }
+    if (k == kFrictionIndex && !spec->seabed.present) {
+      lines.push_back(name + ": this case has no seabed, not applied");
+      continue;
+    }
     if (!p.identifiable || !std::isfinite(p.value)) {
       lines.push_back(name + ": not identifiable in the fit, the case file's value kept");
       continue;
     }
-    double* field = CoefficientField(spec, k);
+    double* field = CaseCoefficientField(spec, k);
     lines.push_back(name + ": " + FormatNumber(*field) + " -> " + FormatNumber(p.value) + " " + p.unit + " (fitted)");
     *field = p.value;
     ++applied;

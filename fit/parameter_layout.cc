@@ -24,13 +24,7 @@ std::string SphereGroup(const Experiment& e) {
   return e.sphere_group.empty() ? "sphere of " + e.name : e.sphere_group;
 }
 
-double CoefficientOf(const CaseSpec& spec, int k) {
-  // An anchored end has no sphere: its coefficients are 0 there, as in the simulator.
-  const bool sphere = spec.end0 == EndKind::kSphere;
-  const double values[kNumCoefficients] = {spec.cable.EA_N, spec.cable.Cn, spec.cable.Ct, spec.cable.Cm,
-                                           sphere ? spec.sphere.CD : 0.0, sphere ? spec.sphere.CLm : 0.0};
-  return values[k];
-}
+double CoefficientOf(const CaseSpec& spec, int k) { return CaseCoefficients(spec)[k]; }
 
 
 Layout MakeLayout(const std::vector<Experiment>& experiments, const FitSettings& settings) {
@@ -49,12 +43,15 @@ Layout MakeLayout(const std::vector<Experiment>& experiments, const FitSettings&
         p.group = group;
         p.unit = kCoefficients[k].unit;
         p.start = start;
-        // A sphere coefficient of an experiment without a sphere has nothing to act on.
-        const bool exists = !kCoefficients[k].sphere || e.spec.end0 == EndKind::kSphere;
-        p.free = settings.free[k] && exists;
-        if (settings.free[k] && !exists)
+        // A sphere coefficient of an experiment without a sphere, and friction without a
+        // floor, have nothing to act on.
+        const bool no_sphere = kCoefficients[k].sphere && e.spec.end0 != EndKind::kSphere;
+        const bool no_floor = k == kFrictionIndex && !e.spec.seabed.present;
+        p.free = settings.free[k] && !no_sphere && !no_floor;
+        if (settings.free[k] && (no_sphere || no_floor))
           layout.warnings.push_back(std::string(kCoefficientNames[k]) + " [" + group + "]: " + e.name +
-                                    " has an anchored end and no sphere: held at 0, not fitted");
+                                    (no_sphere ? " has an anchored end and no sphere" : " has no seabed") +
+                                    ": held at 0, not fitted");
         p.bounds = settings.bounds[k];
         it = index.emplace(key, static_cast<int>(layout.parameters.size())).first;
         layout.parameters.push_back(p);
@@ -98,7 +95,12 @@ Layout MakeLayout(const std::vector<Experiment>& experiments, const FitSettings&
       throw InputError(p.Name() + ": start value " + FormatNumber(p.start) + " is outside its bounds [" + FormatNumber(p.bounds.lower) + ", " +
                        (IsGiven(p.bounds.upper) ? FormatNumber(p.bounds.upper) : std::string("inf")) + "]");
   }
-  if (layout.FreeCount() == 0) throw InputError("fit: no free parameter (free them with --free, e.g. --free Cn,CD)");
+  if (layout.FreeCount() == 0) {
+    // Say why where a named one could not be freed (no sphere, no floor).
+    std::string why;
+    for (const std::string& w : layout.warnings) why += "; " + w;
+    throw InputError("fit: no free parameter (free them with --free, e.g. --free Cn,CD)" + why);
+  }
   return layout;
 }
 

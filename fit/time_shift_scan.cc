@@ -82,8 +82,7 @@ std::vector<TimeShiftScan> ScanTimeShifts(const std::vector<Experiment>& experim
       }
     }
     Coefficients<double> c;
-    double* fields[kNumCoefficients] = {&c.EA, &c.Cn, &c.Ct, &c.Cm, &c.CD, &c.CLm};
-    for (int k = 0; k < kNumCoefficients; ++k) *fields[k] = layout->parameters[ids[k]].start;
+    for (int k = 0; k < kNumCoefficients; ++k) c[k] = layout->parameters[ids[k]].start;
     std::vector<double> model;
     try {
       model = SampleModel(experiment.spec, c, requests).value;

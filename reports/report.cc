@@ -204,6 +204,7 @@ void HtmlCoefficients(std::ostringstream& o, const FitReport& f) {
        "<th>fitted</th><th>std error</th><th>95% interval</th><th class=\"l\">handbook (at the experiment's Re)</th></tr>\n";
   for (const CoefficientRow& c : f.coefficients) {
     if (c.coefficient == "time_shift" && !c.free) continue;
+    if (c.coefficient == "friction" && !c.free && c.value == 0) continue;  // no floor, or none on it
     std::string status = !c.free ? " (fixed)" : (!c.identifiable ? " (not identifiable)" : "");
     o << "<tr><td class=\"l\">" << Escape(c.name) << " (" << Escape(c.unit) << ")" << Escape(status) << "</td><td>"
       << Num(c.start) << "</td><td>" << Num(c.value, 5) << "</td><td>" << Num(c.std_error, 3) << "</td><td>"
@@ -342,6 +343,7 @@ std::string ReportMarkdown(const Report& r) {
     o << "\n| parameter | start | fitted | std error | 95% interval | handbook |\n|---|---|---|---|---|---|\n";
     for (const CoefficientRow& c : f.coefficients) {
       if (c.coefficient == "time_shift" && !c.free) continue;
+      if (c.coefficient == "friction" && !c.free && c.value == 0) continue;
       std::string hb;
       for (const HandbookComparison& h : c.handbook) {
         if (!hb.empty()) hb += "; ";

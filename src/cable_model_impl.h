@@ -135,7 +135,7 @@ double CableModel<T>::Energy(double t, const double* y) const
   Kernel<double>(t, y, f.data(), ws_);
   const int n = mesh_.n, points = mesh_.points_per_element();
   const double lambda = ws_.lambda, ma = c_.Cm * sys_.rho * sys_.a_added_mass;
-  const SeabedContact bed{sys_.seabed};
+  const SeabedContact<double> bed{sys_.seabed, c_.friction};
   const double mx = sys_.mass + c_.CLm * sys_.rho * sys_.volume;
   double sum = 0;
   for (int j = 0; j <= n; ++j) {

@@ -68,7 +68,6 @@ CableSystem MakeCableSystem(const CaseSpec& spec) {
     // line on the floor moves normal to itself): a property of the floor, fixed in a fit.
     b.damping = 2.0 * bed.damping_ratio *
                 std::sqrt(b.stiffness * (s.m + spec.cable.Cm * s.rho * s.a_added_mass));
-    b.friction = bed.friction;
     b.friction_velocity = bed.friction_velocity_m_s;
     // Far below the static penetration w / (k d0) (0.1 um for Lindahl's chain), so that
     // the smoothing moves no static tension measurably (tests/seabed_test.cc).
@@ -98,10 +97,7 @@ CableSystem MakeCableSystem(const CaseSpec& spec) {
   }
   s.options = spec.model;
   s.speed_reference = spec.winch.speed_reference;
-  // An anchored end has no sphere: its coefficients are 0 and act on nothing.
-  const bool sphere = spec.end0 == EndKind::kSphere;
-  s.coefficients = {spec.cable.EA_N, spec.cable.Cn, spec.cable.Ct, spec.cable.Cm,
-                    sphere ? spec.sphere.CD : 0.0, sphere ? spec.sphere.CLm : 0.0};
+  s.coefficients = CaseCoefficients(spec);
   RequirePositive(s.coefficients.EA, where + "cable.EA_N");
   const double lambda0 = spec.winch.initial_length_m;
   RequirePositive(lambda0, where + "winch.initial_length_m");
@@ -140,6 +136,20 @@ CableSystem MakeCableSystem(const CaseSpec& spec) {
     }
   }
   return s;
+}
+
+Coefficients<double> CaseCoefficients(const CaseSpec& spec) {
+  // An anchored end has no sphere, and a line without a floor no friction: their
+  // coefficients are 0 and act on nothing.
+  const bool sphere = spec.end0 == EndKind::kSphere;
+  return {spec.cable.EA_N, spec.cable.Cn, spec.cable.Ct, spec.cable.Cm, sphere ? spec.sphere.CD : 0.0,
+          sphere ? spec.sphere.CLm : 0.0, spec.seabed.present ? spec.seabed.friction : 0.0};
+}
+
+double* CaseCoefficientField(CaseSpec* spec, int k) {
+  double* fields[kNumCoefficients] = {&spec->cable.EA_N, &spec->cable.Cn, &spec->cable.Ct,   &spec->cable.Cm,
+                                      &spec->sphere.CD,  &spec->sphere.CLm, &spec->seabed.friction};
+  return fields[k];
 }
 
 }  // namespace cablefit

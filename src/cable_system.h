@@ -3,18 +3,24 @@
 //   saturated-braid mass m_dry + rho (a - m_dry / rho_fibre), model.md §8),
 //   Vs = 4/3 pi R^3, Mx = M + CLm rho Vs, Ws = (M - rho Vs) g, w = (m - rho a) g,
 //   kd = CD rho pi R^2 / 2, m_a = Cm rho a.
-// The coefficients that may be fitted (EA, Cn, Ct, Cm, CD, CLm) are Coefficients<T>;
+// The coefficients that may be fitted (EA, Cn, Ct, Cm, CD, CLm, the seabed's friction) are
+// Coefficients<T>;
 // everything else is double data.
 #pragma once
 
 #include <algorithm>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "src/case_spec.h"
 #include "src/schedules.h"
 
 namespace cablefit {
+
+// How many coefficients a fit may free: the members of Coefficients<T>, in their order
+// (fit/coefficient_table.h names them).
+inline constexpr int kNumCoefficients = 7;
 
 template <typename T>
 struct Coefficients {
@@ -24,10 +30,27 @@ struct Coefficients {
   T Cm;   // cable normal added mass
   T CD;   // sphere drag
   T CLm;  // sphere added mass
+  // Coulomb friction of the cable on the seabed, mu (mooring.md §4); 0 without one, and
+  // so by default: the six of a case without a floor need not name it.
+  T friction = T(0.0);
+
+  // The k-th, 0 <= k < kNumCoefficients, in the order above.
+  T& operator[](int k) { return const_cast<T&>(std::as_const(*this)[k]); }
+  const T& operator[](int k) const {
+    switch (k) {
+      case 0: return EA;
+      case 1: return Cn;
+      case 2: return Ct;
+      case 3: return Cm;
+      case 4: return CD;
+      case 5: return CLm;
+      default: return friction;
+    }
+  }
 
   template <typename S>
   Coefficients<S> Cast() const {
-    return {S(EA), S(Cn), S(Ct), S(Cm), S(CD), S(CLm)};
+    return {S(EA), S(Cn), S(Ct), S(Cm), S(CD), S(CLm), S(friction)};
   }
 };
 
@@ -49,8 +72,7 @@ struct CableSystem {
     bool present = false;
     double y = 0.0;
     double stiffness = 0.0;  // k_b d0, N/m per m
-    double damping = 0.0;    // c, N s/m per m
-    double friction = 0.0;   // mu
+    double damping = 0.0;    // c, N s/m per m (its friction mu is Coefficients::friction)
     double friction_velocity = 0.01;  // v_c, m/s
     double smoothing = 0.0;  // eps, m
   } seabed;
@@ -85,5 +107,12 @@ struct CableSystem {
 // case is physically inconsistent: e.g. a winch schedule that reels in all the cable
 // before numerics.duration_s, or law P asked to carry a tension above EA.
 CableSystem MakeCableSystem(const CaseSpec& spec);
+
+// The case file's coefficients, in the order of Coefficients<T>; those of an end without a
+// sphere and of a line without a floor are 0.
+Coefficients<double> CaseCoefficients(const CaseSpec& spec);
+
+// Where the case keeps the k-th coefficient (cable.EA_N, ..., seabed.friction).
+double* CaseCoefficientField(CaseSpec* spec, int k);
 
 }  // namespace cablefit

@@ -130,9 +130,11 @@ struct AddedMassRotation {
 // so the force and its Jacobian are continuous. At rest the friction vanishes (statics are
 // frictionless); it acts on the spring's force only, so a damper that pulls a rising node
 // never turns it into a push along the motion.
+template <typename T>
 struct SeabedContact {
   static constexpr bool kMooringOnly = true;  // not in a plain node's list (below)
   CableSystem::Seabed bed;
+  T friction;  // mu, a coefficient a fit may free
   template <typename S>
   void Add(const NodeKinematics<S>& k, SpatialVector<S>* force) const {
     if (!bed.present) return;
@@ -151,7 +153,9 @@ struct SeabedContact {
     using std::tanh;
     const S spring = bed.stiffness * penetration;
     (*force)[1] += spring - bed.damping * contact * k.velocity[1];
-    if (bed.friction > 0.0) (*force)[0] -= bed.friction * spring * tanh(k.velocity[0] / bed.friction_velocity);
+    // Also at mu = 0, where a fit that frees mu needs its derivative (the force is then
+    // exactly unchanged: x - 0 = x).
+    (*force)[0] -= friction * spring * tanh(k.velocity[0] / bed.friction_velocity);
   }
   // The contact's potential energy per unit length, int pen(delta) d delta (energy checks).
   double Energy(double y) const {
@@ -173,7 +177,7 @@ class DistributedLoads {
                NormalDrag<T>{c.Cn * (sys.rho * std::sqrt(sys.a / std::numbers::pi))},
                TangentialDrag<T>{c.Ct * (sys.rho * std::sqrt(std::numbers::pi * sys.a))},
                AddedMassRotation<T>{c.Cm * (sys.rho * sys.a_added_mass), sys.options.rotation_term},
-               SeabedContact{sys.seabed}) {}
+               SeabedContact<T>{sys.seabed, c.friction}) {}
 
   // A plain node (a thinning line, wholly submerged, no floor: NodeKinematics::plain) skips
   // the terms marked kMooringOnly at compile time, so that their presence costs the cases
@@ -191,7 +195,7 @@ class DistributedLoads {
     }
     term.Add(k, force);
   }
-  std::tuple<WeightAndBuoyancy, NormalDrag<T>, TangentialDrag<T>, AddedMassRotation<T>, SeabedContact> terms_;
+  std::tuple<WeightAndBuoyancy, NormalDrag<T>, TangentialDrag<T>, AddedMassRotation<T>, SeabedContact<T>> terms_;
 };
 
 }  // namespace cablefit

@@ -183,7 +183,7 @@ Eigen::MatrixXd InitialStateSensitivity(const CaseSpec& spec, const CableSystem&
   CableModel<double> model(sys, sys.coefficients, mesh, state.lambda0);
   const StateLayout& layout = model.layout();
   const int size = model.Size();
-  Eigen::MatrixXd sensitivity = Eigen::MatrixXd::Zero(size, 6);
+  Eigen::MatrixXd sensitivity = Eigen::MatrixXd::Zero(size, kNumCoefficients);
   if (spec.winch.length_reference == LengthReference::kStretched)
     throw InputError("winch.length_reference = \"stretched\": derivatives with respect to the coefficients are "
                      "not supported for a stretched initial length (lambda0 would depend on EA)");
@@ -212,7 +212,7 @@ Eigen::MatrixXd InitialStateSensitivity(const CaseSpec& spec, const CableSystem&
   for (size_t i = 0; i < free.size(); ++i)
     for (size_t k = 0; k < free.size(); ++k) a_y(i, k) = jacobian(offset + free[i], free[k]);
   // dA/dc: the model on coefficients carrying derivative directions.
-  using Ad = Eigen::AutoDiffScalar<Eigen::Matrix<double, 6, 1>>;
+  using Ad = Eigen::AutoDiffScalar<Eigen::Matrix<double, kNumCoefficients, 1>>;
   auto seeded = [](double value, int k) {
     Ad x(value);
     x.derivatives().setZero();
@@ -220,8 +220,8 @@ Eigen::MatrixXd InitialStateSensitivity(const CaseSpec& spec, const CableSystem&
     return x;
   };
   const Coefficients<double>& c = sys.coefficients;
-  const Coefficients<Ad> ca{seeded(c.EA, 0), seeded(c.Cn, 1), seeded(c.Ct, 2),
-                            seeded(c.Cm, 3), seeded(c.CD, 4), seeded(c.CLm, 5)};
+  Coefficients<Ad> ca;
+  for (int k = 0; k < kNumCoefficients; ++k) ca[k] = seeded(c[k], k);
   CableModel<Ad> ad_model(sys, ca, mesh, state.lambda0);
   std::vector<Ad> y(size), f(size);
   for (int i = 0; i < size; ++i) {
@@ -229,7 +229,7 @@ Eigen::MatrixXd InitialStateSensitivity(const CaseSpec& spec, const CableSystem&
     y[i].derivatives().setZero();
   }
   ad_model.Rhs(0.0, y.data(), f.data());
-  Eigen::MatrixXd a_c(free.size(), 6);
+  Eigen::MatrixXd a_c(free.size(), kNumCoefficients);
   for (size_t i = 0; i < free.size(); ++i) a_c.row(i) = f[offset + free[i]].derivatives().transpose();
   const Eigen::FullPivLU<Eigen::MatrixXd> lu(a_y);
   if (!lu.isInvertible())

@@ -17,6 +17,7 @@ CaseSpec WithCoefficients(CaseSpec spec, const Coefficients<double>& c) {
   spec.cable.Cm = c.Cm;
   spec.sphere.CD = c.CD;
   spec.sphere.CLm = c.CLm;
+  spec.seabed.friction = c.friction;
   return spec;
 }
 

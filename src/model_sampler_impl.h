@@ -42,8 +42,8 @@ template <typename T>
 ModelSamples<T> SampleModel(const CaseSpec& spec_in, const Coefficients<T>& c,
                             const std::vector<SampleRequest>& requests) {
   constexpr bool kJet = !std::is_same_v<T, double>;
-  const Coefficients<double> values{ValuePart(c.EA), ValuePart(c.Cn), ValuePart(c.Ct),
-                                    ValuePart(c.Cm), ValuePart(c.CD), ValuePart(c.CLm)};
+  Coefficients<double> values;
+  for (int k = 0; k < kNumCoefficients; ++k) values[k] = ValuePart(c[k]);
   double last = 0.0;
   for (const SampleRequest& r : requests) last = std::max(last, r.time_s);
   const CaseSpec spec = ModelCase(spec_in, values, last);
@@ -58,10 +58,7 @@ ModelSamples<T> SampleModel(const CaseSpec& spec_in, const Coefficients<T>& c,
     const Eigen::MatrixXd dy0 = InitialStateSensitivity(spec, sys, mesh, init);
     for (int i = 0; i < y.size(); ++i) {
       y[i] = T(init.y[i]);
-      for (int k = 0; k < 6; ++k) {
-        const T* ck[6] = {&c.EA, &c.Cn, &c.Ct, &c.Cm, &c.CD, &c.CLm};
-        y[i].v += dy0(i, k) * ck[k]->v;
-      }
+      for (int k = 0; k < kNumCoefficients; ++k) y[i].v += dy0(i, k) * c[k].v;
     }
   } else {
     y = init.y;

@@ -284,6 +284,7 @@ std::map<std::string, Preparation> Preparations() {
   p["B67"] = {[](W w) { w.Edit("case.toml", "bad.toml", "[winch]", "[seabed]\nfriction = 0.3\n\n[winch]"); }};
   p["B68"] = {[](W w) { w.Edit("case.toml", "bad.toml", "\nCm = 1.0", "\nCm = 1.0\nweight_in_water_N_m = 0.2"); }};
   p["B70"] = {[](W) {}};
+  p["B75"] = {[](W) {}};
   p["B74"] = {[](W w) { w.Edit("case.toml", "bad.toml", "\nCm = 1.0", "\nCm = 1.0\nconstruction = \"chain\""); }};
   p["B71"] = {[](W w) {
     w.Edit("exp.toml", "bad_exp.toml", "sigma = 0.0438", "sigma = 0.0438\nvalue_window = [500.0, 600.0]");

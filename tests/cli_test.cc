@@ -220,20 +220,28 @@ TEST_F(CliTest, FitArgumentErrors) {
 // coefficients of the default set; spaces after the commas are fine (issue 13).
 TEST_F(CliTest, FreeNamesExactlyTheFreeSetAndFixHoldsPartOfTheDefault) {
   REQUIRE_BINARY();
-  const std::string experiment = CABLEFIT_SOURCE_DIR "/data/experiments/ward_rubber_payout_synthetic.toml";
-  auto free_coefficients = [&](const std::string& options, const std::string& out) {
-    const CommandResult r = RunCablefit("fit " + ShellQuote(experiment) + " --quiet " + options + " --out " + out);
-    EXPECT_EQ(r.exit_code, kExitOk) << options << "\n" << r.err;
-    std::string names;
-    if (r.exit_code != kExitOk) return names;
-    const json fit = json::parse(std::ifstream(dir_ / out / "fit.json"));
-    for (const json& p : fit["parameters"])
-      if (p["free"].get<bool>() && p["coefficient"] != "time_shift") names += p["coefficient"].get<std::string>() + " ";
-    return names;
-  };
-  EXPECT_EQ(free_coefficients("--free " + ShellQuote("EA, CD"), "exact"), "EA CD ");
-  EXPECT_EQ(free_coefficients("--fix Cn,Ct", "fixed"), "EA Cm CD ");
-  EXPECT_EQ(free_coefficients("--free EA,CD --fix Cn", "both"), "EA CD ");  // --fix redundant here
+  const std::string experiment = ShellQuote(CABLEFIT_SOURCE_DIR "/data/experiments/ward_rubber_payout_synthetic.toml");
+  EXPECT_EQ(FreeCoefficientsOfFit(experiment + " --free " + ShellQuote("EA, CD"), "exact"), "EA CD ");
+  EXPECT_EQ(FreeCoefficientsOfFit(experiment + " --fix Cn,Ct", "fixed"), "EA Cm CD ");
+  EXPECT_EQ(FreeCoefficientsOfFit(experiment + " --free EA,CD --fix Cn", "both"), "EA CD ");  // --fix redundant here
+}
+
+// [fit] free in the experiment file: its record's own default set, which --fix trims and
+// --free replaces (docs/experiment-format.md). The bundled payout with [fit] free = [EA, CD]
+// appended, its relative paths made absolute.
+TEST_F(CliTest, ExperimentsFitFreeIsTheDefaultSet) {
+  REQUIRE_BINARY();
+  std::ifstream in(CABLEFIT_SOURCE_DIR "/data/experiments/ward_rubber_payout_synthetic.toml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const std::string relative : {"\"../cases/", "\"../synthetic/"}) {
+    const size_t at = text.find(relative);
+    ASSERT_NE(at, std::string::npos) << relative;
+    text.replace(at, relative.size(), "\"" CABLEFIT_SOURCE_DIR "/data/" + relative.substr(4));
+  }
+  std::ofstream(dir_ / "own.toml") << text << "\n[fit]\nfree = [\"CD\", \"EA\"]\n";
+  EXPECT_EQ(FreeCoefficientsOfFit("own.toml", "own"), "EA CD ");
+  EXPECT_EQ(FreeCoefficientsOfFit("own.toml --fix EA", "trimmed"), "CD ");
+  EXPECT_EQ(FreeCoefficientsOfFit("own.toml --free Ct", "replaced"), "Ct ");
 }
 
 // A sigma 1000 times the noise (0.0438 N written as 43.8): the goodness-of-fit check

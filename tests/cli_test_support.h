@@ -106,6 +106,19 @@ class CliTest : public ::testing::Test {
     return r.exit_code == kExitOk && in ? nlohmann::json::parse(in) : nlohmann::json();
   }
 
+  // `fit ARGS --quiet --out OUT` and its free coefficients in fit.json order ("EA CD "),
+  // or "" (and a failure) if it did not exit 0.
+  std::string FreeCoefficientsOfFit(const std::string& args, const std::string& out) {
+    const CommandResult r = RunCablefit("fit " + args + " --quiet --out " + ShellQuote(out));
+    EXPECT_EQ(r.exit_code, kExitOk) << args << "\n" << r.err;
+    std::string names;
+    if (r.exit_code != kExitOk) return names;
+    const nlohmann::json fit = nlohmann::json::parse(std::ifstream(dir_ / out / "fit.json"));
+    for (const nlohmann::json& p : fit["parameters"])
+      if (p["free"].get<bool>() && p["coefficient"] != "time_shift") names += p["coefficient"].get<std::string>() + " ";
+    return names;
+  }
+
   nlohmann::json CheckWithH5py(const fs::path& path, bool* ok) {
     const std::string script = CABLEFIT_SOURCE_DIR "/tests/h5_check.py";
     const CommandResult r =

@@ -13,6 +13,7 @@
 // SDIRK3 at 4 ms against the reference's N = 10 RK4 at 8e-5 s) is below a tenth of a
 // standard error (data/experiments/meggitt_nylon_buoy_relaxation_synthetic.toml).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -67,9 +68,12 @@ std::map<std::string, std::vector<double>> CleanHistory() {
   return columns;
 }
 
-// Writes the offset, noisy set and its experiment file; returns the file's path.
+// Writes the offset, noisy set and its experiment file; returns the file's path. One
+// directory per process: ctest runs the parametrised instances at once, and a shared one
+// was removed under a running instance's reader.
 std::string WriteExperiment(const std::string& name, double offset_s, bool shared_clock, unsigned seed) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("cablefit_clock_offset_test_" + name);
+  const fs::path dir =
+      fs::path(::testing::TempDir()) / ("cablefit_clock_offset_test_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::map<std::string, std::vector<double>> clean = CleanHistory();

@@ -249,6 +249,12 @@ TEST(ExperimentNumerics, OverridesAndErrors) {
   const Experiment d = ReadExperimentFile((dir / "differences.toml").string());
   EXPECT_EQ(d.derivatives.method, DerivativeMethod::kCentralDifferences);
   EXPECT_DOUBLE_EQ(d.derivatives.relative_step, 0.003);
+  EXPECT_FALSE(d.default_free.has_value());
+  // [fit] free: the record's own default set, in kCoefficientNames order.
+  WriteText(dir / "free.toml", head + "[fit]\nfree = [\"friction\", \"Cn\"]\n\n" + history);
+  const Experiment f = ReadExperimentFile((dir / "free.toml").string());
+  ASSERT_TRUE(f.default_free.has_value());
+  EXPECT_EQ(*f.default_free, (std::array<bool, kNumCoefficients>{false, true, false, false, false, false, true}));
   const std::pair<std::string, std::string> bad[] = {
       {"[numerics]\nnodes = 2\n", "numerics.nodes = 2"},
       {"[numerics]\nintegrator = \"euler\"\n", "numerics.integrator"},

@@ -89,11 +89,11 @@ TEST(ActiveSet, ParameterOnItsBoundMeetsTheOptimalityConditions) {
     EXPECT_GT(log.find("holding parameters on their bounds"), log.find("iteration   1")) << log;
     ExperimentCost cost(e, {e.histories[0].sigma});
     const Coefficients<double>& c = r.coefficients[0];
-    double p[7] = {c.EA, c.Cn, c.Ct, c.Cm, c.CD, c.CLm, 0.0};
-    const double* blocks[7] = {&p[0], &p[1], &p[2], &p[3], &p[4], &p[5], &p[6]};
+    double p[kNumCoefficients + 1] = {c.EA, c.Cn, c.Ct, c.Cm, c.CD, c.CLm, 0.0, 0.0};  // friction 0, no clock shift
+    const double* blocks[kNumCoefficients + 1] = {&p[0], &p[1], &p[2], &p[3], &p[4], &p[5], &p[6], &p[7]};
     const int m = cost.num_residuals();
     std::vector<double> residuals(m), d_ea(m), d_ct(m), d_cd(m);
-    double* jacobians[7] = {d_ea.data(), nullptr, d_ct.data(), nullptr, d_cd.data(), nullptr, nullptr};
+    double* jacobians[kNumCoefficients + 1] = {d_ea.data(), nullptr, d_ct.data(), nullptr, d_cd.data(), nullptr, nullptr, nullptr};
     ASSERT_TRUE(cost.Evaluate(blocks, residuals.data(), jacobians)) << cost.last_error();
     const Eigen::Map<Eigen::VectorXd> res(residuals.data(), m);
     EXPECT_GT(Eigen::Map<Eigen::VectorXd>(d_ct.data(), m).dot(res), 0.0) << "Ct is held although the data pull it up";

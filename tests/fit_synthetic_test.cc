@@ -87,7 +87,7 @@ TEST(SyntheticFit, AllThreeJointly) {
   EXPECT_GE(checked, 7);
   int nylon_shared = 0;
   for (const FittedParameter& p : r.parameters)
-    if (p.experiments.size() == 2) ++nylon_shared;
+    if (p.free && p.experiments.size() == 2) ++nylon_shared;
   EXPECT_EQ(nylon_shared, 4);  // EA, Cn, Ct, Cm of the 1.5 mm nylon
 }
 

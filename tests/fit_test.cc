@@ -22,6 +22,9 @@ namespace cablefit {
 // (tests/CMakeLists.txt).
 namespace fit_test {
 
+// The cost's parameter blocks in these tests: the coefficients and one clock.
+constexpr int kBlocks = kNumCoefficients + 1;
+
 using testing::DataPath;
 
 // A history of quantity q simulated with coefficients c at `count` times in (0, T].
@@ -226,17 +229,18 @@ void CheckJacobian(CaseSpec spec, Quantity q, double step_s) {
   e.histories.push_back(Simulated(spec, c, q, 40, 0.01, &rng, "h"));
   // The solver's variables are scaled, p = scale u (fit/fit_problem.h): check the Jacobian in u
   // with non-trivial scales, so that the scaling of values and columns is covered too.
-  const std::vector<double> scales = {c.EA, c.Cn, c.Ct, c.Cm, c.CD, c.CLm, 0.01};
+  // The seabed's friction: none in these cases, a zero column at any step.
+  const std::vector<double> scales = {c.EA, c.Cn, c.Ct, c.Cm, c.CD, c.CLm, 0.01, 0.01};
   ExperimentCost cost(e, {e.histories[0].sigma}, scales);
-  const double physical[7] = {c.EA * 1.02, c.Cn * 1.05, c.Ct * 1.1, c.Cm * 0.95, c.CD * 1.05, c.CLm * 0.9, 0.003};
-  double params[7];
-  for (int k = 0; k < 7; ++k) params[k] = physical[k] / scales[k];
-  double* blocks[7];
-  for (int k = 0; k < 7; ++k) blocks[k] = &params[k];
+  const double physical[kBlocks] = {c.EA * 1.02, c.Cn * 1.05, c.Ct * 1.1, c.Cm * 0.95, c.CD * 1.05, c.CLm * 0.9, 0.0, 0.003};
+  double params[kBlocks];
+  for (int k = 0; k < kBlocks; ++k) params[k] = physical[k] / scales[k];
+  double* blocks[kBlocks];
+  for (int k = 0; k < kBlocks; ++k) blocks[k] = &params[k];
   const int m = cost.num_residuals();
-  std::vector<double> r(m), jac_storage(7 * m);
-  double* jacobians[7];
-  for (int k = 0; k < 7; ++k) jacobians[k] = &jac_storage[k * m];
+  std::vector<double> r(m), jac_storage(kBlocks * m);
+  double* jacobians[kBlocks];
+  for (int k = 0; k < kBlocks; ++k) jacobians[k] = &jac_storage[k * m];
   ASSERT_TRUE(cost.Evaluate(blocks, r.data(), jacobians)) << cost.last_error();
   // Central differences need a step that suits the parameter: EA moves the phase of the
   // released buoy's axial ringing (up to 1e4 rad/s), so large EA steps leave the linear
@@ -244,7 +248,7 @@ void CheckJacobian(CaseSpec spec, Quantity q, double step_s) {
   // (~1e-10 relative, amplified by the same ringing). So scan relative steps 1e-2 ..
   // 1e-7 and require that at the best one every derivative agrees with the Jets to 1e-3
   // of the column's scale; a wrong derivative agrees at no step.
-  for (int k = 0; k < 7; ++k) {
+  for (int k = 0; k < kBlocks; ++k) {
     double best = INFINITY;
     int worst_residual = -1;
     for (double relative : {1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7}) {
@@ -305,25 +309,25 @@ TEST(Jacobian, ChunkedDirectionsAreBitIdentical) {
     Experiment e = MakeExperiment("chunks", spec);
     const Coefficients<double> c{spec.cable.EA_N, spec.cable.Cn, 0.01, spec.cable.Cm, spec.sphere.CD, spec.sphere.CLm};
     e.histories.push_back(Simulated(spec, c, Quantity::kTopTension, 40, 0.01, &rng, "tension"));
-    std::vector<double> params = {c.EA * 1.02, c.Cn * 1.05, c.Ct * 1.1, c.Cm * 0.95, c.CD * 1.05, c.CLm * 0.9, 0.0};
-    double* blocks[7];
-    for (int k = 0; k < 7; ++k) blocks[k] = &params[k];
+    std::vector<double> params = {c.EA * 1.02, c.Cn * 1.05, c.Ct * 1.1, c.Cm * 0.95, c.CD * 1.05, c.CLm * 0.9, 0.0, 0.0};
+    double* blocks[kBlocks];
+    for (int k = 0; k < kBlocks; ++k) blocks[k] = &params[k];
     const int m = static_cast<int>(e.histories[0].time_s.size());
     auto evaluate = [&](bool parallel, const std::vector<int>& wanted, std::vector<double>* r) {
       ExperimentCost cost(e, {e.histories[0].sigma}, {}, parallel);
-      std::vector<double> storage(7 * m, -1.0);
-      double* jacobians[7] = {};
+      std::vector<double> storage(kBlocks * m, -1.0);
+      double* jacobians[kBlocks] = {};
       for (int k : wanted) jacobians[k] = &storage[k * m];
       r->assign(m, 0.0);
       EXPECT_TRUE(cost.Evaluate(blocks, r->data(), jacobians)) << cost.last_error();
       return storage;
     };
     std::vector<double> r6;
-    const std::vector<double> all = evaluate(false, {0, 1, 2, 3, 4, 5}, &r6);
-    // Every split the cost makes: one pass of Jet2/3/6, or two threads with 3+3, 3+2,
-    // 2+2, 2+1 directions.
+    const std::vector<double> all = evaluate(false, {0, 1, 2, 3, 4, 5, 6}, &r6);
+    // Every split the cost makes: one pass of Jet2/3/6, six and one for all seven, or two
+    // threads with 4+3, 3+3, 3+2, 2+2, 2+1 directions.
     const std::vector<std::pair<bool, std::vector<int>>> splits = {
-        {true, {0, 1, 2, 3, 4, 5}}, {true, {0, 1, 2, 4, 5}}, {true, {0, 2, 3, 4}}, {true, {1, 3, 4}},
+        {true, {0, 1, 2, 3, 4, 5, 6}}, {true, {0, 1, 2, 3, 4, 5}}, {true, {0, 1, 2, 4, 5}}, {true, {0, 2, 3, 4}}, {true, {1, 3, 4}}, {false, {0, 1, 2, 3, 4, 5}},
         {false, {1, 3, 4}},         {false, {0, 4}},          {false, {0, 1, 3, 4}}};
     for (const auto& [parallel, wanted] : splits) {
       std::vector<double> r;
@@ -350,12 +354,12 @@ TEST(Jacobian, RepeatedPointIsReusedAndOthersAreNot) {
   e.histories.push_back(Simulated(spec, c, Quantity::kTopTension, 30, 0.01, &rng, "tension"));
   ExperimentCost cost(e, {e.histories[0].sigma});
   const int m = cost.num_residuals();
-  std::vector<double> params = {c.EA, c.Cn, c.Ct, c.Cm, c.CD, c.CLm, 0.0};
-  double* blocks[7];
-  for (int k = 0; k < 7; ++k) blocks[k] = &params[k];
+  std::vector<double> params = {c.EA, c.Cn, c.Ct, c.Cm, c.CD, c.CLm, 0.0, 0.0};
+  double* blocks[kBlocks];
+  for (int k = 0; k < kBlocks; ++k) blocks[k] = &params[k];
   auto evaluate = [&](const std::vector<int>& wanted, std::vector<double>* r) {
-    std::vector<double> storage(7 * m, 0.0);
-    double* jacobians[7] = {};
+    std::vector<double> storage(kBlocks * m, 0.0);
+    double* jacobians[kBlocks] = {};
     for (int k : wanted) jacobians[k] = &storage[k * m];
     r->assign(m, 0.0);
     EXPECT_TRUE(cost.Evaluate(blocks, r->data(), jacobians)) << cost.last_error();

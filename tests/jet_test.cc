@@ -1,6 +1,7 @@
 // The model instantiated on ceres::Jet: derivatives of the simulation with respect to
 // the six coefficients (EA, Cn, Ct, Cm, CD, CLm) against central finite differences of the
-// double simulation with the same fixed steps, and the RHS Jacobian df/dy (Eigen
+// double simulation with the same fixed steps, and the seabed's friction through the
+// fit's sampler, and the RHS Jacobian df/dy (Eigen
 // AutoDiffScalar inside the model) against finite differences. Ceres is included only
 // here: the model receives Jets through its template parameter.
 #include <ceres/jet.h>
@@ -12,6 +13,8 @@
 #include "src/initial_state.h"
 #include "src/integrate.h"
 #include "src/integrator_sdirk3.h"
+#include "src/case_file.h"
+#include "src/model_sampler_impl.h"
 #include "tests/test_support.h"
 
 namespace cablefit {
@@ -48,10 +51,7 @@ VectorX<double> RunDouble(const CableSystem& sys, const SpectralMesh& col, const
   return y;
 }
 
-double& Component(Coefficients<double>& c, int k) {
-  double* fields[] = {&c.EA, &c.Cn, &c.Ct, &c.Cm, &c.CD, &c.CLm};
-  return *fields[k];
-}
+double& Component(Coefficients<double>& c, int k) { return c[k]; }
 
 TEST(JetThroughSimulation, DerivativesMatchCentralDifferences) {
   const CaseSpec spec = BuoyCase();
@@ -110,6 +110,51 @@ TEST(JetThroughSimulation, DerivativesMatchCentralDifferences) {
       EXPECT_NEAR(y[i].v[k], fine[i], noise + std::fabs(fine[i] - coarse[i]))
           << "coefficient " << k << " component " << i;
   }
+}
+
+// The seabed's friction, a coefficient since the Lindahl fit frees it: Lindahl's chain
+// (data/cases/lindahl_T3.5s.toml at K = 8) through the first 3 s of its circle's one-period
+// ramp, while the touch-down region slides and no segment goes slack yet; the fairlead
+// tension sampled through the fit's path (SampleModel, its initial-state sensitivity
+// included: friction has none at rest) with Jets, against central differences of the
+// double runs. Reference and tolerance as above: D(h/2) within |D(h/2) - D(h)| plus the
+// runs' round-off over h. The contact is smoothed over 1 mm instead of the case's 1e-8 m:
+// a node that lifts off within one step is a kink in time, where the differences converge
+// only to first order (at 1e-8 m and h = 1e-3, |Jet - D(h/2)| was 4x |D(h/2) - D(h)| at
+// t = 1.2 s). With it and h = 1e-4 they agree within 8e-5 of the largest derivative (measured).
+TEST(JetThroughSimulation, SeabedFrictionDerivativeMatchesCentralDifferences) {
+  CaseSpec spec = ReadCaseFile(testing::DataPath("data/cases/lindahl_T3.5s.toml"));
+  spec.numerics.elements = 8;
+  spec.numerics.duration_s = 3.0;
+  spec.seabed.smoothing_m = 1e-3;
+  std::vector<SampleRequest> requests;
+  for (int i = 1; i <= 30; ++i) requests.push_back({Quantity::kTopTension, 0.1 * i});
+  Coefficients<double> c = CaseCoefficients(spec);
+  ASSERT_EQ(c.friction, 0.3);
+  using Jet2 = ceres::Jet<double, 2>;
+  Coefficients<Jet2> cj = c.Cast<Jet2>();
+  cj.friction.v[0] = 1.0;
+  cj.Cn.v[1] = 1.0;  // a second direction, so that friction's column is not the only one
+  const ModelSamples<Jet2> jets = SampleModel(spec, cj, requests);
+  auto tension = [&](double friction) {
+    Coefficients<double> at = c;
+    at.friction = friction;
+    return SampleModel(spec, at, requests).value;
+  };
+  auto central = [&](double h) {
+    const std::vector<double> up = tension(c.friction + h), down = tension(c.friction - h);
+    std::vector<double> d(up.size());
+    for (size_t i = 0; i < d.size(); ++i) d[i] = (up[i] - down[i]) / (2 * h);
+    return d;
+  };
+  const double h = 1e-4;
+  const std::vector<double> coarse = central(h), fine = central(h / 2);
+  double scale = 0;
+  for (double d : fine) scale = std::max(scale, std::fabs(d));
+  ASSERT_GT(scale, 1e-3) << "friction must move the tension for the test to mean anything";
+  for (size_t i = 0; i < fine.size(); ++i)
+    EXPECT_NEAR(jets.value[i].v[0], fine[i], std::fabs(fine[i] - coarse[i]) + 1e-9 / h + 1e-6 * scale)
+        << "sample " << i;
 }
 
 TEST(RhsJacobian, MatchesFiniteDifferences) {
