@@ -309,7 +309,7 @@ ExperimentReport BuildExperiment(const RecordedExperiment& recorded, const Handb
     auto no_metrics = [&](ComparisonMetrics* out) {
       *out = ComparisonMetrics{};
       const double nan = std::nan("");
-      for (double* x : {&out->lag_s, &out->lag_correlation, &out->rms_error, &out->normalised_rms_error,
+      for (double* x : {&out->lag_s, &out->lag_correlation, &out->pearson_correlation, &out->rms_error, &out->normalised_rms_error,
                         &out->peak_error, &out->steady_state_error, &out->measured_settling_time_s,
                         &out->computed_settling_time_s})
         *x = nan;

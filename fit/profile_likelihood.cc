@@ -19,9 +19,12 @@ namespace {
 class Profile {
  public:
   Profile(FitProblem& fit, size_t j, double minimum_cost, const std::vector<double>& optimum, int threads,
-          const std::atomic<bool>* stop)
-      : fit_(fit), j_(j), minimum_cost_(minimum_cost), warm_(optimum), stop_(stop) {
+          const std::atomic<bool>* stop, double roughness)
+      : fit_(fit), j_(j), minimum_cost_(minimum_cost), warm_(optimum), stop_(stop), roughness_(roughness) {
     options_.callbacks.push_back(&stop_);  // Ctrl-C ends a constrained solve too
+    // A rough model's constrained solve ends as the fit's does, where a step's predicted
+    // gain falls below the roughness (NaN: a smooth one, never).
+    options_.callbacks.push_back(&roughness_);
     options_.linear_solver_type = ceres::DENSE_QR;
     options_.max_num_iterations = 30;
     options_.num_threads = threads;
@@ -58,6 +61,7 @@ class Profile {
   double minimum_cost_;
   std::vector<double> warm_;
   StopRequestWatcher stop_;
+  CostRoughnessWatcher roughness_;
   ceres::Solver::Options options_;
   int solves_ = 0;
 };
@@ -138,7 +142,8 @@ End FindEnd(Profile& profile, double optimum, double std_error, double factor, d
 std::vector<ProfileInterval> ProfileIntervals(FitProblem& fit, const std::vector<std::vector<double>>& sigma,
                                               const std::vector<double>& std_error, double factor,
                                               const std::vector<bool>& which, const std::vector<bool>& held_at_bound,
-                                              int threads, const std::atomic<bool>* stop, std::ostream* progress) {
+                                              int threads, const std::atomic<bool>* stop, std::ostream* progress,
+                                              double roughness) {
   const Layout& layout = fit.layout();
   std::vector<ProfileInterval> intervals(layout.parameters.size());
   std::vector<double> optimum;
@@ -157,7 +162,7 @@ std::vector<ProfileInterval> ProfileIntervals(FitProblem& fit, const std::vector
     if (!which[j] || !IsGiven(std_error[j]) || !fit.problem()->HasParameterBlock(fit.value(j))) continue;
     const Parameter& p = layout.parameters[j];
     const double value = fit.Physical(j);
-    Profile profile(fit, j, minimum_cost, optimum, threads, stop);
+    Profile profile(fit, j, minimum_cost, optimum, threads, stop, roughness);
     const End low = FindEnd(profile, value, std_error[j], factor, p.bounds.lower, -1);
     const End high = FindEnd(profile, value, std_error[j], factor, p.bounds.upper, +1);
     ProfileInterval& interval = intervals[j];
@@ -199,7 +204,7 @@ void AddProfileIntervals(FitProblem& fit, const HistorySigmas& sigmas, const Unc
   if (!any) return;
   const std::vector<ProfileInterval> profiles = ProfileIntervals(
       fit, sigmas.sigma, u.std_error, u.interval_factor, which, held_at_bound, std::max(1, settings.threads),
-      settings.stop_requested, settings.progress);
+      settings.stop_requested, settings.progress, result->cost_roughness);
   for (size_t i = 0; i < result->parameters.size(); ++i) {
     if (!which[i]) continue;
     FittedParameter& p = result->parameters[i];

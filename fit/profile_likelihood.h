@@ -37,11 +37,14 @@ struct ProfileInterval {
 // with `sigma`). std_error: per parameter (physical). held_at_bound: the fit's active set
 // at the end (fit/active_set.h), held there in every constrained solve too. stop: the
 // fit's SIGINT flag (may be null): once set, the solve under way ends and the intervals
-// not yet complete say "interrupted (SIGINT)".
+// not yet complete say "interrupted (SIGINT)". roughness: the fit's final-pass cost
+// roughness (fit/cost_roughness.h) for a rough model, whose constrained solves then stop
+// as its own did, where a step's predicted gain falls below it; NaN for a smooth one.
 std::vector<ProfileInterval> ProfileIntervals(FitProblem& fit, const std::vector<std::vector<double>>& sigma,
                                               const std::vector<double>& std_error, double factor,
                                               const std::vector<bool>& which, const std::vector<bool>& held_at_bound,
-                                              int threads, const std::atomic<bool>* stop, std::ostream* progress);
+                                              int threads, const std::atomic<bool>* stop, std::ostream* progress,
+                                              double roughness = kNotGiven);
 
 // Fills FitResult::parameters' ci95_profile (above) for the parameters asked for
 // (settings.profile) or flagged by the covariance (an interval cut at a bound, a standard

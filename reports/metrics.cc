@@ -633,6 +633,13 @@ ComparisonMetrics CompareHistories(const UniformSignal& measured, const UniformS
   for (size_t i = 0; i < m.size(); ++i) difference[i] = c[i] - m[i];
   out.rms_error = std::sqrt(Psi(difference, difference));
   out.normalised_rms_error = out.rms_error / measured_range;
+  {
+    std::vector<double> ones(m.size(), 1.0);
+    const double measured_mean = Psi(m, ones), computed_mean = Psi(c, ones);
+    const UniformSignal mm = Minus(measured, measured_mean), cm = Minus(computed, computed_mean);
+    const double mc = Psi(mm.value, cm.value), mmm = Psi(mm.value, mm.value), ccc = Psi(cm.value, cm.value);
+    out.pearson_correlation = mmm > 0 && ccc > 0 ? mc / std::sqrt(mmm * ccc) : kNaN;
+  }
   const std::vector<double>& md = measured_dynamic.value;
   const std::vector<double>& cd = computed_dynamic.value;
   const auto [md_min, md_max] = std::minmax_element(md.begin(), md.end());

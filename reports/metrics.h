@@ -7,7 +7,8 @@
 //               t_c,k - t_m,k of extrema paired in order.
 //   amplitude:  per extremum pair ((c_k - c_s) - (m_k - m_s)) / T_s x 100 %, also with c
 //               shifted by -tau*; peak, steady-state (mean of the last 10%), RMS and
-//               normalised RMS errors; 2% settling times.
+//               normalised RMS errors; 2% settling times;
+//   shape:      Pearson's r = psi(m - <m>, c - <c>) / sqrt(psi(m - <m>) psi(c - <c>)) at zero lag;
 //   Sprague & Geers (2004): M = sqrt(psi_cc/psi_mm) - 1, P = acos(psi_mc/sqrt(psi_mm psi_cc))/pi,
 //               C = sqrt(M^2 + P^2);
 //   periodic (MetricOptions::period_s = P): |tau*| <= P/2, and per cycle the largest
@@ -153,6 +154,9 @@ struct ComparisonMetrics {
   double lag_correlation = 0.0;
   std::vector<ExtremumPair> extrema;  // k-th max with k-th max, k-th min with k-th min; by t_m
   std::vector<Extremum> unpaired_measured, unpaired_computed;  // beyond max_pair_gap_s
+  // Pearson's correlation coefficient of the raw signals at zero lag, each about its own
+  // mean (trapezoid weights): the shape's agreement, whatever the offset and the scale.
+  double pearson_correlation = 0.0;
   double rms_error = 0.0;             // of c - m on the grid (raw signals)
   double normalised_rms_error = 0.0;  // rms / (max m - min m)
   // c - m at the largest excursion of the dynamic part: with k = argmax |m - m_s| and j =

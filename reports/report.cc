@@ -59,6 +59,7 @@ struct MetricLine {
 const MetricLine kMetricLines[] = {
     {"cross-correlation lag (+: model leads)", "s", &ComparisonMetrics::lag_s},
     {"correlation at that lag (1: a pure shift)", "1", &ComparisonMetrics::lag_correlation},
+    {"Pearson correlation at zero lag", "1", &ComparisonMetrics::pearson_correlation},
     {"RMS error", "", &ComparisonMetrics::rms_error},
     {"normalised RMS error", "1", &ComparisonMetrics::normalised_rms_error},
     {"peak error", "", &ComparisonMetrics::peak_error},
@@ -105,6 +106,7 @@ json MetricsJson(const ComparisonMetrics& m) {
   return {{"window_s", {Number(m.t1), Number(m.t2)}},
           {"cycles", cycles},
           {"lag_correlation", Number(m.lag_correlation)},
+          {"pearson_correlation", Number(m.pearson_correlation)},
           {"unpaired_measured_extrema", unpaired(m.unpaired_measured)},
           {"unpaired_computed_extrema", unpaired(m.unpaired_computed)},
           {"grid_dt_s", m.dt},

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -463,6 +464,23 @@ TEST(CompareHistories, PerCycleErrorsOfAShiftedScaledSine) {
   // Without a period: no cycles.
   options.period_s = std::numeric_limits<double>::quiet_NaN();
   EXPECT_TRUE(CompareHistories(measured, computed, options).cycles.empty());
+}
+
+// Pearson's r at zero lag: 1 for any c = a + b m with b > 0, -1 with b < 0, and for m = sin,
+// c = sin + cos over two whole periods psi(m, c) / sqrt(psi(m, m) psi(c, c)) =
+// (1/2) / sqrt(1/2 x 1) = 1/sqrt(2). The trapezoid rule integrates these trigonometric
+// polynomials over whole periods exactly: round-off, 1e-12.
+TEST(CompareHistories, PearsonCorrelationOfKnownPairs) {
+  const double w = 2.0 * kPi;
+  const UniformSignal measured = Sample([&](double t) { return std::sin(w * t); }, 0.0, 2.0, 1e-3);
+  const auto r = [&](const std::function<double(double)>& c) {
+    MetricOptions options;
+    options.max_lag_s = 0.2;
+    return CompareHistories(measured, Sample(c, 0.0, 2.0, 1e-3), options).pearson_correlation;
+  };
+  EXPECT_NEAR(r([&](double t) { return 3.0 + 2.0 * std::sin(w * t); }), 1.0, 1e-12);
+  EXPECT_NEAR(r([&](double t) { return 1.0 - 0.5 * std::sin(w * t); }), -1.0, 1e-12);
+  EXPECT_NEAR(r([&](double t) { return std::sin(w * t) + std::cos(w * t); }), 1.0 / std::sqrt(2.0), 1e-12);
 }
 
 }  // namespace compare_histories_test

@@ -121,6 +121,9 @@ TEST(BundledExperiments, LindahlMeasuredRecord) {
   EXPECT_DOUBLE_EQ(h.value.front(), 50.556453);
   for (double v : h.value) ASSERT_GE(v, 15.0);
   EXPECT_EQ(e.derivatives.method, DerivativeMethod::kCentralDifferences);
+  // [fit] free: Cn, Ct, Cm and the seabed's friction, not EA.
+  ASSERT_TRUE(e.default_free.has_value());
+  EXPECT_EQ(*e.default_free, (std::array<bool, kNumCoefficients>{false, true, true, true, false, false, true}));
   EXPECT_FALSE(IsGiven(h.sigma));  // estimated
   EXPECT_TRUE(h.fit_time_shift);
   EXPECT_EQ(h.time_shift_lower_s, -14.0);
