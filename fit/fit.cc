@@ -330,7 +330,7 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
   result.interval_dof = u.interval_dof;
   result.parameters = FittedParameters(fit, u, &result.warnings);
   result.minima = DistinctMinima(solves, likelihood, best, result.parameters, &result.warnings);
-  AddProfileIntervals(fit, sigmas, u, local.solve.held_at_bound, settings, &result);
+  AddProfileIntervals(fit, sigmas, u, local.solve.held_at_bound, settings, UsesCentralDifferences(experiments), &result);
   AddExperimentResults(fit, sigmas, &result);
   result.goodness = AssessGoodnessOfFit(result.histories, local.layout->FreeCount());
   result.warnings.insert(result.warnings.end(), result.goodness.warnings.begin(), result.goodness.warnings.end());

@@ -189,7 +189,8 @@ std::vector<ProfileInterval> ProfileIntervals(FitProblem& fit, const std::vector
 // or flagged: a covariance interval cut at a bound, a standard error above the value.
 // Says where the two kinds of interval disagree by more than a quarter of the half-width.
 void AddProfileIntervals(FitProblem& fit, const HistorySigmas& sigmas, const Uncertainty& u,
-                         const std::vector<bool>& held_at_bound, const FitSettings& settings, FitResult* result) {
+                         const std::vector<bool>& held_at_bound, const FitSettings& settings, bool costly,
+                         FitResult* result) {
   if (result->interrupted) return;
   std::vector<bool> which(result->parameters.size(), false);
   bool any = false;
@@ -202,6 +203,16 @@ void AddProfileIntervals(FitProblem& fit, const HistorySigmas& sigmas, const Unc
     any = any || which[i];
   }
   if (!any) return;
+  if (costly && !settings.profile) {
+    std::string names;
+    for (size_t i = 0; i < which.size(); ++i)
+      if (which[i]) names += (names.empty() ? "" : ", ") + result->parameters[i].name;
+    result->warnings.push_back(
+        "no profile-likelihood intervals for " + names +
+        " (their covariance intervals are cut at a bound or wider than the value): each needs dozens of constrained "
+        "solves, and with central-difference derivatives those take tens of minutes; --profile computes them");
+    return;
+  }
   const std::vector<ProfileInterval> profiles = ProfileIntervals(
       fit, sigmas.sigma, u.std_error, u.interval_factor, which, held_at_bound, std::max(1, settings.threads),
       settings.stop_requested, settings.progress, result->cost_roughness);

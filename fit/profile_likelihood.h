@@ -50,7 +50,11 @@ std::vector<ProfileInterval> ProfileIntervals(FitProblem& fit, const std::vector
 // (settings.profile) or flagged by the covariance (an interval cut at a bound, a standard
 // error above the value), at fit's optimum, and warns where a profile interval is not
 // complete or differs from the covariance's by more than a quarter of its half-width.
+// costly: the experiments' derivatives are central differences (fit/cost_roughness.h), whose
+// profiles take tens of minutes: then only --profile computes them, and the flagged ones are
+// named in a warning instead.
 void AddProfileIntervals(FitProblem& fit, const HistorySigmas& sigmas, const Uncertainty& u,
-                         const std::vector<bool>& held_at_bound, const FitSettings& settings, FitResult* result);
+                         const std::vector<bool>& held_at_bound, const FitSettings& settings, bool costly,
+                         FitResult* result);
 
 }  // namespace cablefit

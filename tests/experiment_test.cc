@@ -131,6 +131,16 @@ TEST(BundledExperiments, LindahlMeasuredRecord) {
   EXPECT_LE(h.time_s.back() - h.time_shift_lower_s, e.spec.numerics.duration_s);
 }
 
+// The same record whole, for predictions (report --predict): every sample of 0-14 s, the
+// slack phases too (14001 times at 1 ms less the missing 7.500 s).
+TEST(BundledExperiments, LindahlWholeRecordForPredictions) {
+  const Experiment e = ReadBundled("not_yet_fitted/lindahl_T3.5s_whole_record");
+  ASSERT_EQ(e.histories.size(), 1u);
+  EXPECT_EQ(e.histories[0].time_s.size(), 14000u);
+  EXPECT_EQ(e.histories[0].value_window_dropped, 0u);
+  EXPECT_FALSE(e.default_free.has_value());
+}
+
 TEST(BundledExperiments, WardNylonReelInSyntheticConvertsLbfToNewtons) {
   const Experiment e = ReadBundled("ward_nylon_reelin_synthetic");
   EXPECT_EQ(e.spec.name, "ward_nylon_reelin");

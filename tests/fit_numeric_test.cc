@@ -196,6 +196,32 @@ TEST(CentralDifferences, SmoothFitMeasuresNoRoughness) {
               differences.initial_cost, exact_s, differences_s);
 }
 
+// A central-difference fit does not profile on its own: an upper bound of 0.56 on CD, whose
+// optimum is its truth 0.55 with a standard error of ~0.015, cuts its covariance interval,
+// which would flag it for a profile; the fit names it in a warning instead and leaves
+// ci95_profile unset, and --profile (settings.profile) computes it.
+TEST(CentralDifferences, FlaggedProfilesWaitForTheProfileOption) {
+  Experiment e = NoiseFreePayout();
+  e.derivatives = {DerivativeMethod::kCentralDifferences, 1e-3};
+  FitSettings settings;
+  settings.bounds[4].upper = 0.56;
+  const auto cd = [](const FitResult& r) {
+    for (const FittedParameter& p : r.parameters)
+      if (p.coefficient == "CD") return p;
+    return FittedParameter{};
+  };
+  const FitResult r = Fit({e}, settings);
+  ASSERT_NEAR(cd(r).value, 0.55, 1e-3);
+  ASSERT_LT(cd(r).ci95_high, cd(r).value + r.interval_factor * cd(r).std_error);  // cut at the bound
+  bool warned = false;
+  for (const std::string& w : r.warnings) warned = warned || w.find("no profile-likelihood intervals for CD") != std::string::npos;
+  EXPECT_TRUE(warned);
+  EXPECT_FALSE(IsGiven(cd(r).ci95_profile_low));
+  settings.profile = true;
+  const FitResult profiled = Fit({e}, settings);
+  EXPECT_TRUE(IsGiven(cd(profiled).ci95_profile_low));
+}
+
 // The watcher ends a solve once a step's predicted gain, cost_change / relative_decrease,
 // is below the roughness, never at iteration 0, and not at all for a roughness of NaN.
 TEST(CostRoughnessWatcher, StopsWhenThePredictedGainIsBelowTheRoughness) {
