@@ -90,7 +90,8 @@ CLI::App* AddFitCommand(CLI::App* app, FitOptions* options) {
       ->check(CLI::Range(1, 10000));
   command->add_flag("--profile", options->profile,
                     "Profile-likelihood 95% intervals for every free parameter (fit.json ci95_profile; without "
-                    "it, only where the covariance interval is cut at a bound or the standard error exceeds the value)");
+                    "it, only where the covariance interval is cut at a bound or the standard error exceeds the value, "
+                    "and not for central-difference experiments)");
   command->add_option("--bootstrap", options->bootstrap,
                       "Moving-block bootstrap replicates, each fitted again from the optimum, on --threads "
                       "(fit.json std_error_bootstrap, ci95_bootstrap; a few hundred for its quantiles; default 0)")

@@ -258,8 +258,14 @@ ExperimentReport BuildExperiment(const RecordedExperiment& recorded, const Handb
   // constants (data/handbook.toml cites them) and the fit's start.
   const Coefficients<double> start = CaseCoefficients(experiment.spec);
   Coefficients<double> fitted = recorded.coefficients;
-  // A fit.json from before the friction was a coefficient: the case file's was fitted with.
-  if (std::isnan(fitted.friction)) fitted.friction = start.friction;
+  // A fit.json from before the friction was a coefficient: the case file's was fitted with
+  // (if it has not changed since; the input digests would say).
+  if (std::isnan(fitted.friction)) {
+    fitted.friction = start.friction;
+    if (experiment.spec.seabed.present)
+      warnings->push_back(experiment.name + ": its fit.json records no seabed friction (it predates friction as a "
+                          "coefficient): the case file's " + FormatNumber(start.friction) + " is used");
+  }
   std::map<std::string, double> shifts;
   for (const RecordedHistory& h : recorded.histories)
     shifts[h.label] = std::isfinite(h.time_shift_s) ? h.time_shift_s : 0.0;

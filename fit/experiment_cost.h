@@ -2,7 +2,7 @@
 // every sample i of every history h, the model sampled from the simulator's dense output
 // (src/model_sampler.h).
 //
-// Parameter blocks, all of size 1: the six coefficients EA, Cn, Ct, Cm, CD, CLm (in that
+// Parameter blocks, all of size 1: the seven coefficients EA, Cn, Ct, Cm, CD, CLm, friction (in that
 // order; shared with other experiments by passing the same pointers), then one time shift
 // per clock (HistoryClocks, fit/experiment.h: one for the histories on the experiment's
 // clock, one for each history with its own), each in units of its scale (p = scale u).
@@ -31,7 +31,7 @@ namespace cablefit {
 class ExperimentCost final : public ceres::CostFunction {
  public:
   // sigma: per history, SI units (the measurement's, or the current estimate).
-  // scales: per parameter block (six coefficients, then the clocks' shifts), the factor between
+  // scales: per parameter block (the seven coefficients, then the clocks' shifts), the factor between
   // the solver's variable and the physical value, p = scale u, so that every variable the
   // solver sees is of order 1 (empty: all 1).
   // parallel_directions: compute the coefficient derivatives wanted in two chunks of

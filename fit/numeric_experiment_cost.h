@@ -4,7 +4,7 @@
 //
 // The residual-only evaluation of the ExperimentCost is wrapped in a
 // ceres::DynamicNumericDiffCostFunction with central differences: the same residuals and
-// parameter blocks (all of size 1: six coefficients, then one time shift per history),
+// parameter blocks (all of size 1: the seven coefficients, then one time shift per history),
 // 2 extra simulations per free parameter block and Jacobian evaluation.
 #pragma once
 

@@ -5,7 +5,9 @@
 
 #include <cmath>
 #include <map>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include "fit/coefficient_table.h"
 #include "src/error.h"
@@ -30,6 +32,9 @@ double CoefficientOf(const CaseSpec& spec, int k) { return CaseCoefficients(spec
 Layout MakeLayout(const std::vector<Experiment>& experiments, const FitSettings& settings) {
   Layout layout;
   std::map<std::pair<int, std::string>, int> index;
+  // Friction parameters laid out by an experiment without a floor, and the warning that
+  // said so: the first experiment of the cable group with a floor takes them over.
+  std::map<int, std::string> floorless;
   for (const Experiment& e : experiments) {
     std::vector<int> blocks;
     for (int k = 0; k < kNumCoefficients; ++k) {
@@ -48,13 +53,26 @@ Layout MakeLayout(const std::vector<Experiment>& experiments, const FitSettings&
         const bool no_sphere = kCoefficients[k].sphere && e.spec.end0 != EndKind::kSphere;
         const bool no_floor = k == kFrictionIndex && !e.spec.seabed.present;
         p.free = settings.free[k] && !no_sphere && !no_floor;
-        if (settings.free[k] && (no_sphere || no_floor))
-          layout.warnings.push_back(std::string(kCoefficientNames[k]) + " [" + group + "]: " + e.name +
-                                    (no_sphere ? " has an anchored end and no sphere" : " has no seabed") +
-                                    ": held at 0, not fitted");
+        std::string held;
+        if (settings.free[k] && (no_sphere || no_floor)) {
+          held = std::string(kCoefficientNames[k]) + " [" + group + "]: " + e.name +
+                 (no_sphere ? " has an anchored end and no sphere" : " has no seabed") + ": held at 0, not fitted";
+          layout.warnings.push_back(held);
+        }
         p.bounds = settings.bounds[k];
         it = index.emplace(key, static_cast<int>(layout.parameters.size())).first;
+        if (no_floor) floorless[it->second] = held;
         layout.parameters.push_back(p);
+      } else if (k == kFrictionIndex && !e.spec.seabed.present) {
+        // No floor here: its friction acts on nothing, whatever the others start it at.
+      } else if (k == kFrictionIndex && floorless.count(it->second)) {
+        // The first experiment of the group with a floor: its friction, free if asked.
+        Parameter& p = layout.parameters[it->second];
+        p.start = start;
+        p.free = settings.free[k];
+        const std::string held = floorless[it->second];
+        if (!held.empty()) std::erase(layout.warnings, held);
+        floorless.erase(it->second);
       } else if (layout.parameters[it->second].start != start) {
         layout.warnings.push_back(std::string(kCoefficientNames[k]) + " [" + group + "]: the experiments' case files start it at " +
                                   FormatNumber(layout.parameters[it->second].start) + " and " + FormatNumber(start) + "; using " +

@@ -1,7 +1,7 @@
 // The parameters of a joint fit (fit/fit.h): one per coefficient and cable or sphere
 // group, shared by the experiments of that group, then one time shift per history; their
 // start values from the case files, their bounds (physical defaults: >= 0, EA > 1e-3 of its
-// start), and per experiment the indices of its parameter blocks (six coefficients, then
+// start), and per experiment the indices of its parameter blocks (the seven coefficients, then
 // the shifts). Throws InputError for bounds that exclude the start, lower >= upper, a
 // negative lower bound, or no free parameter.
 #pragma once

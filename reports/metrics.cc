@@ -296,11 +296,13 @@ Extremum ParabolaVertex(const UniformSignal& s, size_t i, bool maximum) {
   return e;
 }
 
-// The largest (maximum) or smallest sample of s on [first, last], refined.
+// The largest (maximum) or smallest sample of s on [first, last], refined where it lies
+// inside (at an end the window cuts a slope: no vertex there to refine to).
 Extremum ExtremeOn(const UniformSignal& s, size_t first, size_t last, bool maximum) {
   size_t best = first;
   for (size_t i = first + 1; i <= last; ++i)
     if (maximum ? s.value[i] > s.value[best] : s.value[i] < s.value[best]) best = i;
+  if (best == first || best == last) return Extremum{s.Time(best), s.value[best], maximum};
   return ParabolaVertex(s, best, maximum);
 }
 

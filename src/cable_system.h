@@ -9,6 +9,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cassert>
 #include <string>
 #include <utility>
 #include <vector>
@@ -37,6 +38,7 @@ struct Coefficients {
   // The k-th, 0 <= k < kNumCoefficients, in the order above.
   T& operator[](int k) { return const_cast<T&>(std::as_const(*this)[k]); }
   const T& operator[](int k) const {
+    assert(k >= 0 && k < kNumCoefficients);
     switch (k) {
       case 0: return EA;
       case 1: return Cn;

@@ -1,6 +1,6 @@
 // The model of one experiment sampled at the data times, on a scalar T (double for
 // residuals, ceres::Jet<double, K> for residuals and their derivatives with respect to
-// up to K of the six coefficients EA, Cn, Ct, Cm, CD, CLm, as seeded in the Jets). It is
+// up to K of the seven coefficients EA, Cn, Ct, Cm, CD, CLm, friction, as seeded in the Jets). It is
 // the simulator's (the fit brings only the Jets): ModelCase is the case it integrates and
 // IntegrateModel (src/model_integration.h) the scheme, both also those of `Simulate`, so
 // that Simulate(ModelCase(...)) is the fitted curve.
@@ -53,7 +53,7 @@ CaseSpec ModelCase(const CaseSpec& spec_in, const Coefficients<double>& c, doubl
 
 // Simulates spec with coefficients c up to the last request and samples every request.
 // T is double or a ceres::Jet whose derivative components the caller seeded in the
-// coefficients (fit/experiment_cost.cc: all six, or chunks of three). Throws
+// coefficients (fit/experiment_cost.cc: up to six at once, or chunks of two or three). Throws
 // InputError / NumericalError as Simulate does.
 template <typename T>
 ModelSamples<T> SampleModel(const CaseSpec& spec_in, const Coefficients<T>& c,

@@ -4,6 +4,7 @@
 // [numerics] overrides the case's; the quantities' names and units; and what Fit() and the
 // parameter layout make of the experiments given (two of one name, an anchored end). The
 // CSV forms are tested in history_csv_test.cc, the bad files in experiment_errors_test.cc.
+#include "fit/coefficient_table.h"
 #include "fit/experiment.h"
 
 #include <gtest/gtest.h>
@@ -400,6 +401,44 @@ TEST(FitInputs, AnAnchoredExperimentHoldsTheSphereCoefficientsAtZero) {
   for (const Parameter& p : layout.parameters) {
     if (p.coefficient == "EA") {
       EXPECT_TRUE(p.free);
+    }
+  }
+}
+
+// The seabed's friction is one parameter per cable group, whichever experiment comes
+// first: two on one cable, one with a floor (friction 0.3) and one without. With friction
+// free the parameter is free from 0.3 in either order, with no "has no seabed" warning; held,
+// it starts at 0.3 too (the floorless one's 0 acts on nothing and is no disagreement).
+TEST(FitInputs, FrictionIsTheFlooredExperimentsInEitherOrder) {
+  auto experiment = [](const std::string& name, bool floor) {
+    Experiment e;
+    e.name = name;
+    e.spec = ReadCaseFile(std::string(CABLEFIT_SOURCE_DIR) + "/tests/data/verification/two_fixed_points.toml");
+    e.spec.seabed.present = floor;
+    e.spec.seabed.y_m = -100.0;
+    e.spec.seabed.friction = floor ? 0.3 : 0.0;
+    MeasuredHistory h;
+    h.label = "top tension";
+    h.time_s = {0.0, 0.05};
+    h.value = {5.68, 5.68};
+    e.histories = {h};
+    return e;
+  };
+  const Experiment floored = experiment("floored", true), bare = experiment("bare", false);
+  for (bool free : {true, false}) {
+    FitSettings settings;
+    settings.free[kFrictionIndex] = free;
+    for (const std::vector<Experiment>& order : {std::vector<Experiment>{bare, floored}, std::vector<Experiment>{floored, bare}}) {
+      const Layout layout = MakeLayout(order, settings);
+      int friction = 0;
+      for (const Parameter& p : layout.parameters) {
+        if (p.coefficient != "friction") continue;
+        ++friction;
+        EXPECT_EQ(p.free, free) << order[0].name;
+        EXPECT_EQ(p.start, 0.3) << order[0].name;
+      }
+      EXPECT_EQ(friction, 1);
+      for (const std::string& w : layout.warnings) EXPECT_EQ(w.find("friction"), std::string::npos) << w;
     }
   }
 }
