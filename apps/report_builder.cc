@@ -229,8 +229,6 @@ void ApplyFitNumerics(const RecordedExperiment& recorded, Experiment* experiment
   experiment->spec.model.smooth_strain_scale = n.smooth_strain_scale;
 }
 
-// prediction: an experiment that was not in the fit (BuildPrediction), integrated with its
-// own numerics, its files as they are now.
 // The conventions of the case's cable coefficients (reports/report.h).
 CableConventions ConventionsOf(const CableSpec& cable) {
   CableConventions c;
@@ -242,6 +240,8 @@ CableConventions ConventionsOf(const CableSpec& cable) {
   return c;
 }
 
+// prediction: an experiment that was not in the fit (BuildPrediction), integrated with its
+// own numerics, its files as they are now.
 ExperimentReport BuildExperiment(const RecordedExperiment& recorded, const Handbook& handbook,
                                  std::ostream* progress, std::vector<std::string>* warnings,
                                  bool prediction = false) {
