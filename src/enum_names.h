@@ -1,7 +1,7 @@
-// The spellings of the enums that are named in more than one place (the integrators,
-// the measured quantities, the Ct and added-mass conventions, a cable's construction), one table each: readers parse with it
-// (TomlSection::Enum, the command line, fit.json), writers and messages name values with
-// it, and messages list the spellings in its order.
+// The spellings of the enums that are named in more than one place (the integrators, the
+// measured quantities, the Ct and added-mass conventions, a cable's construction), one
+// table each: readers parse with it (TomlSection::Enum, the command line, fit.json),
+// writers and messages name values with it, and messages list the spellings in its order.
 #pragma once
 
 #include <array>

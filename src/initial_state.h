@@ -30,11 +30,13 @@ InitialState MakeInitialState(const CaseSpec& spec, const CableSystem& system, c
 
 namespace cablefit {
 
-// d y0 / d(EA, Cn, Ct, Cm, CD, CLm, friction): how the initial state moves with the coefficients, so
-// that derivatives of a simulation include its start. Static starts by the implicit
-// function theorem on the static equations A(y0, c) = 0: dy0/dc = -(dA/dy)^-1 dA/dc, with
-// both Jacobians exact (forward-mode AutoDiff); a straight line pre-stretched to a given
-// tension moves with EA through its stretch. Columns in that order; size() x kNumCoefficients (the friction column is 0: at rest the floor holds no friction).
+// d y0 / d(EA, Cn, Ct, Cm, CD, CLm, friction): how the initial state moves with the
+// coefficients, so that derivatives of a simulation include its start. Static starts by
+// the implicit function theorem on the static equations A(y0, c) = 0: dy0/dc =
+// -(dA/dy)^-1 dA/dc, with both Jacobians exact (forward-mode AutoDiff); a straight line
+// pre-stretched to a given tension moves with EA through its stretch. Columns in that
+// order; size() x kNumCoefficients (the friction column is 0: at rest the floor holds no
+// friction).
 // Throws InputError for a stretched initial length (lambda0 itself would depend on EA:
 // not supported).
 Eigen::MatrixXd InitialStateSensitivity(const CaseSpec& spec, const CableSystem& system,

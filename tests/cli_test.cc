@@ -371,6 +371,13 @@ TEST_F(CliTest, ReportOfAnEarlierFitJsonSaysWhatItLacks) {
   ASSERT_FALSE(older.is_null());
   older["experiments"][0].erase("numerics");
   older["experiments"][0].erase("files");
+  // ... and from before the seabed's friction was a coefficient: no friction anywhere.
+  older["experiments"][0]["coefficients"].erase("friction");
+  json parameters = json::array();
+  for (const json& p : older["parameters"])
+    if (p["coefficient"] != "friction") parameters.push_back(p);
+  ASSERT_LT(parameters.size(), older["parameters"].size());
+  older["parameters"] = parameters;
   fs::create_directories(dir_ / "older");
   WriteText(dir_ / "older" / "fit.json", older.dump());
   const CommandResult r = RunCablefit("report older --quiet --handbook " + handbook + " --out rep");

@@ -466,6 +466,28 @@ TEST(CompareHistories, PerCycleErrorsOfAShiftedScaledSine) {
   EXPECT_TRUE(CompareHistories(measured, computed, options).cycles.empty());
 }
 
+// A growing model half a period and a little behind the data, c = (1 + t/2) sin(w (t -
+// 0.52)): in each maximum's window its larger value is the right edge's (its next peak lies
+// 0.02 s beyond, its peak inside is lower). The edge is taken as it is, not refined by a
+// parabola that would put the extreme's time half a sample outside the window and its
+// value off the signal; reference: the window and the signal's own samples, exactly.
+TEST(CompareHistories, CycleExtremeOnTheWindowsEdgeStaysInTheWindow) {
+  const double w = 2.0 * kPi, dt = 1e-3;
+  const auto model = [&](double t) { return (1.0 + 0.5 * t) * std::sin(w * (t - 0.52)); };
+  const UniformSignal measured = Sample([&](double t) { return std::sin(w * t); }, 0.0, 4.0, dt);
+  const UniformSignal computed = Sample(model, 0.0, 4.0, dt);
+  MetricOptions options;
+  options.period_s = 1.0;
+  const ComparisonMetrics r = CompareHistories(measured, computed, options);
+  ASSERT_FALSE(r.cycles.empty());
+  for (const CycleErrors& c : r.cycles) {
+    EXPECT_GE(c.computed_time_s, c.t_start) << c.t_start;
+    EXPECT_LE(c.computed_time_s, c.t_end) << c.t_start;
+    if (c.maximum) EXPECT_DOUBLE_EQ(c.computed_time_s, c.t_end) << c.t_start;  // the edge, on a sample here
+    EXPECT_DOUBLE_EQ(c.computed, model(c.computed_time_s)) << c.t_start;
+  }
+}
+
 // Pearson's r at zero lag: 1 for any c = a + b m with b > 0, -1 with b < 0, and for m = sin,
 // c = sin + cos over two whole periods psi(m, c) / sqrt(psi(m, m) psi(c, c)) =
 // (1/2) / sqrt(1/2 x 1) = 1/sqrt(2). The trapezoid rule integrates these trigonometric
