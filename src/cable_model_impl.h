@@ -69,6 +69,11 @@ std::string CableModel<T>::DescribeComponent(int i) const {
   return layout_.Describe(i, EndName(sys_.end0));
 }
 
+// The angle to the floor below which a node in contact does not shorten the explicit
+// schemes' step (MaxFrequency). At 15 deg the estimate keeps RK4 stable on Lindahl's chain
+// for contact nodes up to ~45 deg (with the 0.8 safety factor).
+inline constexpr double kContactAngle = 15.0 * std::numbers::pi / 180.0;
+
 template <typename T>
 double CableModel<T>::MaxFrequency(double t, const T* y) const {
   const int points = mesh_.points_per_element();
@@ -78,10 +83,32 @@ double CableModel<T>::MaxFrequency(double t, const T* y) const {
   // A compressed node is stiff under law P (K = EA/e^2) only if compression is allowed;
   // under zero/smooth handling it carries nothing.
   const double floor = sys_.options.compression == Compression::kAllow ? 1e-3 : 1.0;
-  double k_max = 0.0;
+  // The floor's spring-damper acts along j on a node whose inertia along j is m_y,
+  // 1/m_y = t_y^2/m + t_x^2/(m + m_a s_m phi) (m along the tangent, m + m_a s_m phi along
+  // the normal, as in the kernel's step 6). It is taken as the larger of a node's at
+  // kContactAngle to the floor and those of the nodes on the floor or within
+  // kContactBand_m of it (a node falling at 1 m/s crosses that in ~40 steps). A line
+  // lying on its floor has flatter nodes there (Lindahl's stay within 5.4 deg), so the
+  // step is then the same at every state: a step that moved with the state would make the
+  // discrete model, and with it a central-difference fit's cost, jump between
+  // neighbouring coefficients. Only a steeper node shortens it. With m alone (a vertical
+  // node) the step was 1.6 times shorter on Lindahl's chain.
+  constexpr double kContactBand_m = 0.01;
+  const bool bed = sys_.seabed.present;
+  const double contact_above = sys_.seabed.y + sys_.seabed.smoothing + kContactBand_m;
+  const double ma = ValueOf(c_.Cm) * sys_.rho * sys_.a_added_mass;
+  const double steep = std::sin(kContactAngle), flat = std::cos(kContactAngle);
+  double inverse_mass_y = bed ? steep * steep / sys_.m + flat * flat / (sys_.m + ma) : 0.0;
+  // Law L's stiffness is EA at every stretch: then only the floor's nodes need q.
+  const bool stretch_dependent = sys_.options.law == ConstitutiveLaw::kPaper;
+  double k_max = stretch_dependent ? 0.0 : AxialStiffness(1.0, ValueOf(c_.EA), sys_.options.law);
   for (int el = 0; el < mesh_.elements; ++el) {
     const double* d = mesh_.d[el].data();
     for (int i = 0; i < points; ++i) {
+      const int node = mesh_.Node(el, i);
+      const bool near_floor = bed && node != mesh_.n && layout_.HasState(node) &&
+                              NodePositionValue(node, y)[1] <= contact_above;
+      if (!stretch_dependent && !near_floor) continue;
       double qx = 0, qy = 0;
       for (int m = 0; m < points; ++m) {
         const int j = mesh_.Node(el, m);
@@ -89,19 +116,33 @@ double CableModel<T>::MaxFrequency(double t, const T* y) const {
         qx += d[i * points + m] * pos[0];
         qy += d[i * points + m] * pos[1];
       }
-      const double e = std::max(std::hypot(qx, qy) / lambda, floor);
+      const double q = std::hypot(qx, qy);
+      const double e = std::max(q / lambda, floor);
       k_max = std::max(k_max, AxialStiffness(e, ValueOf(c_.EA), sys_.options.law));
+      if (!near_floor) continue;
+      const int j = node;
+      const Vec2 pos = NodePositionValue(j, y);
+      if (j == 0 || !(q > 1e-8)) {  // the sphere, or no tangent: m alone bounds it
+        inverse_mass_y = std::max(inverse_mass_y, 1.0 / sys_.m);
+        continue;
+      }
+      const double tx = qx / q, ty = qy / q;
+      const double s_m = sys_.thinning == Thinning::kPoisson ? 1.0 : q / lambda;
+      const double rise = lambda * mesh_.weight[j] * (q / lambda) * ty;
+      const double phi = SubmergedFraction(sys_, pos[1], std::sqrt(sys_.d0 * sys_.d0 + rise * rise));
+      inverse_mass_y = std::max(inverse_mass_y, ty * ty / sys_.m + tx * tx / (sys_.m + ma * s_m * phi));
     }
   }
   const bool calibrated = mesh_.elements == 1 && sys_.end0 == EndKind::kSphere;
   const double wavenumber = calibrated ? 1.2 / (mesh_.reference.sigma[1] * lambda) : mesh_.held_ends_wavenumber / lambda;
   const double c = std::sqrt(k_max / sys_.m);
   const double axial = c * wavenumber + sys_.options.axial_damping_Ns * wavenumber * wavenumber / sys_.m;
-  if (!sys_.seabed.present) return axial;
-  // A node on the floor is also a spring-damper on its own mass, m s^2 + c s + k = 0: its
-  // fastest root (mooring.md §4), added in quadrature to the axial one.
-  const double kb = sys_.seabed.stiffness, cb = sys_.seabed.damping, disc = cb * cb - 4.0 * sys_.m * kb;
-  const double contact = disc > 0.0 ? (cb + std::sqrt(disc)) / (2.0 * sys_.m) : std::sqrt(kb / sys_.m);
+  if (!bed) return axial;
+  // The fastest root of m_y s^2 + c s + k = 0 (mooring.md §4), added in quadrature to the
+  // axial one.
+  const double my = 1.0 / inverse_mass_y;
+  const double kb = sys_.seabed.stiffness, cb = sys_.seabed.damping, disc = cb * cb - 4.0 * my * kb;
+  const double contact = disc > 0.0 ? (cb + std::sqrt(disc)) / (2.0 * my) : std::sqrt(kb / my);
   return std::hypot(axial, contact);
 }
 

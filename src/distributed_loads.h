@@ -130,6 +130,19 @@ struct AddedMassRotation {
 // so the force and its Jacobian are continuous. At rest the friction vanishes (statics are
 // frictionless); it acts on the spring's force only, so a damper that pulls a rising node
 // never turns it into a push along the motion.
+// tanh(x) = sign(x) (1 - e) / (1 + e), e = exp(-2 |x|): one exp where glibc's tanh costs
+// an expm1 and more (6.5% of the Lindahl run). Its absolute error, ~1e-16, is round-off
+// in the friction force; the same arithmetic on every scalar, so a Jet's value part is
+// the double result bit for bit (and its derivative 4 e / (1 + e)^2 = 1 - tanh^2).
+template <typename S>
+S Tanh(const S& x) {
+  using std::abs;
+  using std::exp;
+  const S e = exp(-2.0 * abs(x));
+  const S magnitude = (1.0 - e) / (1.0 + e);
+  return ValueOf(x) < 0.0 ? S(-magnitude) : magnitude;
+}
+
 template <typename T>
 struct SeabedContact {
   static constexpr bool kMooringOnly = true;  // not in a plain node's list (below)
@@ -150,12 +163,11 @@ struct SeabedContact {
       penetration = u * u / (4.0 * eps);
       contact = u / (2.0 * eps);
     }
-    using std::tanh;
     const S spring = bed.stiffness * penetration;
     (*force)[1] += spring - bed.damping * contact * k.velocity[1];
     // Also at mu = 0, where a fit that frees mu needs its derivative (the force is then
     // exactly unchanged: x - 0 = x).
-    (*force)[0] -= friction * spring * tanh(k.velocity[0] / bed.friction_velocity);
+    (*force)[0] -= friction * spring * Tanh(S(k.velocity[0] / bed.friction_velocity));
   }
   // The contact's potential energy per unit length, int pen(delta) d delta (energy checks).
   double Energy(double y) const {

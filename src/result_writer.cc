@@ -31,7 +31,7 @@ void CheckLength(const char* name, size_t size, size_t samples) {
   }
 }
 
-void CheckMatrix(const char* name, const Eigen::MatrixXd& m, size_t samples, size_t nodes) {
+void CheckMatrix(const char* name, const SimulationResult::NodeHistory& m, size_t samples, size_t nodes) {
   const bool empty_ok = samples == 0 && m.rows() == 0;
   if (!empty_ok &&
       (static_cast<size_t>(m.rows()) != samples || static_cast<size_t>(m.cols()) != nodes)) {
@@ -246,18 +246,12 @@ class Hdf5Writer {
     Dataset(loc, name, {values.size()}, values.data(), units, description);
   }
 
-  // samples x nodes, converted from Eigen's column-major storage to C order.
-  void NodeMatrix(hid_t loc, const std::string& name, const Eigen::MatrixXd& m, size_t samples,
+  // samples x nodes, in C order like the matrix.
+  void NodeMatrix(hid_t loc, const std::string& name, const SimulationResult::NodeHistory& m, size_t samples,
                   size_t nodes, const char* units, const std::string& description) const {
-    std::vector<double> row_major(samples * nodes);
-    if (m.rows() > 0) {
-      for (size_t i = 0; i < samples; ++i) {
-        for (size_t j = 0; j < nodes; ++j) {
-          row_major[i * nodes + j] = m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
-        }
-      }
-    }
-    Dataset(loc, name, {samples, nodes}, row_major.data(), units, description);
+    std::vector<double> empty(samples * nodes, 0.0);  // a result without node histories
+    const bool whole = static_cast<size_t>(m.rows()) == samples && static_cast<size_t>(m.cols()) == nodes;
+    Dataset(loc, name, {samples, nodes}, whole ? m.data() : empty.data(), units, description);
   }
 
  private:

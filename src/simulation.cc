@@ -2,6 +2,7 @@
 // outputs sampled from the dense output.
 #include "src/simulation.h"
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -24,7 +25,8 @@ class OutputSampler {
         state_(model.Size()), slope_(model.Size()) {
     const long samples = std::lround(std::floor(duration / interval * (1 + 1e-12))) + 1;
     result_->time_s.reserve(samples);
-    rows_.reserve(samples);
+    // Written in place, a row per sample (no per-sample allocation); trimmed in Finish.
+    for (SimulationResult::NodeHistory* m : NodeMatrices()) m->resize(samples, model.num_nodes());
   }
 
   // Samples every k * interval up to the duration, and the duration itself if the
@@ -49,26 +51,15 @@ class OutputSampler {
   }
 
   void Finish() {
-    const int nodes = model_.num_nodes();
-    const long count = static_cast<long>(rows_.size());
-    for (auto* m : {&result_->node_x_m, &result_->node_y_m, &result_->node_vx_m_s, &result_->node_vy_m_s,
-                    &result_->node_tension_N})
-      m->resize(count, nodes);
-    for (long k = 0; k < count; ++k)
-      for (int j = 0; j < nodes; ++j) {
-        const NodeRow& row = rows_[k];
-        result_->node_x_m(k, j) = row.x[j];
-        result_->node_y_m(k, j) = row.y[j];
-        result_->node_vx_m_s(k, j) = row.vx[j];
-        result_->node_vy_m_s(k, j) = row.vy[j];
-        result_->node_tension_N(k, j) = row.te[j];
-      }
+    const long count = static_cast<long>(result_->time_s.size());
+    for (SimulationResult::NodeHistory* m : NodeMatrices()) m->conservativeResize(count, Eigen::NoChange);
   }
 
  private:
-  struct NodeRow {
-    std::vector<double> x, y, vx, vy, te;
-  };
+  std::array<SimulationResult::NodeHistory*, 5> NodeMatrices() const {
+    SimulationResult& r = *result_;
+    return {&r.node_x_m, &r.node_y_m, &r.node_vx_m_s, &r.node_vy_m_s, &r.node_tension_N};
+  }
 
   void Record(double t) {
     const CableWorkspace<double>& w = model_.Evaluate(t, state_.data(), slope_.data());
@@ -104,7 +95,17 @@ class OutputSampler {
     }
     previous_slack_ = slack;
     previous_time_ = t;
-    rows_.push_back({w.px, w.py, w.vx, w.vy, w.te});
+    const long k = static_cast<long>(r.time_s.size()) - 1;
+    if (k >= r.node_x_m.rows()) {  // more samples than the constructor counted: grow
+      for (SimulationResult::NodeHistory* m : NodeMatrices()) m->conservativeResize(2 * k + 1, Eigen::NoChange);
+    }
+    for (int j = 0; j <= n; ++j) {
+      r.node_x_m(k, j) = w.px[j];
+      r.node_y_m(k, j) = w.py[j];
+      r.node_vx_m_s(k, j) = w.vx[j];
+      r.node_vy_m_s(k, j) = w.vy[j];
+      r.node_tension_N(k, j) = w.te[j];
+    }
   }
 
   const CableModel<double>& model_;
@@ -115,7 +116,6 @@ class OutputSampler {
   bool previous_slack_ = false;
   bool done_ = false;
   double previous_time_ = 0.0;
-  std::vector<NodeRow> rows_;
 };
 
 }  // namespace

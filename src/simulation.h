@@ -32,8 +32,9 @@ struct SimulationResult {
   std::vector<double> min_tension_N;  // min over nodes of the effective tension
   std::vector<double> sphere_x_m, sphere_y_m, sphere_vx_m_s, sphere_vy_m_s;
 
-  // Samples x nodes.
-  Eigen::MatrixXd node_x_m, node_y_m, node_vx_m_s, node_vy_m_s, node_tension_N;
+  // Samples x nodes, a sample's row contiguous (C order, as the HDF5 datasets are).
+  using NodeHistory = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  NodeHistory node_x_m, node_y_m, node_vx_m_s, node_vy_m_s, node_tension_N;
 
   // The initial state's effective tension at the top (the static tension for static starts).
   double initial_top_tension_N = 0.0;

@@ -483,7 +483,9 @@ TEST(CompareHistories, CycleExtremeOnTheWindowsEdgeStaysInTheWindow) {
   for (const CycleErrors& c : r.cycles) {
     EXPECT_GE(c.computed_time_s, c.t_start) << c.t_start;
     EXPECT_LE(c.computed_time_s, c.t_end) << c.t_start;
-    if (c.maximum) EXPECT_DOUBLE_EQ(c.computed_time_s, c.t_end) << c.t_start;  // the edge, on a sample here
+    if (c.maximum) {
+      EXPECT_DOUBLE_EQ(c.computed_time_s, c.t_end) << c.t_start;  // the edge, on a sample here
+    }
     EXPECT_DOUBLE_EQ(c.computed, model(c.computed_time_s)) << c.t_start;
   }
 }

@@ -77,7 +77,7 @@ SimulationResult MakeResult(int samples = kSamples) {
   for (int q = 0; q < 13; ++q) {
     for (int i = 0; i < samples; ++i) series[q]->push_back(SampleValue(q, i));
   }
-  Eigen::MatrixXd* matrices[] = {&r.node_x_m, &r.node_y_m, &r.node_vx_m_s, &r.node_vy_m_s,
+  SimulationResult::NodeHistory* matrices[] = {&r.node_x_m, &r.node_y_m, &r.node_vx_m_s, &r.node_vy_m_s,
                                  &r.node_tension_N};
   for (int q = 0; q < 5; ++q) {
     matrices[q]->resize(samples, kNodes);
