@@ -58,6 +58,7 @@ int RunFit(const FitOptions& options, const std::string& command_line);
 struct ReportOptions {
   std::vector<std::string> fit_dirs;
   std::vector<std::string> predict;  // experiment files to predict with the (one) fit's coefficients
+  std::vector<std::vector<std::string>> fit_predictions;  // or per fit_dirs entry (validate)
   std::string out_dir = "reports/out";
   std::string handbook = std::string(kDataDir) + "/handbook.toml";
   bool quiet = false;

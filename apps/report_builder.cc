@@ -12,6 +12,7 @@
 #include <numbers>
 #include <optional>
 #include <ostream>
+#include <stdexcept>
 
 #include "fit/coefficient_table.h"
 #include "fit/experiment.h"
@@ -438,7 +439,8 @@ FitReport BuildFit(const std::string& dir, const std::vector<std::string>& predi
                                             std::filesystem::path(dir).filename().string() + ")";
   for (const FittedParameter& p : record.parameters) {
     CoefficientRow c{p.name, p.coefficient, p.group, p.unit, p.free, p.identifiable, p.start, p.value,
-                     p.std_error, p.ci95_low, p.ci95_high, {}};
+                     p.std_error, p.ci95_low, p.ci95_high, p.std_error_autocorrelated, p.ci95_autocorrelated_low,
+                     p.ci95_autocorrelated_high, {}};
     // Handbook values at the Reynolds numbers of the first experiment the parameter
     // belongs to (a shared cable coefficient: the first of its experiments).
     for (const ExperimentReport& e : f.experiments)
@@ -471,8 +473,13 @@ Report BuildReport(const ReportInputs& inputs) {
   if (!inputs.predictions.empty() && inputs.fit_dirs.size() != 1)
     throw InputError("--predict takes one fit directory (whose coefficients predict), not " +
                      std::to_string(inputs.fit_dirs.size()));
-  for (const std::string& dir : inputs.fit_dirs) {
-    r.fits.push_back(BuildFit(dir, inputs.predictions, handbook, inputs.progress));
+  if (!inputs.fit_predictions.empty() && inputs.fit_predictions.size() != inputs.fit_dirs.size())
+    throw std::invalid_argument("ReportInputs::fit_predictions: one list per fit directory");
+  for (size_t i = 0; i < inputs.fit_dirs.size(); ++i) {
+    const std::string& dir = inputs.fit_dirs[i];
+    const std::vector<std::string>& predictions =
+        inputs.fit_predictions.empty() ? inputs.predictions : inputs.fit_predictions[i];
+    r.fits.push_back(BuildFit(dir, predictions, handbook, inputs.progress));
     const std::string fit_json = (std::filesystem::path(dir) / "fit.json").string();
     r.files.push_back({"fit", fit_json, Sha256File(fit_json)});
   }

@@ -18,6 +18,9 @@ struct ReportInputs {
   // Experiments to predict with the coefficients of the one fit (report --predict): each
   // is reported with the fit's experiments, marked as a prediction.
   std::vector<std::string> predictions;
+  // Or, for several fits (validate: each experiment's [fit] predict), one list per fit_dirs
+  // entry; empty: `predictions` for the one fit.
+  std::vector<std::vector<std::string>> fit_predictions;
   std::string handbook_path;          // data/handbook.toml
   std::string title = "cablefit validation report";
   std::string command_line;

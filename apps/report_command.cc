@@ -29,6 +29,7 @@ void RunReport(const ReportOptions& options, const std::string& command_line,
   inputs.notes = notes;
   inputs.fit_dirs = options.fit_dirs;
   inputs.predictions = options.predict;
+  inputs.fit_predictions = options.fit_predictions;
   inputs.handbook_path = options.handbook;
   inputs.command_line = command_line;
   inputs.progress = options.quiet ? nullptr : &std::cout;
@@ -57,6 +58,22 @@ int RunValidate(const ValidateOptions& options, const std::string& command_line)
     if (!found) throw UsageError("--only " + name + ": no such experiment in " + options.experiments_dir);
   }
   if (experiments.empty()) throw InputError(options.experiments_dir + ": no experiment files (*.toml)");
+  // The experiments a fit predicts ([fit] predict of its experiments, in order, once
+  // each), read now so that a bad one stops validate before its fits, not after.
+  auto predictions_of = [](const std::vector<Experiment>& set) {
+    std::vector<std::string> paths;
+    for (const Experiment& e : set)
+      for (const std::string& path : e.predictions)
+        if (std::find(paths.begin(), paths.end(), path) == paths.end()) paths.push_back(path);
+    return paths;
+  };
+  for (const std::string& path : predictions_of(experiments)) {
+    try {
+      ReadExperimentFile(path);
+    } catch (const InputError& e) {
+      throw InputError(std::string(e.what()) + " (named by [fit] predict)");
+    }
+  }
 
   FitSettings settings;
   settings.threads = options.threads;
@@ -64,6 +81,7 @@ int RunValidate(const ValidateOptions& options, const std::string& command_line)
   const StopOnInterrupt stop_on_interrupt;
   const std::filesystem::path fits = std::filesystem::path(options.out_dir) / "fits";
   std::vector<std::string> fit_dirs, failures;
+  std::vector<std::vector<std::string>> fit_predictions;  // per fit_dirs entry
   bool all_converged = true;
   // A fit that fails (a model that cannot be evaluated at its start, say) is named at the
   // top of the report; the others are still fitted and reported.
@@ -88,6 +106,7 @@ int RunValidate(const ValidateOptions& options, const std::string& command_line)
       if (!options.quiet) std::cout << FormatFitSummary(result);
       all_converged = all_converged && result.converged;
       fit_dirs.push_back(dir);
+      fit_predictions.push_back(predictions_of(set));
     } catch (const NumericalError& e) {
       failed(e);
     } catch (const IoError& e) {  // e.g. an input gone since it was read
@@ -106,6 +125,7 @@ int RunValidate(const ValidateOptions& options, const std::string& command_line)
   if (fit_dirs.empty()) throw NumericalError("validate: every fit failed; no report written");
   ReportOptions report;
   report.fit_dirs = fit_dirs;
+  report.fit_predictions = fit_predictions;
   report.out_dir = options.out_dir;
   report.handbook = options.handbook;
   report.quiet = options.quiet;

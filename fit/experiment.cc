@@ -18,6 +18,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <system_error>
 #include <utility>
 #include <vector>
 
@@ -371,9 +372,29 @@ Experiment ParseExperimentText(const std::string& text, const std::string& path)
     }
   }
 
-  // [fit] free = ["Cn", ...]: the record's own default free set.
+  // [fit] free = ["Cn", ...]: the record's own default free set; predict = ["x.toml", ...]:
+  // experiments that `validate` predicts with this record's fit.
   {
-    const TomlSection f = OpenSection(path, root, "fit", /*required=*/false, {"free"});
+    const TomlSection f = OpenSection(path, root, "fit", /*required=*/false, {"free", "predict"});
+    if (f.Has("predict")) {
+      const toml::array* files = f.Node("predict")->as_array();
+      if (files == nullptr || files->empty())
+        f.Fail("predict", "must be a list of experiment files, e.g. [\"other_test.toml\"] (relative to this file)");
+      for (std::size_t i = 0; i < files->size(); ++i) {
+        const std::optional<std::string> relative = (*files)[i].value<std::string>();
+        if (!relative || relative->empty()) f.FailElement("predict", i, "must be the path of an experiment file");
+        const std::filesystem::path file = (directory / *relative).lexically_normal();
+        switch (CheckInputFile(file, UINTMAX_MAX).problem) {
+          case FileProblem::kMissing: f.FailElement("predict", i, "no such experiment file " + file.string());
+          case FileProblem::kDirectory: f.FailElement("predict", i, file.string() + " is a directory, not an experiment file");
+          default: break;
+        }
+        std::error_code ignored;
+        if (std::filesystem::weakly_canonical(file, ignored) == std::filesystem::weakly_canonical(path, ignored))
+          f.FailElement("predict", i, "is this experiment itself: a fit predicts experiments it did not fit");
+        experiment.predictions.push_back(file.string());
+      }
+    }
     if (f.Has("free")) {
       const toml::array* names = f.Node("free")->as_array();
       if (names == nullptr || names->empty())

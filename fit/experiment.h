@@ -95,6 +95,9 @@ struct Experiment {
   // [fit] free: the coefficients this record determines, which `fit` frees when no --free
   // is given and `validate` frees (in kCoefficientNames order); not given: the default set.
   std::optional<std::array<bool, kNumCoefficients>> default_free;
+  // [fit] predict: experiment files (resolved, existing) that `validate` predicts with the
+  // coefficients of every fit that includes this record, in its report (as `report --predict`).
+  std::vector<std::string> predictions;
 };
 
 // Reads and validates an experiment file and everything it names. Throws InputError

@@ -465,11 +465,52 @@ TEST_F(CliTest, ReportPredictsExperimentsOutsideTheFit) {
   EXPECT_EQ(r.exit_code, kExitUsage) << r.err;
   EXPECT_NE(r.err.find("--predict takes one fit directory"), std::string::npos) << r.err;
   const std::string lindahl =
-      ShellQuote(CABLEFIT_SOURCE_DIR "/data/experiments/not_yet_fitted/lindahl_T3.5s.toml");
+      ShellQuote(CABLEFIT_SOURCE_DIR "/data/experiments/lindahl_T3.5s.toml");
   r = RunCablefit("report fp --quiet --predict " + lindahl + handbook + " --out rep3");
   EXPECT_EQ(r.exit_code, kExitInput) << r.err;
   EXPECT_NE(r.err.find("no fitted coefficient"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir_ / "rep3"));
+}
+
+// validate predicts what an experiment's [fit] predict names, with the coefficients of that
+// experiment's fit, as `report FIT --predict` would (reference: that test above; here the
+// prediction's presence, its name and the fit it belongs to). A [fit] predict naming a
+// missing file stops validate before any fit, naming the experiment file and the key.
+TEST_F(CliTest, ValidatePredictsWhatAnExperimentsFitPredictNames) {
+  REQUIRE_BINARY();
+  std::string text = testing_support::ReadFile(CABLEFIT_SOURCE_DIR "/data/experiments/ward_rubber_payout_synthetic.toml");
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {"\"../cases/", "\"" CABLEFIT_SOURCE_DIR "/data/cases/"},
+           {"\"../synthetic/", "\"" CABLEFIT_SOURCE_DIR "/data/synthetic/"}}) {
+    const size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  }
+  fs::create_directories(dir_ / "vexp");
+  WriteText(dir_ / "vexp" / "payout.toml",
+            text + "\n[fit]\nfree = [\"EA\", \"CD\"]\npredict = [\"" CABLEFIT_SOURCE_DIR
+                   "/data/experiments/ward_rubber_payout_moordyn.toml\"]\n");
+  const std::string handbook = " --handbook " + ShellQuote(CABLEFIT_SOURCE_DIR "/data/handbook.toml");
+  CommandResult r = RunCablefit("validate --experiments vexp --quiet" + handbook + " --out vrep");
+  ASSERT_EQ(r.exit_code, kExitOk) << r.err;
+  std::ifstream metrics_in(dir_ / "vrep" / "metrics.json");
+  const json fits = json::parse(metrics_in)["fits"];
+  ASSERT_EQ(fits.size(), 1u);
+  const json& experiments = fits[0]["experiments"];
+  ASSERT_EQ(experiments.size(), 2u);
+  EXPECT_FALSE(experiments[0]["prediction"].get<bool>());
+  EXPECT_TRUE(experiments[1]["prediction"].get<bool>());
+  EXPECT_EQ(experiments[1]["name"].get<std::string>(), "ward_rubber_payout_moordyn");
+
+  fs::create_directories(dir_ / "vbad");
+  WriteText(dir_ / "vbad" / "payout.toml", text + "\n[fit]\npredict = [\"no_such_experiment.toml\"]\n");
+  r = RunCablefit("validate --experiments vbad" + handbook + " --out vbadrep");
+  EXPECT_EQ(r.exit_code, kExitInput) << r.err;
+  EXPECT_NE(r.err.find("payout.toml"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("fit.predict[0]"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no such experiment file"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out.find("fitting"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(dir_ / "vbadrep"));
 }
 
 // fit, report and validate run in cablefit-analysis beside cablefit (apps/analysis_exec.cc).

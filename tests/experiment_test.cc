@@ -107,7 +107,7 @@ TEST(BundledExperiments, WardRubberPayoutSynthetic) {
 // sample stays inside the case's 28 s at any shift of its one-period range, and to the
 // taut part of each cycle (value_window).
 TEST(BundledExperiments, LindahlMeasuredRecord) {
-  const Experiment e = ReadBundled("not_yet_fitted/lindahl_T3.5s");
+  const Experiment e = ReadBundled("lindahl_T3.5s");
   EXPECT_EQ(e.case_path, kSourceDir + "/data/cases/lindahl_T3.5s.toml");
   EXPECT_EQ(e.spec.end0, EndKind::kAnchor);
   EXPECT_TRUE(e.spec.seabed.present);
@@ -125,6 +125,9 @@ TEST(BundledExperiments, LindahlMeasuredRecord) {
   // [fit] free: Cn, Ct, Cm and the seabed's friction, not EA.
   ASSERT_TRUE(e.default_free.has_value());
   EXPECT_EQ(*e.default_free, (std::array<bool, kNumCoefficients>{false, true, true, true, false, false, true}));
+  // [fit] predict: the whole record, which validate predicts from this fit.
+  EXPECT_EQ(e.predictions,
+            std::vector<std::string>{kSourceDir + "/data/experiments/predict_only/lindahl_T3.5s_whole_record.toml"});
   EXPECT_FALSE(IsGiven(h.sigma));  // estimated
   EXPECT_TRUE(h.fit_time_shift);
   EXPECT_EQ(h.time_shift_lower_s, -14.0);
@@ -135,7 +138,7 @@ TEST(BundledExperiments, LindahlMeasuredRecord) {
 // The same record whole, for predictions (report --predict): every sample of 0-14 s, the
 // slack phases too (14001 times at 1 ms less the missing 7.500 s).
 TEST(BundledExperiments, LindahlWholeRecordForPredictions) {
-  const Experiment e = ReadBundled("not_yet_fitted/lindahl_T3.5s_whole_record");
+  const Experiment e = ReadBundled("predict_only/lindahl_T3.5s_whole_record");
   ASSERT_EQ(e.histories.size(), 1u);
   EXPECT_EQ(e.histories[0].time_s.size(), 14000u);
   EXPECT_EQ(e.histories[0].value_window_dropped, 0u);
