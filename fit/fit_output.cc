@@ -302,20 +302,38 @@ std::string FormatFitSummary(const FitResult& r) {
   std::snprintf(line, sizeof line, "%-44s %12s %12s %12s %25s\n", "parameter", "start", "value", "std error",
                 "95% interval");
   out << line;
+  // Where the residuals are autocorrelated, the table gives the errors that allow for it
+  // (marked *): the independent-noise ones, far narrower, follow it for reference.
+  bool autocorrelated = false;
   for (const FittedParameter& p : r.parameters) {
     if (!p.free && p.coefficient == "time_shift") continue;
+    const bool adjusted = IsGiven(p.std_error_autocorrelated);
+    autocorrelated = autocorrelated || adjusted;
+    const double std_error = adjusted ? p.std_error_autocorrelated : p.std_error;
     std::string interval = "-";
-    if (IsGiven(p.std_error)) {
+    if (IsGiven(std_error)) {
       char buffer[64];
-      std::snprintf(buffer, sizeof buffer, "[%.5g, %.5g]", p.ci95_low, p.ci95_high);
+      std::snprintf(buffer, sizeof buffer, "[%.5g, %.5g]%s", adjusted ? p.ci95_autocorrelated_low : p.ci95_low,
+                    adjusted ? p.ci95_autocorrelated_high : p.ci95_high, adjusted ? "*" : "");
       interval = buffer;
     }
     const std::string status = !p.free ? " (fixed)" : (!p.identifiable ? " (not identifiable)" : "");
     char se[32] = "-";
-    if (IsGiven(p.std_error)) std::snprintf(se, sizeof se, "%.4g", p.std_error);
+    if (IsGiven(std_error)) std::snprintf(se, sizeof se, "%.4g%s", std_error, adjusted ? "*" : "");
     std::snprintf(line, sizeof line, "%-44s %12.6g %12.6g %12s %25s%s\n", (p.name + " " + p.unit).c_str(), p.start,
                   p.value, se, interval.c_str(), status.c_str());
     out << line;
+  }
+  if (autocorrelated) {
+    out << "  * allowing for the residuals' autocorrelation (each history's sigma inflated by its lag-1 factor);\n"
+           "    assuming independent noise instead:";
+    for (const FittedParameter& p : r.parameters) {
+      if (!IsGiven(p.std_error_autocorrelated)) continue;
+      std::snprintf(line, sizeof line, " %s %.4g [%.5g, %.5g];", p.coefficient.c_str(), p.std_error, p.ci95_low,
+                    p.ci95_high);
+      out << line;
+    }
+    out << '\n';
   }
   for (const FittedParameter& p : r.parameters) {
     if (IsGiven(p.ci95_profile_low) || IsGiven(p.ci95_profile_high)) {

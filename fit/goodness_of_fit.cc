@@ -92,10 +92,12 @@ GoodnessOfFit AssessGoodnessOfFit(const std::vector<HistoryFit>& histories, int 
       fit.warnings.push_back(name + "the residuals are strongly autocorrelated (lag-1 correlation " +
                              Format("%.2f", rho) + " over " + std::to_string(h.samples) +
                              " samples): the model misses part of the signal, or the samples are closer than "
-                             "the noise's correlation time; the intervals assume independent noise and may be "
+                             "the noise's correlation time; intervals that assumed independent noise would be "
                              "too narrow by a factor of about " +
                              Format("%.2g", std::sqrt(AutocorrelationInflation(rho))) +
-                             " (std_error_autocorrelated and ci95_autocorrelated in fit.json allow for it)");
+                             ", so the printed table and the report give those that allow for it (fit.json: "
+                             "std_error_autocorrelated and ci95_autocorrelated; std_error and ci95 assume "
+                             "independent noise)");
     }
     if (g.tested) {
       fit.tested_histories += 1;

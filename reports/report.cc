@@ -40,11 +40,38 @@ json Number(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
 // "[low, high]" or "-". Built with a stream: GCC 12 warns falsely (-Wrestrict) on the
 // chain of string additions.
-std::string Interval(const CoefficientRow& c) {
-  if (!std::isfinite(c.ci95_low)) return "-";
+// The tables give the errors that allow for the residuals' autocorrelation where the fit
+// formed them (marked *, and AutocorrelationNote names the independent-noise ones): a 1 kHz
+// record's independent-noise intervals are tens of times too narrow.
+bool AllowsForAutocorrelation(const CoefficientRow& c) { return std::isfinite(c.std_error_autocorrelated); }
+
+std::string IntervalOf(double low, double high) {
+  if (!std::isfinite(low)) return "-";
   std::ostringstream o;
-  o << '[' << Num(c.ci95_low, 4) << ", " << Num(c.ci95_high, 4) << ']';
+  o << '[' << Num(low, 4) << ", " << Num(high, 4) << ']';
   return o.str();
+}
+
+std::string Interval(const CoefficientRow& c) {
+  return AllowsForAutocorrelation(c) ? IntervalOf(c.ci95_autocorrelated_low, c.ci95_autocorrelated_high) + "*"
+                                     : IntervalOf(c.ci95_low, c.ci95_high);
+}
+
+std::string StdError(const CoefficientRow& c) {
+  return AllowsForAutocorrelation(c) ? Num(c.std_error_autocorrelated, 3) + "*" : Num(c.std_error, 3);
+}
+
+// "* allowing for ...; assuming independent noise: Cn 0.0042 [2.245, 2.262]", or "".
+std::string AutocorrelationNote(const FitReport& f) {
+  std::ostringstream o;
+  for (const CoefficientRow& c : f.coefficients) {
+    if (!AllowsForAutocorrelation(c)) continue;
+    o << (o.tellp() == 0 ? "" : "; ") << c.coefficient << " " << Num(c.std_error, 3) << " "
+      << IntervalOf(c.ci95_low, c.ci95_high);
+  }
+  if (o.tellp() == 0) return "";
+  return "* Allowing for the residuals' autocorrelation (each history's sigma inflated by its lag-1 factor, "
+         "fit.json std_error_autocorrelated); assuming independent noise instead: " + o.str() + ".";
 }
 
 // A metric cell: handbook / fitted.
@@ -209,7 +236,7 @@ void HtmlCoefficients(std::ostringstream& o, const FitReport& f) {
     if (c.coefficient == "friction" && !c.free && c.value == 0) continue;  // no floor, or none on it
     std::string status = !c.free ? " (fixed)" : (!c.identifiable ? " (not identifiable)" : "");
     o << "<tr><td class=\"l\">" << Escape(c.name) << " (" << Escape(c.unit) << ")" << Escape(status) << "</td><td>"
-      << Num(c.start) << "</td><td>" << Num(c.value, 5) << "</td><td>" << Num(c.std_error, 3) << "</td><td>"
+      << Num(c.start) << "</td><td>" << Num(c.value, 5) << "</td><td>" << StdError(c) << "</td><td>"
       << Interval(c)
       << "</td><td class=\"l\">";
     for (const HandbookComparison& h : c.handbook) {
@@ -227,6 +254,7 @@ void HtmlCoefficients(std::ostringstream& o, const FitReport& f) {
     o << "</td></tr>\n";
   }
   o << "</table>\n";
+  if (const std::string note = AutocorrelationNote(f); !note.empty()) o << "<p class=\"small\">" << Escape(note) << "</p>\n";
   for (const std::string& c : f.conventions) o << "<p class=\"small\">Conventions: " << Escape(c) << ".</p>\n";
 }
 
@@ -353,10 +381,11 @@ std::string ReportMarkdown(const Report& r) {
         if (h.reynolds > 0) hb += " at Re " + Num(h.reynolds, 3);
       }
       o << "| " << c.name << " (" << c.unit << ")" << (!c.free ? " (fixed)" : !c.identifiable ? " (n.i.)" : "")
-        << " | " << Num(c.start) << " | " << Num(c.value, 5) << " | " << Num(c.std_error, 3) << " | "
+        << " | " << Num(c.start) << " | " << Num(c.value, 5) << " | " << StdError(c) << " | "
         << Interval(c) << " | "
         << hb << " |\n";
     }
+    if (const std::string note = AutocorrelationNote(f); !note.empty()) o << "\n" << note << "\n";
     for (const std::string& c : f.conventions) o << "\nConventions: " << c << ".\n";
     if (!f.correlation_names.empty()) {
       o << "\nCorrelation matrix:\n\n|  |";
@@ -466,6 +495,9 @@ std::string ReportJson(const Report& r) {
                               {"value", Number(c.value)},
                               {"std_error", Number(c.std_error)},
                               {"ci95", {Number(c.ci95_low), Number(c.ci95_high)}},
+                              {"std_error_autocorrelated", Number(c.std_error_autocorrelated)},
+                              {"ci95_autocorrelated",
+                               {Number(c.ci95_autocorrelated_low), Number(c.ci95_autocorrelated_high)}},
                               {"handbook", handbook}});
     }
     json experiments = json::array();

@@ -4,6 +4,7 @@
 // simulations; this module only renders and writes (atomically: src/atomic_file.h).
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,11 @@ struct CoefficientRow {
   bool free = false, identifiable = true;
   double start = 0.0, value = 0.0;
   double std_error = 0.0, ci95_low = 0.0, ci95_high = 0.0;  // NaN when not given
+  // Allowing for the residuals' autocorrelation (fit.json std_error_autocorrelated): NaN
+  // where the fit gave none. Where given, the tables show these and name the others.
+  double std_error_autocorrelated = std::numeric_limits<double>::quiet_NaN();
+  double ci95_autocorrelated_low = std::numeric_limits<double>::quiet_NaN();
+  double ci95_autocorrelated_high = std::numeric_limits<double>::quiet_NaN();
   std::vector<HandbookComparison> handbook;
 };
 

@@ -16,6 +16,7 @@
 
 #include "fit/chi_square.h"
 #include "fit/fit.h"
+#include "fit/fit_output.h"
 #include "fit/goodness_of_fit.h"
 #include "tests/payout_experiment.h"
 
@@ -148,6 +149,35 @@ TEST(GoodnessOfFit, FewerSamplesThanFreeParameters) {
   const FitResult r = Fit({e}, settings);
   EXPECT_TRUE(Warns(r, "3 samples for 5 free parameters")) << AllWarnings(r);
   EXPECT_EQ(r.goodness.tested_histories, 0);  // no degree of freedom left to test
+}
+
+// The printed table gives the autocorrelation-allowing error where the fit formed one
+// (marked *), and the independent-noise one below it: a 1 kHz record's would otherwise be
+// printed as if its samples were independent (reference: the values put in).
+TEST(FitSummary, PrintsTheErrorsThatAllowForAutocorrelation) {
+  FitResult r;
+  FittedParameter p;
+  p.name = "Cn [chain]";
+  p.coefficient = "Cn";
+  p.unit = "1";
+  p.free = true;
+  p.start = 2.5;
+  p.value = 2.25;
+  p.std_error = 0.0042;
+  p.ci95_low = 2.242;
+  p.ci95_high = 2.258;
+  p.std_error_autocorrelated = 0.15;
+  p.ci95_autocorrelated_low = 1.95;
+  p.ci95_autocorrelated_high = 2.55;
+  r.parameters.push_back(p);
+  const std::string text = FormatFitSummary(r);
+  EXPECT_NE(text.find("0.15*"), std::string::npos) << text;
+  EXPECT_NE(text.find("[1.95, 2.55]*"), std::string::npos) << text;
+  EXPECT_NE(text.find("assuming independent noise instead: Cn 0.0042 [2.242, 2.258];"), std::string::npos) << text;
+  r.parameters[0].std_error_autocorrelated = kNotGiven;
+  const std::string plain = FormatFitSummary(r);
+  EXPECT_NE(plain.find("[2.242, 2.258]"), std::string::npos) << plain;
+  EXPECT_EQ(plain.find('*'), std::string::npos) << plain;
 }
 
 }  // namespace goodness_of_fit_test

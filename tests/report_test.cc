@@ -339,6 +339,41 @@ TEST(ReportTest, WritesThreeFiles) {
   std::filesystem::remove_all(dir);
 }
 
+// A coefficient whose fit allowed for autocorrelated residuals: every table shows the
+// wider, honest error (marked *) and names the independent-noise one below it; metrics.json
+// carries both (reference: the values put in).
+TEST(ReportTest, TablesShowTheErrorsThatAllowForAutocorrelation) {
+  Report r = SmallReport();
+  CoefficientRow c;
+  c.name = "Cn [chain]";
+  c.coefficient = "Cn";
+  c.unit = "1";
+  c.free = true;
+  c.value = 2.25;
+  c.std_error = 0.0042;
+  c.ci95_low = 2.242;
+  c.ci95_high = 2.258;
+  c.std_error_autocorrelated = 0.15;
+  c.ci95_autocorrelated_low = 1.95;
+  c.ci95_autocorrelated_high = 2.55;
+  r.fits[0].coefficients.push_back(c);
+  const std::string md = ReportMarkdown(r), html = ReportHtml(r);
+  for (const std::string& text : {md, html}) {
+    EXPECT_NE(text.find("0.15*"), std::string::npos) << text;
+    EXPECT_NE(text.find("[1.95, 2.55]*"), std::string::npos);
+    EXPECT_NE(text.find("assuming independent noise instead: Cn 0.0042 [2.242, 2.258]."), std::string::npos);
+  }
+  EXPECT_EQ(md.find("| 0.0042 |"), std::string::npos) << "the narrow error is not the table's";
+  const nlohmann::json j = nlohmann::json::parse(ReportJson(r));
+  const nlohmann::json& row = j["fits"][0]["coefficients"][1];
+  EXPECT_DOUBLE_EQ(row["std_error"].get<double>(), 0.0042);
+  EXPECT_DOUBLE_EQ(row["std_error_autocorrelated"].get<double>(), 0.15);
+  EXPECT_DOUBLE_EQ(row["ci95_autocorrelated"][1].get<double>(), 2.55);
+  EXPECT_TRUE(j["fits"][0]["coefficients"][0]["std_error_autocorrelated"].is_null());
+  // Without autocorrelated errors there is no note.
+  EXPECT_EQ(ReportMarkdown(SmallReport()).find("assuming independent noise"), std::string::npos);
+}
+
 // A periodic history's cycles in all three renderings: JSON as given, a table row in the
 // HTML and the Markdown with handbook / fitted in each cell.
 TEST(ReportTest, CyclesAreRenderedInAllThree) {
