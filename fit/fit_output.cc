@@ -326,14 +326,13 @@ std::string FormatFitSummary(const FitResult& r) {
   }
   if (autocorrelated) {
     out << "  * allowing for the residuals' autocorrelation (each history's sigma inflated by its lag-1 factor);\n"
-           "    assuming independent noise instead:";
+           "    assuming independent noise instead:\n";
     for (const FittedParameter& p : r.parameters) {
       if (!IsGiven(p.std_error_autocorrelated)) continue;
-      std::snprintf(line, sizeof line, " %s %.4g [%.5g, %.5g];", p.coefficient.c_str(), p.std_error, p.ci95_low,
-                    p.ci95_high);
+      std::snprintf(line, sizeof line, "      %s: std error %.4g, 95%% interval [%.5g, %.5g]\n", p.name.c_str(),
+                    p.std_error, p.ci95_low, p.ci95_high);
       out << line;
     }
-    out << '\n';
   }
   for (const FittedParameter& p : r.parameters) {
     if (IsGiven(p.ci95_profile_low) || IsGiven(p.ci95_profile_high)) {

@@ -173,7 +173,9 @@ TEST(FitSummary, PrintsTheErrorsThatAllowForAutocorrelation) {
   const std::string text = FormatFitSummary(r);
   EXPECT_NE(text.find("0.15*"), std::string::npos) << text;
   EXPECT_NE(text.find("[1.95, 2.55]*"), std::string::npos) << text;
-  EXPECT_NE(text.find("assuming independent noise instead: Cn 0.0042 [2.242, 2.258];"), std::string::npos) << text;
+  EXPECT_NE(text.find("assuming independent noise instead:\n      Cn [chain]: std error 0.0042, 95% interval [2.242, 2.258]\n"),
+            std::string::npos)
+      << text;
   r.parameters[0].std_error_autocorrelated = kNotGiven;
   const std::string plain = FormatFitSummary(r);
   EXPECT_NE(plain.find("[2.242, 2.258]"), std::string::npos) << plain;
