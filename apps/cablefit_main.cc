@@ -140,6 +140,12 @@ CLI::App* AddValidateCommand(CLI::App* app, ValidateOptions* options) {
                       "Directory of experiment files (default: the bundled data/experiments)")
       ->capture_default_str();
   command->add_option("--only", options->only, "Only these experiments (names), comma-separated")->delimiter(',');
+  command->add_option("--free", options->free,
+                      "Exactly the coefficients every fit frees, comma-separated (as for fit; default: each "
+                      "experiment's [fit] free, the union for a joint fit, else EA,Cn,Ct,Cm,CD)")
+      ->delimiter(',');
+  command->add_option("--fix", options->fix, "Coefficients every fit holds at the case file's values (as for fit)")
+      ->delimiter(',');
   command->add_option("--out,-o", options->out_dir, "Report directory; fits go to its fits/ (default reports/out)");
   command->add_option("--handbook", options->handbook, "Handbook coefficients (default: the bundled data/handbook.toml)")
       ->capture_default_str();
@@ -147,8 +153,9 @@ CLI::App* AddValidateCommand(CLI::App* app, ValidateOptions* options) {
       ->check(CLI::Range(1, 64));
   command->add_flag("--quiet,-q", options->quiet, "No progress lines");
   command->footer(
-      "Experiments are grouped by the last word of their names (synthetic, moordyn): each is\n"
-      "fitted alone, and every group of two or more jointly. Exit codes: 0 all fits converged,\n"
+      "Reads the experiment files of the folder (case files there are skipped). Each experiment\n"
+      "is fitted alone, and jointly with the others that name the same [fit] joint, or, where it\n"
+      "names none, with those on the same cable (cable group). Exit codes: 0 all fits converged,\n"
       "3 some did not (the report is still written and says so), 1/2/4 as for fit, 130\n"
       "interrupted by Ctrl-C, 143 by SIGTERM (the report covers the fits done).");
   return command;

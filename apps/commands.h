@@ -70,6 +70,7 @@ void RunReport(const ReportOptions& options, const std::string& command_line,
 struct ValidateOptions {
   std::string experiments_dir = std::string(kDataDir) + "/experiments";
   std::vector<std::string> only;
+  std::vector<std::string> free, fix;  // as fit's --free / --fix, for every fit (apps/coefficient_selection.h)
   std::string out_dir = "reports/out";
   std::string handbook = std::string(kDataDir) + "/handbook.toml";
   int threads = 2;

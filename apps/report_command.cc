@@ -1,6 +1,7 @@
 // cablefit report (fit directories -> validation report) and cablefit validate (fit the
 // bundled experiments, then report them).
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -15,10 +16,29 @@
 #include "fit/experiment.h"
 #include "fit/fit.h"
 #include "fit/fit_output.h"
+#include "fit/parameter_layout.h"
 #include "src/atomic_file.h"
 #include "src/error.h"
 
 namespace cablefit::app {
+namespace {
+
+// A cable group's name as a directory name: "cable d=1.5 mm, 1.18 g/m" -> "cable_d_1.5_mm_1.18_g_m".
+std::string DirectoryName(const std::string& group) {
+  std::string name;
+  for (char ch : group) {
+    const bool keep = std::isalnum(static_cast<unsigned char>(ch)) || ch == '.' || ch == '-';
+    if (keep) {
+      name += ch;
+    } else if (!name.empty() && name.back() != '_') {
+      name += '_';
+    }
+  }
+  while (!name.empty() && name.back() == '_') name.pop_back();
+  return name.empty() ? "cable" : name;
+}
+
+}  // namespace
 
 void RunReport(const ReportOptions& options, const std::string& command_line,
                const std::vector<std::string>& notes) {
@@ -46,8 +66,14 @@ int RunValidate(const ValidateOptions& options, const std::string& command_line)
     if (entry.path().extension() == ".toml") paths.push_back(entry.path().string());
   if (ec) throw InputError(options.experiments_dir + ": cannot list experiments: " + ec.message());
   std::sort(paths.begin(), paths.end());
+  // Usage errors before any file is read: the names in --free and --fix.
+  SelectFreeCoefficients(options.free, options.fix, FitSettings{}.free);
   std::vector<Experiment> experiments;
   for (const std::string& path : paths) {
+    if (IsCaseFileNotExperiment(path)) {  // a case file kept beside its experiments
+      std::cerr << "cablefit: note: validate: skipping " << path << ": a case file, not an experiment file\n";
+      continue;
+    }
     Experiment e = ReadExperimentFile(path);
     if (options.only.empty() || std::find(options.only.begin(), options.only.end(), e.name) != options.only.end())
       experiments.push_back(std::move(e));
@@ -99,7 +125,7 @@ int RunValidate(const ValidateOptions& options, const std::string& command_line)
     try {
       // Each fit frees its experiments' own default set ([fit] free), or the standard one.
       FitSettings these = settings;
-      these.free = DefaultFreeSet(set, FitSettings{}.free);
+      these.free = SelectFreeCoefficients(options.free, options.fix, DefaultFreeSet(set, FitSettings{}.free));
       const FitResult result = Fit(set, these);
       const std::string dir = (fits / name).string();
       WriteFitOutputs(dir, result, set, command_line);
@@ -113,14 +139,23 @@ int RunValidate(const ValidateOptions& options, const std::string& command_line)
       failed(e);
     }
   };
-  std::map<std::string, std::vector<Experiment>> groups;
+  // Joint fits (docs/experiment-format.md, [fit] joint): each name an experiment's [fit]
+  // joint gives, or, for one that gives none, its cable group (the records that share its
+  // cable coefficients); every group of two or more is fitted as joint_<name>.
+  std::map<std::string, std::vector<Experiment>> named, by_cable;
   for (const Experiment& e : experiments) {
     fit({e}, e.name);
-    const size_t at = e.name.rfind('_');
-    groups[at == std::string::npos ? e.name : e.name.substr(at + 1)].push_back(e);
+    if (e.joint.empty()) {
+      const std::string cable = DirectoryName(CableGroup(e));
+      by_cable[cable.rfind("cable", 0) == 0 ? cable : "cable_" + cable].push_back(e);
+    } else {
+      for (const std::string& name : e.joint) named[name].push_back(e);
+    }
   }
-  for (const auto& [group, set] : groups)
+  for (const auto& [group, set] : named)
     if (set.size() > 1) fit(set, "joint_" + group);
+  for (const auto& [group, set] : by_cable)  // its own directory, whatever the [fit] joint names
+    if (set.size() > 1) fit(set, "joint_" + group + (named.count(group) ? "_by_cable" : ""));
 
   if (fit_dirs.empty()) throw NumericalError("validate: every fit failed; no report written");
   ReportOptions report;

@@ -11,11 +11,14 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <initializer_list>
 #include <map>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -308,6 +311,83 @@ const char* SiUnit(Quantity q) { return SiUnitName(DimensionOf(q)); }
 
 const char* QuantityName(Quantity q) { return NameOf(kQuantityNames, q); }
 
+namespace {
+
+// The elements of the list `key` (each a string, or nullopt for another type); fails with
+// `empty_message` unless it is a non-empty array.
+std::vector<std::optional<std::string>> ListOfStrings(const TomlSection& f, std::string_view key,
+                                                      const std::string& empty_message) {
+  const toml::array* list = f.Node(key)->as_array();
+  if (list == nullptr || list->empty()) f.Fail(key, empty_message);
+  std::vector<std::optional<std::string>> elements;
+  for (const toml::node& element : *list) elements.push_back(element.value<std::string>());
+  return elements;
+}
+
+// [fit]: free = ["Cn", ...], the record's own default free set; joint = ["name", ...], the
+// joint fits validate puts it in; predict = ["x.toml", ...], the experiments validate
+// predicts with its fit.
+void ReadFitTable(const std::string& path, const toml::table& root, const std::filesystem::path& directory,
+                  Experiment* experiment) {
+  const TomlSection f = OpenSection(path, root, "fit", /*required=*/false, {"free", "predict", "joint"});
+  if (f.Has("free")) {
+    const auto names = ListOfStrings(
+        f, "free", "must be a list of coefficient names, e.g. [\"Cn\", \"CD\"] (of " + CoefficientNameList() + ")");
+    std::array<bool, kNumCoefficients> free{};
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      int k = -1;
+      for (int j = 0; names[i] && j < kNumCoefficients; ++j)
+        if (*names[i] == kCoefficientNames[j]) k = j;
+      if (k < 0) f.FailElement("free", i, "is not a coefficient (one of " + CoefficientNameList() + ")");
+      if (free[k]) f.FailElement("free", i, "names " + *names[i] + " twice");
+      free[k] = true;
+    }
+    experiment->default_free = free;
+  }
+  if (f.Has("joint")) {
+    const auto names = ListOfStrings(f, "joint", "must be a list of joint-fit names, e.g. [\"moordyn\"]");
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      const std::optional<std::string>& name = names[i];
+      const bool plain = name && !name->empty() && std::all_of(name->begin(), name->end(), [](char ch) {
+        return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.';
+      });
+      if (!plain)
+        f.FailElement("joint", i, "must be a name of letters, digits, '_', '-' and '.' (it names the fit's directory)");
+      if (std::find(experiment->joint.begin(), experiment->joint.end(), *name) != experiment->joint.end())
+        f.FailElement("joint", i, "names " + *name + " twice");
+      experiment->joint.push_back(*name);
+    }
+  }
+  if (f.Has("predict")) {
+    const auto files = ListOfStrings(
+        f, "predict", "must be a list of experiment files, e.g. [\"other_test.toml\"] (relative to this file)");
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      if (!files[i] || files[i]->empty()) f.FailElement("predict", i, "must be the path of an experiment file");
+      const std::filesystem::path file = (directory / *files[i]).lexically_normal();
+      switch (CheckInputFile(file, UINTMAX_MAX).problem) {
+        case FileProblem::kMissing: f.FailElement("predict", i, "no such experiment file " + file.string());
+        case FileProblem::kDirectory: f.FailElement("predict", i, file.string() + " is a directory, not an experiment file");
+        default: break;
+      }
+      std::error_code ignored;
+      if (std::filesystem::weakly_canonical(file, ignored) == std::filesystem::weakly_canonical(path, ignored))
+        f.FailElement("predict", i, "is this experiment itself: a fit predicts experiments it did not fit");
+      experiment->predictions.push_back(file.string());
+    }
+  }
+}
+
+}  // namespace
+
+bool IsCaseFileNotExperiment(const std::string& path) {
+  try {
+    const toml::table root = ParseToml(ReadInputFile(path, "experiment file"), path);
+    return root.contains("case") && !root.contains("experiment");
+  } catch (const std::runtime_error&) {  // InputError, IoError: reading it as an experiment says so
+    return false;
+  }
+}
+
 Experiment ReadExperimentFile(const std::string& path) {
   return ParseExperimentText(ReadInputFile(path, "experiment file"), path);
 }
@@ -372,46 +452,7 @@ Experiment ParseExperimentText(const std::string& text, const std::string& path)
     }
   }
 
-  // [fit] free = ["Cn", ...]: the record's own default free set; predict = ["x.toml", ...]:
-  // experiments that `validate` predicts with this record's fit.
-  {
-    const TomlSection f = OpenSection(path, root, "fit", /*required=*/false, {"free", "predict"});
-    if (f.Has("predict")) {
-      const toml::array* files = f.Node("predict")->as_array();
-      if (files == nullptr || files->empty())
-        f.Fail("predict", "must be a list of experiment files, e.g. [\"other_test.toml\"] (relative to this file)");
-      for (std::size_t i = 0; i < files->size(); ++i) {
-        const std::optional<std::string> relative = (*files)[i].value<std::string>();
-        if (!relative || relative->empty()) f.FailElement("predict", i, "must be the path of an experiment file");
-        const std::filesystem::path file = (directory / *relative).lexically_normal();
-        switch (CheckInputFile(file, UINTMAX_MAX).problem) {
-          case FileProblem::kMissing: f.FailElement("predict", i, "no such experiment file " + file.string());
-          case FileProblem::kDirectory: f.FailElement("predict", i, file.string() + " is a directory, not an experiment file");
-          default: break;
-        }
-        std::error_code ignored;
-        if (std::filesystem::weakly_canonical(file, ignored) == std::filesystem::weakly_canonical(path, ignored))
-          f.FailElement("predict", i, "is this experiment itself: a fit predicts experiments it did not fit");
-        experiment.predictions.push_back(file.string());
-      }
-    }
-    if (f.Has("free")) {
-      const toml::array* names = f.Node("free")->as_array();
-      if (names == nullptr || names->empty())
-        f.Fail("free", "must be a list of coefficient names, e.g. [\"Cn\", \"CD\"] (of " + CoefficientNameList() + ")");
-      std::array<bool, kNumCoefficients> free{};
-      for (std::size_t i = 0; i < names->size(); ++i) {
-        const std::optional<std::string> name = (*names)[i].value<std::string>();
-        int k = -1;
-        for (int j = 0; name && j < kNumCoefficients; ++j)
-          if (*name == kCoefficientNames[j]) k = j;
-        if (k < 0) f.FailElement("free", i, "is not a coefficient (one of " + CoefficientNameList() + ")");
-        if (free[k]) f.FailElement("free", i, "names " + *name + " twice");
-        free[k] = true;
-      }
-      experiment.default_free = free;
-    }
-  }
+  ReadFitTable(path, root, directory, &experiment);
 
   // [[history]]
   const toml::node* histories = root.get("history");

@@ -98,7 +98,15 @@ struct Experiment {
   // [fit] predict: experiment files (resolved, existing) that `validate` predicts with the
   // coefficients of every fit that includes this record, in its report (as `report --predict`).
   std::vector<std::string> predictions;
+  // [fit] joint: the joint fits `validate` puts this record in (each fitted as
+  // joint_<name> with every other record naming it); empty: that of its cable group.
+  std::vector<std::string> joint;
 };
+
+// Whether the TOML file at `path` is a case file ([case], no [experiment]) rather than an
+// experiment file: `validate` skips those in its folder. False for anything else, an
+// unreadable or malformed file included (reading it as an experiment says what is wrong).
+bool IsCaseFileNotExperiment(const std::string& path);
 
 // Reads and validates an experiment file and everything it names. Throws InputError
 // naming the file, line (and column) and key or CSV line and column.

@@ -295,6 +295,12 @@ std::map<std::string, Preparation> Preparations() {
   p["B73"] = {[](W w) {
     w.Edit("exp.toml", "bad_exp.toml", "sigma = 0.0438", "sigma = 0.0438\n\n[numerics]\nderivatives = \"finite\"");
   }};
+  p["B76"] = {[](W w) {
+    w.Edit("exp.toml", "bad_exp.toml", "sigma = 0.0438", "sigma = 0.0438\n\n[fit]\npredict = [\"other.toml\"]");
+  }};
+  p["B77"] = {[](W w) {
+    w.Edit("exp.toml", "bad_exp.toml", "sigma = 0.0438", "sigma = 0.0438\n\n[fit]\njoint = [\"my fits\"]");
+  }};
   p["B69"] = {[](W w) {
     w.Edit("case.toml", "bad.toml", "[winch]", "[seabed]\ny_m = -2.0\nstiffness_Pa_per_m = 0\n\n[winch]");
   }};

@@ -231,14 +231,7 @@ TEST_F(CliTest, FreeNamesExactlyTheFreeSetAndFixHoldsPartOfTheDefault) {
 // appended, its relative paths made absolute.
 TEST_F(CliTest, ExperimentsFitFreeIsTheDefaultSet) {
   REQUIRE_BINARY();
-  std::ifstream in(CABLEFIT_SOURCE_DIR "/data/experiments/ward_rubber_payout_synthetic.toml");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  for (const std::string relative : {"\"../cases/", "\"../synthetic/"}) {
-    const size_t at = text.find(relative);
-    ASSERT_NE(at, std::string::npos) << relative;
-    text.replace(at, relative.size(), "\"" CABLEFIT_SOURCE_DIR "/data/" + relative.substr(4));
-  }
-  std::ofstream(dir_ / "own.toml") << text << "\n[fit]\nfree = [\"CD\", \"EA\"]\n";
+  std::ofstream(dir_ / "own.toml") << BundledPayoutExperiment("free = [\"CD\", \"EA\"]\n");
   EXPECT_EQ(FreeCoefficientsOfFit("own.toml", "own"), "EA CD ");
   EXPECT_EQ(FreeCoefficientsOfFit("own.toml --fix EA", "trimmed"), "CD ");
   EXPECT_EQ(FreeCoefficientsOfFit("own.toml --free Ct", "replaced"), "Ct ");
@@ -478,18 +471,10 @@ TEST_F(CliTest, ReportPredictsExperimentsOutsideTheFit) {
 // missing file stops validate before any fit, naming the experiment file and the key.
 TEST_F(CliTest, ValidatePredictsWhatAnExperimentsFitPredictNames) {
   REQUIRE_BINARY();
-  std::string text = testing_support::ReadFile(CABLEFIT_SOURCE_DIR "/data/experiments/ward_rubber_payout_synthetic.toml");
-  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
-           {"\"../cases/", "\"" CABLEFIT_SOURCE_DIR "/data/cases/"},
-           {"\"../synthetic/", "\"" CABLEFIT_SOURCE_DIR "/data/synthetic/"}}) {
-    const size_t at = text.find(from);
-    ASSERT_NE(at, std::string::npos) << from;
-    text.replace(at, from.size(), to);
-  }
   fs::create_directories(dir_ / "vexp");
   WriteText(dir_ / "vexp" / "payout.toml",
-            text + "\n[fit]\nfree = [\"EA\", \"CD\"]\npredict = [\"" CABLEFIT_SOURCE_DIR
-                   "/data/experiments/ward_rubber_payout_moordyn.toml\"]\n");
+            BundledPayoutExperiment("free = [\"EA\", \"CD\"]\npredict = [\"" CABLEFIT_SOURCE_DIR
+                                    "/data/experiments/ward_rubber_payout_moordyn.toml\"]\n"));
   const std::string handbook = " --handbook " + ShellQuote(CABLEFIT_SOURCE_DIR "/data/handbook.toml");
   CommandResult r = RunCablefit("validate --experiments vexp --quiet" + handbook + " --out vrep");
   ASSERT_EQ(r.exit_code, kExitOk) << r.err;
@@ -503,7 +488,7 @@ TEST_F(CliTest, ValidatePredictsWhatAnExperimentsFitPredictNames) {
   EXPECT_EQ(experiments[1]["name"].get<std::string>(), "ward_rubber_payout_moordyn");
 
   fs::create_directories(dir_ / "vbad");
-  WriteText(dir_ / "vbad" / "payout.toml", text + "\n[fit]\npredict = [\"no_such_experiment.toml\"]\n");
+  WriteText(dir_ / "vbad" / "payout.toml", BundledPayoutExperiment("predict = [\"no_such_experiment.toml\"]\n"));
   r = RunCablefit("validate --experiments vbad" + handbook + " --out vbadrep");
   EXPECT_EQ(r.exit_code, kExitInput) << r.err;
   EXPECT_NE(r.err.find("payout.toml"), std::string::npos) << r.err;
@@ -511,6 +496,47 @@ TEST_F(CliTest, ValidatePredictsWhatAnExperimentsFitPredictNames) {
   EXPECT_NE(r.err.find("no such experiment file"), std::string::npos) << r.err;
   EXPECT_EQ(r.out.find("fitting"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(dir_ / "vbadrep"));
+}
+
+// validate's folder and its fits (docs/experiment-format.md [fit] joint): a case file there
+// is skipped with a note; records naming one [fit] joint are fitted together as
+// joint_<name>, and records naming none together with the others on their cable; --free
+// and --fix choose every fit's free set as for fit, an unknown name is a usage error
+// before anything is fitted. Three copies of the synthetic payout (0.1 s a fit).
+TEST_F(CliTest, ValidateSkipsCaseFilesGroupsByJointOrCableAndTakesFreeAndFix) {
+  REQUIRE_BINARY();
+  fs::create_directories(dir_ / "vjoint");
+  WriteText(dir_ / "vjoint" / "a.toml", BundledPayoutExperiment("", "payout_a"));  // joint = ["synthetic"]
+  WriteText(dir_ / "vjoint" / "b.toml", BundledPayoutExperiment("", "payout_b"));
+  std::string c = BundledPayoutExperiment("", "payout_c");
+  c.replace(c.find("joint = [\"synthetic\"]"), std::string("joint = [\"synthetic\"]").size(), "");
+  std::string d = BundledPayoutExperiment("", "payout_d");
+  d.replace(d.find("joint = [\"synthetic\"]"), std::string("joint = [\"synthetic\"]").size(), "");
+  WriteText(dir_ / "vjoint" / "c.toml", c);
+  WriteText(dir_ / "vjoint" / "d.toml", d);
+  WriteText(dir_ / "vjoint" / "case.toml",
+            testing_support::ReadFile(CABLEFIT_SOURCE_DIR "/data/cases/ward_rubber_payout.toml"));
+  const std::string handbook = " --handbook " + ShellQuote(CABLEFIT_SOURCE_DIR "/data/handbook.toml");
+  CommandResult r = RunCablefit("validate --experiments vjoint --quiet --free EA --fix CD" + handbook + " --out vj");
+  ASSERT_EQ(r.exit_code, kExitOk) << r.err;
+  EXPECT_NE(r.err.find("skipping vjoint/case.toml: a case file, not an experiment file"), std::string::npos) << r.err;
+  std::vector<std::string> fits;
+  for (const auto& entry : fs::directory_iterator(dir_ / "vj" / "fits")) fits.push_back(entry.path().filename().string());
+  std::sort(fits.begin(), fits.end());
+  EXPECT_EQ(fits, (std::vector<std::string>{"joint_cable_d_4.04_mm_13.7_g_m", "joint_synthetic", "payout_a", "payout_b",
+                                            "payout_c", "payout_d"}));
+  const json joint = json::parse(std::ifstream(dir_ / "vj" / "fits" / "joint_synthetic" / "fit.json"));
+  std::string names;
+  for (const json& e : joint["experiments"]) names += e["name"].get<std::string>() + " ";
+  EXPECT_EQ(names, "payout_a payout_b ");
+  for (const json& p : joint["parameters"]) {
+    if (p["coefficient"] == "time_shift") continue;
+    EXPECT_EQ(p["free"].get<bool>(), p["coefficient"] == "EA") << p["name"];
+  }
+  r = RunCablefit("validate --experiments vjoint --free Cx" + handbook + " --out vj2");
+  EXPECT_EQ(r.exit_code, kExitUsage) << r.err;
+  EXPECT_NE(r.err.find("Cx"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "vj2"));
 }
 
 // fit, report and validate run in cablefit-analysis beside cablefit (apps/analysis_exec.cc).

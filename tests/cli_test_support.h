@@ -108,6 +108,24 @@ class CliTest : public ::testing::Test {
 
   // `fit ARGS --quiet --out OUT` and its free coefficients in fit.json order ("EA CD "),
   // or "" (and a failure) if it did not exit 0.
+  // The bundled synthetic payout's experiment file with its relative paths made absolute
+  // (so that it can be written anywhere), `fit_keys` added to its [fit] table, and its name
+  // replaced by `name` if one is given.
+  static std::string BundledPayoutExperiment(const std::string& fit_keys, const std::string& name = "") {
+    std::string text = ReadFile(CABLEFIT_SOURCE_DIR "/data/experiments/ward_rubber_payout_synthetic.toml");
+    std::vector<std::pair<std::string, std::string>> edits = {
+        {"\"../cases/", "\"" CABLEFIT_SOURCE_DIR "/data/cases/"},
+        {"\"../synthetic/", "\"" CABLEFIT_SOURCE_DIR "/data/synthetic/"},
+        {"\n[fit]\n", "\n[fit]\n" + fit_keys}};
+    if (!name.empty()) edits.push_back({"name = \"ward_rubber_payout_synthetic\"", "name = \"" + name + "\""});
+    for (const auto& [from, to] : edits) {
+      const size_t at = text.find(from);
+      EXPECT_NE(at, std::string::npos) << from;
+      if (at != std::string::npos) text.replace(at, from.size(), to);
+    }
+    return text;
+  }
+
   std::string FreeCoefficientsOfFit(const std::string& args, const std::string& out) {
     const CommandResult r = RunCablefit("fit " + args + " --quiet --out " + ShellQuote(out));
     EXPECT_EQ(r.exit_code, kExitOk) << args << "\n" << r.err;

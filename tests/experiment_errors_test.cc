@@ -226,6 +226,11 @@ std::vector<BadCase> BadCases() {
        "\n[fit]\npredict = \"other.toml\"\n",
        csv,
        {exp + ":13:1: fit.predict = \"other.toml\": must be a list of experiment files"}},
+      {"FitJointTwice",
+       {},
+       "\n[fit]\njoint = [\"a\", \"a\"]\n",
+       csv,
+       {exp + ":13:15: fit.joint[1] = \"a\": names a twice"}},
       {"DuplicateLabels",
        {},
        "\n[[history]]\nlabel = \"top tension\"\nfile = \"h.csv\"\n"

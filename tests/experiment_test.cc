@@ -231,6 +231,7 @@ TEST(BundledExperiments, MoorDynSets) {
     EXPECT_EQ(e.histories[0].quantity, Quantity::kTopTension);
     EXPECT_DOUBLE_EQ(e.histories[0].time_s.front(), 0.0);
     EXPECT_DOUBLE_EQ(e.histories[0].value.front(), x.first_tension_N);
+    EXPECT_EQ(e.joint, std::vector<std::string>{"moordyn"});  // validate's joint_moordyn
   }
   // Where the MoorDyn set-up differs from the bundled cases.
   const Experiment payout = ReadBundled("ward_rubber_payout_moordyn");
