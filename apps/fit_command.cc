@@ -59,6 +59,7 @@ FitSettings MakeFitSettings(const FitOptions& options) {
 
 int RunFit(const FitOptions& options, const std::string& command_line) {
   FitSettings settings = MakeFitSettings(options);  // usage errors before any file is read
+  CheckOutputDirectory(options.out_dir);             // and a bad --out before any work
   std::vector<Experiment> experiments;
   for (const std::string& path : options.experiment_paths) experiments.push_back(ReadExperimentFile(path));
   // The experiments' own default free set ([fit] free), now that they are read.

@@ -45,6 +45,7 @@ void RunReport(const ReportOptions& options, const std::string& command_line,
   if (!options.predict.empty() && options.fit_dirs.size() != 1)
     throw UsageError("--predict takes one fit directory, whose coefficients predict; got " +
                      std::to_string(options.fit_dirs.size()));
+  CheckOutputDirectory(options.out_dir);  // before the report's simulations
   ReportInputs inputs;
   inputs.notes = notes;
   inputs.fit_dirs = options.fit_dirs;
@@ -66,8 +67,9 @@ int RunValidate(const ValidateOptions& options, const std::string& command_line)
     if (entry.path().extension() == ".toml") paths.push_back(entry.path().string());
   if (ec) throw InputError(options.experiments_dir + ": cannot list experiments: " + ec.message());
   std::sort(paths.begin(), paths.end());
-  // Usage errors before any file is read: the names in --free and --fix.
+  // Usage errors before any file is read: the names in --free and --fix; then a bad --out.
   SelectFreeCoefficients(options.free, options.fix, FitSettings{}.free);
+  CheckOutputDirectory(options.out_dir);
   std::vector<Experiment> experiments;
   for (const std::string& path : paths) {
     if (IsCaseFileNotExperiment(path)) {  // a case file kept beside its experiments

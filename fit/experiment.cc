@@ -139,6 +139,17 @@ ShiftKeys ReadShiftKeys(const TomlSection& s) {
   return keys;
 }
 
+// "; its times look like milliseconds ..." where data that run past the simulation by a
+// hundredfold or more would fit it if their times were in ms (a time column exported in ms
+// under a _s header), else "".
+std::string MillisecondsHint(const MeasuredHistory& history, double covered_s) {
+  const double first = history.time_s.front() / 1000.0, last = history.time_s.back() / 1000.0;
+  if (!(history.time_s.back() > 100.0 * covered_s)) return "";
+  if (!(last - history.time_shift_s <= covered_s && first - history.time_shift_s >= -covered_s)) return "";
+  return "; its times look like milliseconds (divided by 1000 they run from " + FormatDouble(first) + " to " +
+         FormatDouble(last) + " s, inside the run): the time column must be in seconds";
+}
+
 MeasuredHistory ReadHistory(const Context& context, const toml::table& table, std::size_t index) {
   const TomlSection s(context.file, "history[" + std::to_string(index) + "]", &table, kHistoryKeys);
   MeasuredHistory history;
@@ -286,7 +297,7 @@ MeasuredHistory ReadHistory(const Context& context, const toml::table& table, st
                       ", past the case's numerics.duration_s = " + FormatDouble(duration) + " s (" +
                       context.spec->source_path +
                       "); the simulation must cover the data: lengthen the case or set window_s" +
-                      margin_text(margin_after));
+                      margin_text(margin_after) + MillisecondsHint(history, duration + margin_after));
   }
   return history;
 }

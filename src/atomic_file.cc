@@ -68,6 +68,24 @@ void CheckOutputPath(const std::string& path) {
   if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) ThrowIo(path, "", EISDIR);
 }
 
+void CheckOutputDirectory(const std::string& dir) {
+  if (dir.empty()) throw IoError("cannot write into '': empty output directory");
+  std::filesystem::path existing = std::filesystem::path(dir).lexically_normal();
+  std::error_code ec;
+  while (!std::filesystem::exists(existing, ec)) {  // the part that would be created
+    if (!existing.has_parent_path() || existing.parent_path() == existing) {
+      existing = ".";
+      break;
+    }
+    existing = existing.parent_path();
+  }
+  const std::string shown = existing.string();
+  struct stat st;
+  if (::stat(shown.c_str(), &st) != 0) ThrowIo(dir, "directory " + Quoted(shown), errno);
+  if (!S_ISDIR(st.st_mode)) ThrowIo(dir, Quoted(shown), ENOTDIR);
+  if (::access(shown.c_str(), W_OK | X_OK) != 0) ThrowIo(dir, "directory " + Quoted(shown), errno);
+}
+
 void WriteFileAtomically(const std::string& path,
                          const std::function<void(const std::string& temporary_path)>& write) {
   CheckOutputPath(path);

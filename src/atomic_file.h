@@ -27,6 +27,11 @@ std::string TemporaryPathFor(const std::string& path);
 // calls it before a long simulation so that a typo in --out fails at once.
 void CheckOutputPath(const std::string& path);
 
+// Throws IoError unless `dir` is a writable directory or could be created as one (its
+// nearest existing ancestor is a writable directory). Creates nothing: `fit`, `report` and
+// `validate` call it before their work, so that a bad --out fails at once.
+void CheckOutputDirectory(const std::string& dir);
+
 // Calls write(temporary_path), which must create and completely write that file (and
 // close it); then fsyncs it, renames it over path and fsyncs the directory. If write
 // throws, or any step fails, the temporary is removed and the exception propagates

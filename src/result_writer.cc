@@ -328,10 +328,10 @@ void WriteContents(const Hdf5Writer& w, hid_t file, const SimulationResult& r,
   }
 }
 
+// The shortest text that reads back as x exactly (0.03, not 0.029999999999999999).
 void AppendNumber(std::string* out, double x) {
   char buffer[32];
-  const auto [end, ec] =
-      std::to_chars(buffer, buffer + sizeof buffer, x, std::chars_format::general, 17);
+  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, x);
   if (ec != std::errc()) throw std::logic_error("to_chars failed");  // 32 chars always suffice
   out->append(buffer, end);
 }
@@ -443,9 +443,13 @@ void WriteResultCsv(const SimulationResult& r, const std::string& path,
     for (char c : line) text += (c == '\n' || c == '\r') ? ' ' : c;
     return text + "\n";
   };
+  // Always kCsvCommentLines of them, so that a reader can skip a fixed number
+  // (numpy.genfromtxt(..., names=True, skip_header=3)): the inputs share one line.
   std::string text = comment(std::string("cablefit ") + kVersion + " (commit " + kGitCommit + ")");
-  if (!command_line.empty()) text += comment("command_line: " + command_line);
-  for (const std::string& line : InputSha256Lines(r.spec)) text += comment("sha256sum: " + line);
+  text += comment("command_line: " + (command_line.empty() ? std::string("(not recorded)") : command_line));
+  std::string inputs;
+  for (const std::string& line : InputSha256Lines(r.spec)) inputs += (inputs.empty() ? "" : "; ") + line;
+  text += comment("inputs (sha256  path): " + (inputs.empty() ? std::string("(none recorded)") : inputs));
   std::vector<const std::vector<double>*> columns;
   for (const Channel& c : kChannels) {
     if (!columns.empty()) text += ',';

@@ -73,10 +73,12 @@ std::string HistoryGroupName(const std::string& label);
 // time_s,top_tension_N,top_wall_tension_N,sphere_tension_N,sphere_wall_tension_N,
 // sphere_x_m,sphere_y_m,sphere_vx_m_s,sphere_vy_m_s,unstretched_length_m,
 // payout_rate_m_s,stretched_length_m,min_tension_N
-// with 17 significant digits (exact round trip), after "# " comment lines that record
-// the provenance: the cablefit version and commit, the command line and one
-// "sha256sum: <sha256>  <path>" line per input file (readers such as pandas take
+// each value the shortest text that reads back exactly, after kCsvCommentLines "# "
+// comment lines that record the provenance: the cablefit version and commit, the command
+// line, and "inputs (sha256  path): <sha256>  <path>; ..." for every input file (a fixed
+// count: numpy.genfromtxt(path, delimiter=",", names=True, skip_header=3); pandas takes
 // comment="#"; cablefit's own CSV readers skip them). Errors as WriteResultHdf5.
+inline constexpr int kCsvCommentLines = 3;
 void WriteResultCsv(const SimulationResult& result, const std::string& path,
                     const std::string& command_line = "");
 

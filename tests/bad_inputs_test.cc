@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -310,6 +311,18 @@ std::map<std::string, Preparation> Preparations() {
   }};
   p["B49"] = {[](W w) { w.Edit("case.toml", "short.toml", "duration_s = 5.0", "duration_s = 2.0");
                         w.Edit("exp.toml", "bad_exp.toml", "case = \"case.toml\"", "case = \"short.toml\""); }};
+  p["B78"] = {[](W w) {  // every time in ms: "0.017" -> "17" (rounded: the times have 3 decimals)
+    std::istringstream in(w.Read("tt.csv"));
+    std::string text, line;
+    std::getline(in, line);
+    text = line + "\n";
+    while (std::getline(in, line)) {
+      const size_t comma = line.find(',');
+      text += std::to_string(std::lround(std::stod(line.substr(0, comma)) * 1000.0)) + line.substr(comma) + "\n";
+    }
+    w.Write("ms.csv", text);
+    w.ExperimentOn("ms.csv", "bad_exp.toml");
+  }};
   p["B50"] = {[](W w) {
     w.Edit("exp.toml", "bad_exp.toml", "[[history]]", "[[history]]\nlabel = \"again\"\n[[history]]");
   }};

@@ -88,6 +88,21 @@ TEST_F(CliTest, UnwritableOutputFailsBeforeSimulating) {
   EXPECT_NE(r.err.find(out), std::string::npos) << r.err;
 }
 
+// fit, report and validate check --out before any work: under a regular file it cannot be
+// created, and each exits 4 naming the file, having fitted, simulated and written nothing.
+TEST_F(CliTest, UnwritableOutputDirectoryFailsBeforeFitting) {
+  REQUIRE_BINARY();
+  WriteText(dir_ / "afile", "a file, not a directory\n");
+  const std::string experiment = ShellQuote(CABLEFIT_SOURCE_DIR "/data/experiments/ward_rubber_payout_synthetic.toml");
+  for (const std::string& command : {"fit " + experiment, std::string("validate --only ward_rubber_payout_synthetic"),
+                                     std::string("report no_such_fit")}) {
+    const CommandResult r = RunCablefit(command + " --out afile/out");
+    EXPECT_EQ(r.exit_code, kExitIo) << command << "\n" << r.err;
+    EXPECT_NE(r.err.find("cannot write 'afile/out': 'afile': Not a directory"), std::string::npos) << r.err;
+    EXPECT_EQ(r.out.find("fitting"), std::string::npos) << r.out;
+  }
+}
+
 TEST_F(CliTest, SimulatesABundledCaseEndToEnd) {
   REQUIRE_BINARY();
   const std::string case_path = CABLEFIT_SOURCE_DIR "/data/cases/ward_rubber_payout.toml";

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "src/result_writer.h"
 #include "src/sha256.h"
 #include "src/version.h"
 #include "tests/binary_test.h"
@@ -85,9 +86,14 @@ TEST_F(ProvenanceTest, SimulateRecordsInputDigestsCommandLineAndVersion) {
   EXPECT_EQ(csv.rfind(std::string("# cablefit ") + kVersion + " (commit " + kGitCommit + ")\n", 0), 0u) << csv.substr(0, 300);
   EXPECT_NE(csv.find("# command_line: " + kBinary + " simulate case.toml --out r.h5 --csv r.csv --quiet\n"),
             std::string::npos) << csv.substr(0, 400);
-  EXPECT_NE(csv.find("# sha256sum: " + case_line + "\n"), std::string::npos);
-  EXPECT_NE(csv.find("# sha256sum: " + table_line + "\n"), std::string::npos);
-  EXPECT_NE(csv.find("\ntime_s,top_tension_N,"), std::string::npos);
+  EXPECT_NE(csv.find("\n# inputs (sha256  path): " + case_line + "; " + table_line + "\n"), std::string::npos);
+  // Always three comment lines, then the header: a reader may skip a fixed count.
+  size_t header = 0;
+  for (int k = 0; k < kCsvCommentLines; ++k) {
+    EXPECT_EQ(csv.compare(header, 2, "# "), 0) << k;
+    header = csv.find('\n', header) + 1;
+  }
+  EXPECT_EQ(csv.compare(header, 21, "time_s,top_tension_N,"), 0) << csv.substr(0, 400);
 }
 
 TEST_F(ProvenanceTest, FitIsBitIdenticalAcrossThreadCountsAndRecordsItsInputs) {

@@ -256,12 +256,14 @@ TEST_F(CliTest, CsvHeaderAndExactValues) {
   EXPECT_TRUE(Temporaries().empty());
   std::istringstream in(ReadFile(path));
   std::string line;
-  // Provenance comments first: version and commit, command line (this result was made in
-  // code, so it has no input files to list).
+  // Provenance comments first, always three: version and commit, command line, inputs
+  // (this result was made in code, so it has no input files to list).
   ASSERT_TRUE(std::getline(in, line));
   EXPECT_EQ(line, std::string("# cablefit ") + kVersion + " (commit " + kGitCommit + ")");
   ASSERT_TRUE(std::getline(in, line));
   EXPECT_EQ(line, "# command_line: cablefit simulate x.toml");
+  ASSERT_TRUE(std::getline(in, line));
+  EXPECT_EQ(line, "# inputs (sha256  path): (none recorded)");
   ASSERT_TRUE(std::getline(in, line));
   EXPECT_EQ(line,
             "time_s,top_tension_N,top_wall_tension_N,sphere_tension_N,sphere_wall_tension_N,"
@@ -283,8 +285,8 @@ TEST_F(CliTest, CsvHeaderAndExactValues) {
     ++row;
   }
   EXPECT_EQ(row, kSamples);
-  // 17 significant digits: 0.1 is written as 0.10000000000000001.
-  EXPECT_NE(ReadFile(path).find("\n0.10000000000000001,"), std::string::npos);
+  // The shortest text that reads back exactly (the loop above): 0.1, not 0.10000000000000001.
+  EXPECT_NE(ReadFile(path).find("\n0.1,"), std::string::npos);
 }
 
 // ---------------------------------------------------------------------------------------
