@@ -135,7 +135,7 @@ Figure ComparisonFigure(const HistoryReport& h, const MeasuredHistory& data, con
     }
     return out;
   };
-  f.series.push_back(series("model, handbook coefficients", SeriesStyle::kHandbook, handbook));
+  f.series.push_back(series("model, case file's coefficients", SeriesStyle::kHandbook, handbook));
   f.series.push_back(series("model, fitted coefficients", SeriesStyle::kFitted, fitted));
   return f;
 }
@@ -155,7 +155,7 @@ Figure ResidualFigure(const HistoryReport& h, const UniformSignal& data, const U
     return s;
   };
   f.series.push_back({"", SeriesStyle::kZero, {data.t0, data.End()}, {0.0, 0.0}});
-  f.series.push_back(residual("handbook", SeriesStyle::kHandbook, handbook));
+  f.series.push_back(residual("case file", SeriesStyle::kHandbook, handbook));
   f.series.push_back(residual("fitted", SeriesStyle::kFitted, fitted));
   return f;
 }
@@ -483,6 +483,12 @@ Report BuildReport(const ReportInputs& inputs) {
     const std::string fit_json = (std::filesystem::path(dir) / "fit.json").string();
     r.files.push_back({"fit", fit_json, Sha256File(fit_json)});
   }
+  // Two fits of one experiment (other settings, other data) would share a heading: name
+  // each by its directory too.
+  std::map<std::string, int> titles;
+  for (const FitReport& f : r.fits) ++titles[f.title];
+  for (FitReport& f : r.fits)
+    if (titles[f.title] > 1) f.title += " (" + f.fit_dir + ")";
   r.files.push_back({"handbook", inputs.handbook_path, Sha256File(inputs.handbook_path)});
   r.notes = inputs.notes;
   return r;

@@ -320,7 +320,8 @@ std::string FormatFitSummary(const FitResult& r) {
     const std::string status = !p.free ? " (fixed)" : (!p.identifiable ? " (not identifiable)" : "");
     char se[32] = "-";
     if (IsGiven(std_error)) std::snprintf(se, sizeof se, "%.4g%s", std_error, adjusted ? "*" : "");
-    std::snprintf(line, sizeof line, "%-44s %12.6g %12.6g %12s %25s%s\n", (p.name + " " + p.unit).c_str(), p.start,
+    const std::string label = p.unit.empty() || p.unit == "1" ? p.name : p.name + " " + p.unit;
+    std::snprintf(line, sizeof line, "%-44s %12.6g %12.6g %12s %25s%s\n", label.c_str(), p.start,
                   p.value, se, interval.c_str(), status.c_str());
     out << line;
   }

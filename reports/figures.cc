@@ -121,6 +121,55 @@ std::string InlineSvg(const std::string& svg) {
 
 }  // namespace
 
+namespace {
+
+// A run of points cut to what the figure can show: in each of `buckets` consecutive slices
+// its first, lowest, highest and last point, in their order (the line drawn through them
+// covers the same pixels as through all: the plot is 720 pt wide, two buckets per point).
+// A 1 kHz record's 15 000 points per series made the validation report 6 MB.
+void ReduceToScreen(std::vector<PLFLT>* xs, std::vector<PLFLT>* ys, size_t buckets) {
+  const size_t n = xs->size();
+  if (n <= 4 * buckets) return;
+  std::vector<PLFLT> rx, ry;
+  for (size_t b = 0; b < buckets; ++b) {
+    const size_t lo = b * n / buckets, hi = (b + 1) * n / buckets;  // [lo, hi)
+    size_t low = lo, high = lo;
+    for (size_t i = lo; i < hi; ++i) {
+      if ((*ys)[i] < (*ys)[low]) low = i;
+      if ((*ys)[i] > (*ys)[high]) high = i;
+    }
+    size_t keep[4] = {lo, std::min(low, high), std::max(low, high), hi - 1};
+    for (int k = 0; k < 4; ++k) {
+      if (k > 0 && keep[k] == keep[k - 1]) continue;
+      rx.push_back((*xs)[keep[k]]);
+      ry.push_back((*ys)[keep[k]]);
+    }
+  }
+  *xs = std::move(rx);
+  *ys = std::move(ry);
+}
+
+}  // namespace
+
+std::string SvgWithUniqueIds(const std::string& svg, const std::string& prefix) {
+  std::vector<std::string> ids;
+  for (size_t at = svg.find(" id=\""); at != std::string::npos; at = svg.find(" id=\"", at + 1)) {
+    const size_t begin = at + 5, end = svg.find('"', begin);
+    if (end == std::string::npos) break;
+    ids.push_back(svg.substr(begin, end - begin));
+  }
+  std::string out = svg;
+  for (const std::string& id : ids) {
+    for (const auto& [from, to] : {std::pair{" id=\"" + id + "\"", " id=\"" + prefix + "-" + id + "\""},
+                                   std::pair{"url(#" + id + ")", "url(#" + prefix + "-" + id + ")"},
+                                   std::pair{"href=\"#" + id + "\"", "href=\"#" + prefix + "-" + id + "\""}}) {
+      for (size_t at = out.find(from); at != std::string::npos; at = out.find(from, at + to.size()))
+        out.replace(at, from.size(), to);
+    }
+  }
+  return out;
+}
+
 std::string RenderSvg(const Figure& figure) {
   Range x, y;
   for (const FigureSeries& s : figure.series) {
@@ -197,6 +246,7 @@ std::string RenderSvg(const Figure& figure) {
       // Draw each finite run separately: a NaN breaks the line.
       std::vector<PLFLT> xs, ys;
       auto flush = [&] {
+        ReduceToScreen(&xs, &ys, 2 * kWidthPt);
         if (xs.size() >= 2) pls.line(static_cast<PLINT>(xs.size()), xs.data(), ys.data());
         xs.clear();
         ys.clear();

@@ -34,4 +34,9 @@ struct Figure {
 // its temporary file (in the system temporary directory, removed afterwards).
 std::string RenderSvg(const Figure& figure);
 
+// svg with every element id X (and its references url(#X), href="#X") renamed prefix-X, so
+// that several inline SVGs in one HTML page keep their ids unique (PLplot numbers its clip
+// paths from 0 in every file).
+std::string SvgWithUniqueIds(const std::string& svg, const std::string& prefix);
+
 }  // namespace cablefit

@@ -38,6 +38,9 @@ std::string Num(double x, int digits = 4) { return std::isfinite(x) ? FormatNumb
 
 json Number(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
+// " (N)" after a name, nothing for a dimensionless quantity (unit "1" or none).
+std::string UnitSuffix(const std::string& unit) { return unit.empty() || unit == "1" ? "" : " (" + unit + ")"; }
+
 // "[low, high]" or "-". Built with a stream: GCC 12 warns falsely (-Wrestrict) on the
 // chain of string additions.
 // The tables give the errors that allow for the residuals' autocorrelation where the fit
@@ -74,7 +77,7 @@ std::string AutocorrelationNote(const FitReport& f) {
          "fit.json std_error_autocorrelated); assuming independent noise instead: " + o.str() + ".";
 }
 
-// A metric cell: handbook / fitted.
+// A metric cell: case file / fitted (the model with the case file's coefficients / the fitted ones).
 std::string Pair(double handbook, double fitted, int digits = 3) { return Num(handbook, digits) + " / " + Num(fitted, digits); }
 
 struct MetricLine {
@@ -166,7 +169,7 @@ code{font-size:.9em}.small{font-size:.85em;color:#555})";
 void HtmlCycleTable(std::ostringstream& o, const HistoryReport& h) {
   const size_t count = std::min(h.handbook.cycles.size(), h.fitted.cycles.size());
   if (count == 0) return;
-  o << "<table><tr><th class=\"l\">cycle of the data's (handbook / fitted)</th><th>window (s)</th><th>data ("
+  o << "<table><tr><th class=\"l\">cycle of the data's (case file / fitted)</th><th>window (s)</th><th>data ("
     << Escape(h.unit) << ")</th><th>error (% of " << Num(h.fitted.amplitude_reference, 3) << " " << Escape(h.unit)
     << ")</th><th>time error t<sub>model</sub> &minus; t<sub>data</sub> (s; +: model lags)</th><th>RMS error over the cycle ("
     << Escape(h.unit) << ")</th></tr>\n";
@@ -183,10 +186,10 @@ void HtmlCycleTable(std::ostringstream& o, const HistoryReport& h) {
 }
 
 void HtmlMetricsTable(std::ostringstream& o, const HistoryReport& h) {
-  o << "<table><tr><th class=\"l\">metric</th><th>handbook</th><th>fitted</th></tr>\n";
+  o << "<table><tr><th class=\"l\">metric</th><th>case file</th><th>fitted</th></tr>\n";
   for (const MetricLine& line : kMetricLines) {
     const std::string unit = *line.unit ? line.unit : h.unit;
-    o << "<tr><td class=\"l\">" << Escape(line.name) << " (" << Escape(unit) << ")</td><td>"
+    o << "<tr><td class=\"l\">" << Escape(line.name + UnitSuffix(unit)) << "</td><td>"
       << Num(h.handbook.*line.field) << "</td><td>" << Num(h.fitted.*line.field) << "</td></tr>\n";
   }
   auto sg_row = [&](const char* name, double SpragueGeers::*f, const SpragueGeers ComparisonMetrics::*which) {
@@ -235,7 +238,7 @@ void HtmlCoefficients(std::ostringstream& o, const FitReport& f) {
     if (c.coefficient == "time_shift" && !c.free) continue;
     if (c.coefficient == "friction" && !c.free && c.value == 0) continue;  // no floor, or none on it
     std::string status = !c.free ? " (fixed)" : (!c.identifiable ? " (not identifiable)" : "");
-    o << "<tr><td class=\"l\">" << Escape(c.name) << " (" << Escape(c.unit) << ")" << Escape(status) << "</td><td>"
+    o << "<tr><td class=\"l\">" << Escape(c.name + UnitSuffix(c.unit)) << Escape(status) << "</td><td>"
       << Num(c.start) << "</td><td>" << Num(c.value, 5) << "</td><td>" << StdError(c) << "</td><td>"
       << Interval(c)
       << "</td><td class=\"l\">";
@@ -336,11 +339,14 @@ std::string ReportHtml(const Report& r) {
       }
       for (const HistoryReport& h : e.histories) {
         o << "<h4>" << Escape(h.label) << " (" << Escape(h.quantity) << ", " << Escape(h.unit) << ")</h4>\n";
-        o << "<figure>" << h.comparison_svg << "<figcaption>Figure " << ++figure_number << ": " << Escape(h.label)
-          << ": data (black), model with handbook coefficients (orange), with fitted coefficients (blue)."
+        const int comparison = ++figure_number, residual = ++figure_number;
+        o << "<figure>" << SvgWithUniqueIds(h.comparison_svg, "figure" + std::to_string(comparison))
+          << "<figcaption>Figure " << comparison << ": " << Escape(h.label)
+          << ": data (black), model with the case file's coefficients (orange), with the fitted ones (blue)."
           << (h.time_shift_s != 0 ? " Model shifted by the fitted time shift " + Num(h.time_shift_s, 4) + " s." : "")
           << "</figcaption></figure>\n";
-        o << "<figure>" << h.residual_svg << "<figcaption>Figure " << ++figure_number << ": " << Escape(h.label)
+        o << "<figure>" << SvgWithUniqueIds(h.residual_svg, "figure" + std::to_string(residual))
+          << "<figcaption>Figure " << residual << ": " << Escape(h.label)
           << ": model minus data.</figcaption></figure>\n";
         HtmlMetricsTable(o, h);
       }
@@ -380,7 +386,7 @@ std::string ReportMarkdown(const Report& r) {
         hb += h.source + " " + (h.high > h.low ? Num(h.low, 3) + "-" + Num(h.high, 3) : Num(h.value, 4));
         if (h.reynolds > 0) hb += " at Re " + Num(h.reynolds, 3);
       }
-      o << "| " << c.name << " (" << c.unit << ")" << (!c.free ? " (fixed)" : !c.identifiable ? " (n.i.)" : "")
+      o << "| " << c.name << UnitSuffix(c.unit) << (!c.free ? " (fixed)" : !c.identifiable ? " (n.i.)" : "")
         << " | " << Num(c.start) << " | " << Num(c.value, 5) << " | " << StdError(c) << " | "
         << Interval(c) << " | "
         << hb << " |\n";
@@ -409,9 +415,9 @@ std::string ReportMarkdown(const Report& r) {
         o << "\n";
       }
       for (const HistoryReport& h : e.histories) {
-        o << "#### " << h.label << " (" << h.quantity << ", " << h.unit << ")\n\n| metric | handbook | fitted |\n|---|---|---|\n";
+        o << "#### " << h.label << " (" << h.quantity << ", " << h.unit << ")\n\n| metric | case file | fitted |\n|---|---|---|\n";
         for (const MetricLine& line : kMetricLines)
-          o << "| " << line.name << " (" << (*line.unit ? line.unit : h.unit) << ") | " << Num(h.handbook.*line.field)
+          o << "| " << line.name << UnitSuffix(*line.unit ? line.unit : h.unit) << " | " << Num(h.handbook.*line.field)
             << " | " << Num(h.fitted.*line.field) << " |\n";
         o << "| Sprague-Geers M / P / C (dynamic part) | " << Num(h.handbook.sprague_geers.magnitude, 3) << " / "
           << Num(h.handbook.sprague_geers.phase, 3) << " / " << Num(h.handbook.sprague_geers.comprehensive, 3) << " | "
@@ -433,7 +439,7 @@ std::string ReportMarkdown(const Report& r) {
         }
         const size_t cycles = std::min(h.handbook.cycles.size(), h.fitted.cycles.size());
         if (cycles > 0) {
-          o << "| cycle of the data's (handbook / fitted) | window (s) | data (" << h.unit << ") | error (% of "
+          o << "| cycle of the data's (case file / fitted) | window (s) | data (" << h.unit << ") | error (% of "
             << Num(h.fitted.amplitude_reference, 3) << " " << h.unit << ") | t_model - t_data (s) | RMS error over the cycle ("
             << h.unit << ") |\n|---|---|---|---|---|---|\n";
           int maxima = 0, minima = 0;
@@ -451,7 +457,7 @@ std::string ReportMarkdown(const Report& r) {
       o << "Summary:\n\n";
       o << "| history | lag (s) | NRMS | S&G M | S&G P | S&G C | Russell RC |\n|---|---|---|---|---|---|---|\n";
       for (const HistoryReport& h : e.histories)
-        o << "| " << h.label << " (handbook / fitted) | " << Pair(h.handbook.lag_s, h.fitted.lag_s) << " | "
+        o << "| " << h.label << " (case file / fitted) | " << Pair(h.handbook.lag_s, h.fitted.lag_s) << " | "
           << Pair(h.handbook.normalised_rms_error, h.fitted.normalised_rms_error) << " | "
           << Pair(h.handbook.sprague_geers.magnitude, h.fitted.sprague_geers.magnitude) << " | "
           << Pair(h.handbook.sprague_geers.phase, h.fitted.sprague_geers.phase) << " | "

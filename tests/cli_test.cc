@@ -480,6 +480,25 @@ TEST_F(CliTest, ReportPredictsExperimentsOutsideTheFit) {
   EXPECT_FALSE(fs::exists(dir_ / "rep3"));
 }
 
+// Two fits of one experiment in one report get headings that tell them apart (their
+// directories); a fit whose title is its own keeps it.
+TEST_F(CliTest, ReportTellsTwoFitsOfOneExperimentApart) {
+  REQUIRE_BINARY();
+  ASSERT_FALSE(FitRubberPayout("fa").is_null());
+  ASSERT_FALSE(FitRubberPayout("fb").is_null());
+  const std::string handbook = " --handbook " + ShellQuote(CABLEFIT_SOURCE_DIR "/data/handbook.toml");
+  CommandResult r = RunCablefit("report fa fb --quiet" + handbook + " --out two");
+  ASSERT_EQ(r.exit_code, kExitOk) << r.err;
+  const json fits = json::parse(std::ifstream(dir_ / "two" / "metrics.json"))["fits"];
+  ASSERT_EQ(fits.size(), 2u);
+  EXPECT_EQ(fits[0]["title"], "ward_rubber_payout_synthetic (fa)");
+  EXPECT_EQ(fits[1]["title"], "ward_rubber_payout_synthetic (fb)");
+  r = RunCablefit("report fa --quiet" + handbook + " --out one");
+  ASSERT_EQ(r.exit_code, kExitOk) << r.err;
+  EXPECT_EQ(json::parse(std::ifstream(dir_ / "one" / "metrics.json"))["fits"][0]["title"],
+            "ward_rubber_payout_synthetic");
+}
+
 // validate predicts what an experiment's [fit] predict names, with the coefficients of that
 // experiment's fit, as `report FIT --predict` would (reference: that test above; here the
 // prediction's presence, its name and the fit it belongs to). A [fit] predict naming a

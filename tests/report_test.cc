@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <numbers>
 #include <sstream>
 
@@ -307,6 +308,45 @@ Report SmallReport() {
   return r;
 }
 
+// Several PLplot SVGs in one page: each one's ids (its clip paths, numbered from 0 in every
+// file) and their references carry the figure's prefix, so no id repeats in the HTML.
+TEST(FigureTest, InlineSvgsKeepTheirIdsUnique) {
+  const std::string svg = RenderSvg(SineFigure());
+  ASSERT_NE(svg.find(" id=\""), std::string::npos) << "PLplot's SVG has ids (its clip paths)";
+  const std::string a = SvgWithUniqueIds(svg, "figure1"), b = SvgWithUniqueIds(svg, "figure2");
+  EXPECT_EQ(a.find(" id=\"text-clipping0\""), std::string::npos);
+  EXPECT_NE(a.find(" id=\"figure1-text-clipping0\""), std::string::npos);
+  EXPECT_EQ(a.find("url(#text-clipping0)"), std::string::npos);
+  EXPECT_NE(b.find("url(#figure2-text-clipping0)"), std::string::npos);
+  const std::string html = ReportHtml(SmallReport());  // two figures of one history
+  std::map<std::string, int> ids;
+  for (size_t at = html.find(" id=\""); at != std::string::npos; at = html.find(" id=\"", at + 1))
+    ++ids[html.substr(at + 5, html.find('"', at + 5) - at - 5)];
+  for (const auto& [id, count] : ids) EXPECT_EQ(count, 1) << id;
+}
+
+// A long series is drawn at the figure's resolution (each of 1440 slices by its first,
+// lowest, highest and last point): 150 000 points cost about what 6000 do, and a
+// one-sample spike still moves the drawing (reference: the same figure without it).
+TEST(FigureTest, LongSeriesAreDrawnAtScreenResolution) {
+  auto figure = [](int n, bool spike) {
+    Figure f;
+    f.x_label = "time (s)";
+    f.y_label = "value (N)";
+    FigureSeries data{"data", SeriesStyle::kData, {}, {}};
+    for (int i = 0; i < n; ++i) {
+      data.x.push_back(15.0 * i / n);
+      data.y.push_back(std::sin(20.0 * i / n) + (spike && i == n / 3 ? 0.5 : 0.0) + 0.01 * std::sin(1.3 * i));
+    }
+    // A line across the whole range fixes the axes: the spike moves only the data's line.
+    f.series = {data, FigureSeries{"", SeriesStyle::kZero, {0.0, 15.0}, {-2.0, 2.0}}};
+    return f;
+  };
+  const size_t small = RenderSvg(figure(6000, false)).size(), large = RenderSvg(figure(150000, false)).size();
+  EXPECT_LT(large, 1.5 * small) << small << " " << large;
+  EXPECT_NE(RenderSvg(figure(150000, true)), RenderSvg(figure(150000, false)));
+}
+
 TEST(ReportTest, HtmlIsSelfContainedAndEscaped) {
   const std::string html = ReportHtml(SmallReport());
   EXPECT_EQ(html.find("<script"), std::string::npos);
@@ -335,7 +375,10 @@ TEST(ReportTest, WritesThreeFiles) {
   WriteReport(dir.string(), SmallReport());
   for (const char* name : {"index.html", "report.md", "metrics.json"})
     EXPECT_FALSE(ReadFile(dir / name).empty()) << name;
-  EXPECT_NE(ReadFile(dir / "report.md").find("| CD [sphere] (1) |"), std::string::npos);
+  // A dimensionless coefficient is named without a unit: "(1)" reads as a footnote.
+  EXPECT_NE(ReadFile(dir / "report.md").find("| CD [sphere] |"), std::string::npos);
+  for (const char* name : {"index.html", "report.md"})
+    EXPECT_EQ(ReadFile(dir / name).find("(1)"), std::string::npos) << name;
   std::filesystem::remove_all(dir);
 }
 
