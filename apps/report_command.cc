@@ -125,7 +125,8 @@ int RunValidate(const ValidateOptions& options, const std::string& command_line)
       all_converged = false;
     };
     try {
-      // Each fit frees its experiments' own default set ([fit] free), or the standard one.
+      // Each fit frees its experiments' own default set ([fit] free, or the standard one),
+      // as --free and --fix change it.
       FitSettings these = settings;
       these.free = SelectFreeCoefficients(options.free, options.fix, DefaultFreeSet(set, FitSettings{}.free));
       const FitResult result = Fit(set, these);

@@ -23,6 +23,11 @@ namespace cablefit {
 namespace {
 
 constexpr int kWidthPt = 720, kHeightPt = 320;
+// The plot's own size inside the page (RenderSvg's viewport, 0.10-0.97 by 0.16-0.90).
+constexpr double kPlotWidthPt = 0.87 * kWidthPt, kPlotHeightPt = 0.74 * kHeightPt;
+// PLplot's positions of LegendCorner, in its order.
+constexpr PLINT kCornerFlags[4] = {PL_POSITION_TOP | PL_POSITION_RIGHT, PL_POSITION_TOP | PL_POSITION_LEFT,
+                                   PL_POSITION_BOTTOM | PL_POSITION_RIGHT, PL_POSITION_BOTTOM | PL_POSITION_LEFT};
 // PLplot keeps global state: figures are drawn one at a time (from one thread).
 
 // cmap0 indices set up in RenderSvg.
@@ -149,7 +154,86 @@ void ReduceToScreen(std::vector<PLFLT>* xs, std::vector<PLFLT>* ys, size_t bucke
   *ys = std::move(ry);
 }
 
+// Douglas-Peucker in the plot's own units (points, pt): drops every point that lies within
+// tolerance_pt of the line drawn through those kept, so a smooth curve costs a few hundred
+// points however finely it was sampled (the model's 4001-point grids made the bundled
+// validation's page 6 MB).
+void SimplifyWithin(std::vector<PLFLT>* xs, std::vector<PLFLT>* ys, const Range& x, const Range& y,
+                    double tolerance_pt) {
+  const size_t n = xs->size();
+  if (n < 3) return;
+  const double su = kPlotWidthPt / (x.hi - x.lo), sv = kPlotHeightPt / (y.hi - y.lo);
+  auto u = [&](size_t i) { return ((*xs)[i] - x.lo) * su; };
+  auto v = [&](size_t i) { return ((*ys)[i] - y.lo) * sv; };
+  std::vector<char> keep(n, 0);
+  keep[0] = keep[n - 1] = 1;
+  std::vector<std::pair<size_t, size_t>> stack = {{0, n - 1}};
+  while (!stack.empty()) {
+    const auto [a, b] = stack.back();
+    stack.pop_back();
+    if (b <= a + 1) continue;
+    const double du = u(b) - u(a), dv = v(b) - v(a), length = std::hypot(du, dv);
+    double worst = -1.0;
+    size_t at = a;
+    for (size_t i = a + 1; i < b; ++i) {
+      const double distance = length > 0 ? std::fabs(du * (v(i) - v(a)) - dv * (u(i) - u(a))) / length
+                                         : std::hypot(u(i) - u(a), v(i) - v(a));
+      if (distance > worst) {
+        worst = distance;
+        at = i;
+      }
+    }
+    if (worst <= tolerance_pt) continue;
+    keep[at] = 1;
+    stack.push_back({a, at});
+    stack.push_back({at, b});
+  }
+  size_t m = 0;
+  for (size_t i = 0; i < n; ++i)
+    if (keep[i]) {
+      (*xs)[m] = (*xs)[i];
+      (*ys)[m] = (*ys)[i];
+      ++m;
+    }
+  xs->resize(m);
+  ys->resize(m);
+}
+
 }  // namespace
+
+LegendCorner BestLegendCorner(const Figure& figure) {
+  Range x, y;
+  size_t entries = 0;
+  for (const FigureSeries& s : figure.series) {
+    entries += s.label.empty() ? 0 : 1;
+    for (size_t i = 0; i < s.x.size() && i < s.y.size(); ++i)
+      if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) {
+        x.Add(s.x[i]);
+        y.Add(s.y[i]);
+      }
+  }
+  if (!x.Valid()) return LegendCorner::kTopRight;
+  x.Pad();
+  y.Pad();
+  // The legend's share of the plot: about a third of its width, a line per entry.
+  const double width = 0.32, height = std::min(0.9, 0.06 + 0.075 * static_cast<double>(entries));
+  size_t covered[4] = {0, 0, 0, 0};  // in LegendCorner's order
+  for (const FigureSeries& s : figure.series) {
+    for (size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
+      const double u = (s.x[i] - x.lo) / (x.hi - x.lo), v = (s.y[i] - y.lo) / (y.hi - y.lo);
+      const bool right = u > 1.0 - width, left = u < width, top = v > 1.0 - height, bottom = v < height;
+      covered[0] += top && right;
+      covered[1] += top && left;
+      covered[2] += bottom && right;
+      covered[3] += bottom && left;
+    }
+  }
+  size_t best = 0;
+  for (size_t k = 1; k < 4; ++k)
+    if (covered[k] < covered[best]) best = k;
+  return static_cast<LegendCorner>(best);
+}
 
 std::string SvgWithUniqueIds(const std::string& svg, const std::string& prefix) {
   std::vector<std::string> ids;
@@ -247,6 +331,7 @@ std::string RenderSvg(const Figure& figure) {
       std::vector<PLFLT> xs, ys;
       auto flush = [&] {
         ReduceToScreen(&xs, &ys, 2 * kWidthPt);
+        SimplifyWithin(&xs, &ys, x, y, 0.2);
         if (xs.size() >= 2) pls.line(static_cast<PLINT>(xs.size()), xs.data(), ys.data());
         xs.clear();
         ys.clear();
@@ -273,7 +358,8 @@ std::string RenderSvg(const Figure& figure) {
       PLFLT legend_width = 0, legend_height = 0;
       const std::vector<PLINT> text_colours(texts.size(), kBlack);
       pls.legend(&legend_width, &legend_height, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
-                 PL_POSITION_TOP | PL_POSITION_RIGHT | PL_POSITION_INSIDE, 0.01, 0.01, 0.06, kBackground, kGrey, 1, 0,
+                 kCornerFlags[static_cast<int>(BestLegendCorner(figure))] | PL_POSITION_INSIDE, 0.01, 0.01, 0.06,
+                 kBackground, kGrey, 1, 0,
                  0, static_cast<PLINT>(texts.size()), opts.data(), 0.8, 0.75, 1.6, 0.0, text_colours.data(),
                  texts.data(), nullptr, nullptr, nullptr, nullptr, colours.data(), styles.data(), widths.data(),
                  nullptr, nullptr, nullptr, nullptr);

@@ -34,6 +34,11 @@ struct Figure {
 // its temporary file (in the system temporary directory, removed afterwards).
 std::string RenderSvg(const Figure& figure);
 
+// Where RenderSvg puts the legend: the inside corner whose legend-sized box (a third of the
+// plot's width, a line per labelled series) covers the fewest points; the top right on a tie.
+enum class LegendCorner { kTopRight, kTopLeft, kBottomRight, kBottomLeft };
+LegendCorner BestLegendCorner(const Figure& figure);
+
 // svg with every element id X (and its references url(#X), href="#X") renamed prefix-X, so
 // that several inline SVGs in one HTML page keep their ids unique (PLplot numbers its clip
 // paths from 0 in every file).

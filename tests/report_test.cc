@@ -182,6 +182,28 @@ TEST(FigureTest, SvgIsInlinableAndDrawn) {
 }
 
 // PLplot reads '#' as an escape (#u: superscript): a label's '#' must come out literally.
+// The legend goes to the corner with the fewest points under it: a rising ramp fills the
+// bottom left and top right, a falling one the top left and bottom right (reference: where
+// the points are, by construction).
+TEST(FigureTest, LegendAvoidsTheCurves) {
+  auto ramp = [](double slope) {
+    Figure f;
+    FigureSeries data{"data", SeriesStyle::kData, {}, {}}, model{"model", SeriesStyle::kFitted, {}, {}};
+    for (int i = 0; i <= 200; ++i) {
+      data.x.push_back(i);
+      data.y.push_back(slope * i);
+    }
+    model = data;
+    model.label = "model";
+    f.series = {data, model};
+    return f;
+  };
+  EXPECT_EQ(BestLegendCorner(ramp(1.0)), LegendCorner::kTopLeft);
+  EXPECT_EQ(BestLegendCorner(ramp(-1.0)), LegendCorner::kTopRight);
+  Figure top_heavy = ramp(0.0);  // a flat line in the middle: every corner is free
+  EXPECT_EQ(BestLegendCorner(top_heavy), LegendCorner::kTopRight);
+}
+
 TEST(FigureTest, HashInALabelIsLiteral) {
   Figure f = SineFigure();
   f.title = "load #2";
@@ -345,6 +367,12 @@ TEST(FigureTest, LongSeriesAreDrawnAtScreenResolution) {
   const size_t small = RenderSvg(figure(6000, false)).size(), large = RenderSvg(figure(150000, false)).size();
   EXPECT_LT(large, 1.5 * small) << small << " " << large;
   EXPECT_NE(RenderSvg(figure(150000, true)), RenderSvg(figure(150000, false)));
+  // A smooth curve (no ripple) keeps only the points a line needs to stay within 0.2 pt:
+  // far fewer than the rippled one's.
+  Figure smooth = figure(150000, false);
+  for (size_t i = 0; i < smooth.series[0].y.size(); ++i) smooth.series[0].y[i] = std::sin(20.0 * i / 150000.0);
+  const size_t smooth_size = RenderSvg(smooth).size();
+  EXPECT_LT(smooth_size, 0.5 * large) << smooth_size << " " << large;
 }
 
 TEST(ReportTest, HtmlIsSelfContainedAndEscaped) {
