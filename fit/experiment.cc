@@ -98,7 +98,7 @@ struct Context {
 const std::vector<std::string_view> kHistoryKeys = {
     "label",       "file",     "quantity", "column", "time_column", "headerless",   "time_units",
     "value_units", "window_s", "value_window", "sigma", "sort", "time_shift", "time_shift_s",
-    "time_shift_range_s", "provenance"};
+    "time_shift_range_s", "provenance", "delimiter", "decimal"};
 
 // An array of two finite numbers, the first below the second (window_s,
 // time_shift_range_s); `form` describes it in the message, e.g. "[from, to] in seconds".
@@ -168,6 +168,12 @@ MeasuredHistory ReadHistory(const Context& context, const toml::table& table, st
   options.value_unit = UnitKey(s, "value_units", dimension, quantity_text);
   options.value_dimension = dimension;
   options.sort = s.Bool("sort", false);
+  // The CSV dialect: detected unless given (fit/history_csv.h).
+  if (s.Has("delimiter"))
+    options.delimiter = s.Enum<char>("delimiter", {{",", ','}, {";", ';'}, {"tab", '\t'}, {"\t", '\t'}}, ",");
+  if (s.Has("decimal")) options.decimal = s.Enum<char>("decimal", {{".", '.'}, {",", ','}}, ".");
+  if (options.decimal == ',' && options.delimiter == ',')
+    s.Fail("decimal", "a decimal comma needs another delimiter than ',': set delimiter = \";\" (or \"tab\")");
   if (options.headerless) {
     for (std::string_view key : {"column", "time_column"}) {
       if (s.Has(key)) s.Fail(key, "not used with headerless = true (the columns are x, y)");

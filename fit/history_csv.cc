@@ -58,16 +58,17 @@ struct Cell {
   unsigned column;
 };
 
-std::vector<Cell> SplitCells(std::string_view line) {
+std::vector<Cell> SplitCells(std::string_view line, char delimiter) {
   std::vector<Cell> cells;
   std::size_t begin = 0;
+  const bool tab = delimiter == '\t';
   while (true) {
-    const std::size_t comma = line.find(',', begin);
+    const std::size_t comma = line.find(delimiter, begin);
     const std::size_t end = comma == std::string_view::npos ? line.size() : comma;
     std::size_t first = begin;
     std::size_t last = end;
-    while (first < last && (line[first] == ' ' || line[first] == '\t')) ++first;
-    while (last > first && (line[last - 1] == ' ' || line[last - 1] == '\t')) --last;
+    while (first < last && (line[first] == ' ' || (!tab && line[first] == '\t'))) ++first;
+    while (last > first && (line[last - 1] == ' ' || (!tab && line[last - 1] == '\t'))) --last;
     std::string_view text = line.substr(first, last - first);
     if (text.size() >= 2 && text.front() == '"' && text.back() == '"') {
       text = text.substr(1, text.size() - 2);
@@ -84,8 +85,20 @@ bool IsSkipped(std::string_view line) {
   return first == std::string_view::npos || line[first] == '#';
 }
 
-// Parses a number cell; "" if it is fine, else what is wrong.
-std::string ParseNumber(const std::string& text, double* value) {
+// The separator of a file whose first line is `line` (HistoryCsvOptions::delimiter).
+char DetectDelimiter(std::string_view line) {
+  for (char c : {',', ';', '\t'})
+    if (line.find(c) != std::string_view::npos) return c;
+  return ',';
+}
+
+const char* DelimiterName(char c) { return c == ',' ? "','" : c == ';' ? "';'" : "a tab"; }
+
+// Parses a number cell; "" if it is fine, else what is wrong. decimal_comma: a ',' is the
+// decimal mark (as '.' is).
+std::string ParseNumber(const std::string& text_in, double* value, bool decimal_comma = false) {
+  std::string text = text_in;
+  if (decimal_comma) std::replace(text.begin(), text.end(), ',', '.');
   std::string_view digits(text);
   if (!digits.empty() && digits.front() == '+') digits.remove_prefix(1);
   if (digits.empty()) return "must be a number, not an empty cell";
@@ -97,10 +110,10 @@ std::string ParseNumber(const std::string& text, double* value) {
 }
 
 // Looks like a data line (every cell a number): a headerless file read as a named one.
-bool AllNumbers(const std::vector<Cell>& cells) {
-  return std::all_of(cells.begin(), cells.end(), [](const Cell& cell) {
+bool AllNumbers(const std::vector<Cell>& cells, bool decimal_comma) {
+  return std::all_of(cells.begin(), cells.end(), [&](const Cell& cell) {
     double x;
-    return ParseNumber(cell.text, &x).empty();
+    return ParseNumber(cell.text, &x, decimal_comma).empty();
   });
 }
 
@@ -125,11 +138,11 @@ class Reader {
         const unsigned line = lines->get_file_line();
         const std::string_view text(raw);
         if (IsSkipped(text)) continue;
-        ++content_lines_;
+        if (content_lines_++ == 0) SettleDialect(line, text);
         if (!options_.headerless && !have_header_) {
-          ReadHeader(line, SplitCells(text));
+          ReadHeader(line, SplitCells(text, result_.delimiter));
         } else {
-          ReadRow(line, SplitCells(text));
+          ReadRow(line, SplitCells(text, result_.delimiter));
         }
       }
     } catch (const io::error::line_length_limit_exceeded& error) {
@@ -159,6 +172,20 @@ class Reader {
   [[noreturn]] void Fail(unsigned line, unsigned column, const std::string& what) const {
     throw InputError(path_ + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " +
                      what + options_.context);
+  }
+
+  // The delimiter and decimal mark, given or detected from the first content line.
+  void SettleDialect(unsigned line, std::string_view first) {
+    result_.delimiter = options_.delimiter ? *options_.delimiter : DetectDelimiter(first);
+    if (options_.decimal == ',' && result_.delimiter == ',')
+      Fail(line, 1, "decimal = \",\" needs another delimiter than ',' (set delimiter = \";\")");
+    result_.decimal_comma = options_.decimal ? *options_.decimal == ',' : result_.delimiter != ',';
+    if (!options_.delimiter) return;
+    // A delimiter given that this line does not use while it uses another: say so.
+    const char seen = DetectDelimiter(first);
+    if (first.find(result_.delimiter) == std::string_view::npos && first.find(seen) != std::string_view::npos)
+      delimiter_hint_ = std::string("; the file's first line is separated by ") + DelimiterName(seen) +
+                        ", not by the delimiter given, " + DelimiterName(result_.delimiter);
   }
 
   void CheckFile() const {
@@ -225,13 +252,14 @@ class Reader {
       available += " columns)";
     }
     std::string hint;
-    if (AllNumbers(cells)) {
+    if (AllNumbers(cells, result_.decimal_comma)) {
       hint =
           "; the first line looks like data: for a headerless (WebPlotDigitizer) export set "
           "headerless = true with time_units and value_units";
     }
     Fail(line, 1,
-         std::string("no ") + role + " column '" + Excerpt(name) + "'; the columns are " + available + hint);
+         std::string("no ") + role + " column '" + Excerpt(name) + "'; the columns are " + available + hint +
+             delimiter_hint_);
   }
 
   // The unit of a named column: from its header, checked against or supplied by `given`.
@@ -316,7 +344,7 @@ class Reader {
 
   double Number(unsigned line, const Cell& cell, std::size_t index) const {
     double x = 0.0;
-    if (const std::string problem = ParseNumber(cell.text, &x); !problem.empty()) {
+    if (const std::string problem = ParseNumber(cell.text, &x, result_.decimal_comma); !problem.empty()) {
       std::string hint;
       if (options_.headerless && result_.time_s.empty()) {
         hint = " (headerless = true: every line, the first too, must be two numbers)";
@@ -394,6 +422,7 @@ class Reader {
   std::vector<unsigned> time_column_;
   std::size_t backwards_count_ = 0;
   std::string first_backwards_;
+  std::string delimiter_hint_;  // "; the file's first line is separated by ';' ..." or ""
 };
 
 }  // namespace

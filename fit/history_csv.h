@@ -59,6 +59,13 @@ struct HistoryCsvOptions {
   // Times that step backwards: false, an error; true, the samples are sorted by time and
   // a warning is recorded. Equal times are an error either way.
   bool sort = false;
+  // The cell separator: ',', ';' or '\t'; not given: detected from the first line that is
+  // not a comment (',' if it has one, else ';' if it has one, else a tab if it has one,
+  // else ','), as a European spreadsheet writes ';' with decimal commas.
+  std::optional<char> delimiter;
+  // The decimal mark: '.' or ','; not given: '.' with a ',' delimiter, and either with
+  // ';' or tab (a cell "0,35" is 0.35 there). ',' with a ',' delimiter is an error.
+  std::optional<char> decimal;
   // Appended to every message: who asked for the file, e.g.
   // " (history 'top tension' of data/experiments/x.toml:12:1)".
   std::string context;
@@ -71,6 +78,8 @@ struct HistoryCsv {
   std::vector<unsigned> line;  // the CSV line of each sample (1-based, after sorting)
   Unit time_unit;              // as read from the header or given
   Unit value_unit;
+  char delimiter = ',';        // as given or detected
+  bool decimal_comma = false;  // whether "0,35" was read as 0.35
   std::vector<std::string> warnings;  // "time steps backwards at line 17 ...; sorted"
 };
 

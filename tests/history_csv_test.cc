@@ -57,6 +57,54 @@ TEST(HistoryCsv, BomAndCrlfReadAsPlain) {
   EXPECT_EQ(e.histories[0].value, reference.value);
 }
 
+// What a European spreadsheet writes: ';' between cells and decimal commas, or tabs:
+// detected, or given, the numbers are the plain file's exactly (reference: kPlainCsv read
+// as it is). A delimiter given that the file does not use is named in the message, as is a
+// decimal comma with a ',' delimiter; through an experiment file the keys are
+// `delimiter` and `decimal`.
+TEST(HistoryCsv, SemicolonsTabsAndDecimalCommas) {
+  const HistoryCsv reference = ParseHistoryCsvText(kPlainCsv, "plain.csv", TensionColumn());
+  const std::string semicolons = "time_s;top_tension_N\n0,1;4,38\n0,2;4,37\n0,35;4,3\n";
+  const std::string tabs = "time_s\ttop_tension_N\n0.1\t4.38\n0.2\t4.37\n0.35\t4.3\n";
+  for (const std::string& text : {semicolons, tabs}) {
+    const HistoryCsv h = ParseHistoryCsvText(text, "dialect.csv", TensionColumn());
+    EXPECT_EQ(h.time_s, reference.time_s) << text;
+    EXPECT_EQ(h.value, reference.value) << text;
+  }
+  EXPECT_EQ(ParseHistoryCsvText(semicolons, "s.csv", TensionColumn()).delimiter, ';');
+  EXPECT_TRUE(ParseHistoryCsvText(semicolons, "s.csv", TensionColumn()).decimal_comma);
+  EXPECT_FALSE(reference.decimal_comma);
+  HistoryCsvOptions given = TensionColumn();
+  given.delimiter = ';';
+  given.decimal = ',';
+  EXPECT_EQ(ParseHistoryCsvText(semicolons, "s.csv", given).value, reference.value);
+  // A ',' delimiter given to a ';' file: the missing column's message says what was seen.
+  given.delimiter = ',';
+  given.decimal = '.';
+  try {
+    ParseHistoryCsvText(semicolons, "s.csv", given);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no time column 'time_s'; the columns are 'time_s;top_tension_N'; the "
+                                         "file's first line is separated by ';', not by the delimiter given, ','"),
+              std::string::npos)
+        << e.what();
+  }
+  // Decimal commas in a ',' file cannot be told from cells.
+  given.decimal = ',';
+  EXPECT_THROW(ParseHistoryCsvText(kPlainCsv, "plain.csv", given), InputError);
+  // In an experiment file.
+  const auto dir = ScratchDir("dialect");
+  WriteText(dir / "s.csv", semicolons);
+  const std::string toml = "[experiment]\ncase = \"" + kSourceDir +
+                           "/data/cases/ward_rubber_payout.toml\"\n\n[[history]]\nfile = \"s.csv\"\n"
+                           "quantity = \"top_tension\"\ncolumn = \"top_tension_N\"\nsigma = 0.04\n";
+  WriteText(dir / "exp.toml", toml + "delimiter = \";\"\ndecimal = \",\"\n");
+  EXPECT_EQ(ReadExperimentFile((dir / "exp.toml").string()).histories[0].value, reference.value);
+  WriteText(dir / "bad.toml", toml + "delimiter = \",\"\ndecimal = \",\"\n");
+  EXPECT_THROW(ReadExperimentFile((dir / "bad.toml").string()), InputError);
+}
+
 TEST(HistoryCsv, UnitsFromHeaders) {
   struct Case {
     const char* header;
