@@ -341,11 +341,7 @@ void ReadWinch(const Context& context, const toml::table& root, WinchSpec* winch
     winch->speed_m_s = s.RequiredNumber("speed_m_s", Range::kFinite, condition);
     winch->start_s = s.OptionalNumber("start_s", Range::kNonNegative, 0.0);
     winch->rise_time_s = s.RequiredNumber("rise_time_s", Range::kPositive, condition);
-    winch->shape = s.Enum<RampShape>("shape",
-                                     {{"cosine", RampShape::kCosine},
-                                      {"smoothstep", RampShape::kSmoothStep},
-                                      {"linear", RampShape::kLinear}},
-                                     "cosine");
+    winch->shape = s.Enum("shape", kRampShapeNames, "cosine");
   } else if (winch->kind == WinchKind::kTable) {
     Table table = ReadScheduleTable<2>(s, context, condition, {"table_speed_m_s"}, "time_s",
                                        "speed_m_s");
@@ -365,11 +361,12 @@ void ReadWinch(const Context& context, const toml::table& root, WinchSpec* winch
 void ReadTop(const Context& context, const toml::table& root, TopMotionSpec* top) {
   const TomlSection s = OpenSection(context.file, root, "top", false,
                    {"kind", "position_m", "amplitude_m", "period_s", "phase_deg", "ramp_s", "start_s",
-                    "table_time_s", "table_x_m", "table_y_m", "table_csv"});
+                    "velocity_m_s", "rise_time_s", "shape", "table_time_s", "table_x_m", "table_y_m", "table_csv"});
   std::string kind;
   top->kind = s.Enum<TopMotionKind>("kind",
                                     {{"fixed", TopMotionKind::kFixed},
                                      {"harmonic", TopMotionKind::kHarmonic},
+                                     {"ramp", TopMotionKind::kRamp},
                                      {"table", TopMotionKind::kTable}},
                                     "fixed", {.chosen = &kind});
   const std::string condition = "for top.kind = \"" + kind + "\"";
@@ -395,6 +392,13 @@ void ReadTop(const Context& context, const toml::table& root, TopMotionSpec* top
                             "top.ramp_s, which starts any phase smoothly)");
     top->phase_rad = {phase_deg[0] * kPi / 180.0, phase_deg[1] * kPi / 180.0};
     top->start_s = s.OptionalNumber("start_s", Range::kNonNegative, 0.0);
+  } else if (top->kind == TopMotionKind::kRamp) {
+    // A tow from rest at position_m: the velocity rises to velocity_m_s as the winch's does.
+    if (!s.Has("velocity_m_s")) s.FailMissing("velocity_m_s", condition);
+    top->velocity_m_s = s.Pair("velocity_m_s", {0.0, 0.0});
+    top->rise_time_s = s.RequiredNumber("rise_time_s", Range::kPositive, condition);
+    top->start_s = s.OptionalNumber("start_s", Range::kNonNegative, 0.0);
+    top->shape = s.Enum("shape", kRampShapeNames, "cosine");
   } else if (top->kind == TopMotionKind::kTable) {
     Table table = ReadScheduleTable<3>(s, context, condition, {"table_x_m", "table_y_m"},
                                        "time_s", "x_m", "y_m");
@@ -411,12 +415,7 @@ void ReadInitial(const Context& context, const toml::table& root, const Vec2& to
   const TomlSection s = OpenSection(context.file, root, "initial", false,
                    {"kind", "sphere_position_m", "sphere_x_m", "tension_N"});
   std::string kind;
-  initial->kind = s.Enum<InitialKind>("kind",
-                                      {{"static", InitialKind::kStatic},
-                                       {"pinned_static", InitialKind::kPinnedStatic},
-                                       {"held_static", InitialKind::kHeldStatic},
-                                       {"straight", InitialKind::kStraight}},
-                                      "static", {.chosen = &kind});
+  initial->kind = s.Enum("kind", kInitialKindNames, "static", {.chosen = &kind});
   const std::string condition = "for initial.kind = \"" + kind + "\"";
   if (spec.end0 == EndKind::kAnchor) {
     // The anchor fixes the end: a static line hangs from it, a straight one runs to it.

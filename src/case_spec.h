@@ -23,7 +23,7 @@ enum class SphereNode { kWeak, kStrong };           // model.md §2 step 6
 enum class LengthReference { kUnstretched, kStretched };
 enum class WinchKind { kFixed, kRamp, kTable };
 enum class RampShape { kCosine, kSmoothStep, kLinear };
-enum class TopMotionKind { kFixed, kHarmonic, kTable };
+enum class TopMotionKind { kFixed, kHarmonic, kTable, kRamp };
 enum class InitialKind { kStatic, kPinnedStatic, kHeldStatic, kStraight };
 enum class IntegratorKind { kRk4, kBs3, kAbm4, kSdirk3 };
 enum class CtConvention { kSurfaceArea, kDiameter };
@@ -133,6 +133,11 @@ struct TopMotionSpec {
   Vec2 phase_rad = {0.0, 0.0};
   double ramp_s = 0.0;
   double start_s = 0.0;
+  // kRamp: a tow from rest at `position`: the velocity V S((t - start)/rise_time) with the
+  // winch's ramp shapes S (cosine, smoothstep, linear), V after; U = position + int V S.
+  Vec2 velocity_m_s = {0.0, 0.0};
+  double rise_time_s = 0.0;
+  RampShape shape = RampShape::kCosine;
   // kTable: samples of U(t), cubic-spline interpolated.
   std::vector<double> table_time_s;
   std::vector<double> table_x_m;

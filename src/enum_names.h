@@ -50,6 +50,21 @@ inline constexpr EnumNames<AddedMassArea, 2> kAddedMassAreaNames = {{
 }};
 
 // What a cable is made as: case files say, handbook entries say which they apply to.
+// How a run starts (docs/case-format.md [initial]).
+inline constexpr EnumNames<InitialKind, 4> kInitialKindNames = {{
+    {"static", InitialKind::kStatic},
+    {"pinned_static", InitialKind::kPinnedStatic},
+    {"held_static", InitialKind::kHeldStatic},
+    {"straight", InitialKind::kStraight},
+}};
+
+// The ramp shapes of the winch and of a towed top (src/schedules.h).
+inline constexpr EnumNames<RampShape, 3> kRampShapeNames = {{
+    {"cosine", RampShape::kCosine},
+    {"smoothstep", RampShape::kSmoothStep},
+    {"linear", RampShape::kLinear},
+}};
+
 inline constexpr EnumNames<CableConstruction, 3> kCableConstructionNames = {{
     {"round", CableConstruction::kRound},
     {"studless_chain", CableConstruction::kStudlessChain},

@@ -8,6 +8,7 @@
 
 #include "src/cable_model_impl.h"  // also CableModel<AutoDiffScalar> for dA/dc
 #include "src/constitutive.h"
+#include "src/enum_names.h"
 #include "src/error.h"
 #include "src/statics.h"
 
@@ -135,9 +136,18 @@ InitialState MakeInitialState(const CaseSpec& spec, const CableSystem& sys, cons
     if (v != 0.0)
       throw InputError("initial.kind needs the cable at rest at t = 0, but the winch speed is " + FormatNumber(v) +
                        " m/s then (start the schedule later, or use initial.kind = \"straight\")");
-    if (u[0] != 0.0 || u[1] != 0.0)
-      throw InputError("initial.kind needs the top at rest at t = 0, but its velocity is (" + FormatNumber(u[0]) + ", " +
-                       FormatNumber(u[1]) + ") m/s then");
+    if (u[0] != 0.0 || u[1] != 0.0) {
+      const std::string where = spec.source_path.empty() ? "" : spec.source_path + ": ";
+      const std::string fix =
+          spec.top.kind == TopMotionKind::kTable
+              ? ": the [top] table's spline moves at its first point; start the table later (the top rests "
+                "at its first point until then), use top.kind = \"ramp\" for a tow from rest, or use "
+                "initial.kind = \"straight\""
+              : " (start the motion later, or use initial.kind = \"straight\")";
+      throw InputError(where + "initial.kind = \"" + std::string(NameOf(kInitialKindNames, kind)) +
+                       "\" needs the top at rest at t = 0, but its velocity is (" + FormatNumber(u[0]) + ", " +
+                       FormatNumber(u[1]) + ") m/s then" + fix);
+    }
   }
   const double length = spec.winch.initial_length_m;
   InitialState state;
@@ -171,6 +181,17 @@ InitialState MakeInitialState(const CaseSpec& spec, const CableSystem& sys, cons
                                " m, above the water surface: the model assumes y <= 0");
       break;
     }
+  // Before a [top] table the top is at rest at its first point: a table that starts later
+  // moving jumps to its velocity there, an impulse on the line.
+  if (spec.top.kind == TopMotionKind::kTable && spec.top.table_time_s.front() > 0.0) {
+    const double t0 = spec.top.table_time_s.front();
+    const Vec2 u = sys.top.Velocity(t0);
+    if (u[0] != 0.0 || u[1] != 0.0)
+      state.warnings.push_back("the [top] table starts at t = " + FormatNumber(t0) + " s moving at (" +
+                               FormatNumber(u[0]) + ", " + FormatNumber(u[1]) +
+                               ") m/s: the top jumps there from rest to that velocity (an impulse on the line); "
+                               "a tow from rest is top.kind = \"ramp\"");
+  }
   return state;
 }
 

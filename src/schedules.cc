@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 #include "src/error.h"
 
@@ -78,24 +79,41 @@ WinchSchedule::WinchSchedule(const WinchSpec& spec) : spec_(spec) {
   if (spec_.kind == WinchKind::kTable) table_ = CubicSpline(spec_.table_time_s, spec_.table_speed_m_s);
 }
 
-double WinchSchedule::RampShape(double tau) const {
-  switch (spec_.shape) {
-    case cablefit::RampShape::kCosine: return 0.5 * (1 - std::cos(std::numbers::pi * tau));
-    case cablefit::RampShape::kSmoothStep: return tau * tau * (3 - 2 * tau);
-    case cablefit::RampShape::kLinear: return tau;
+namespace {
+
+// S(tau) and int_0^tau S of a ramp's shape, tau in [0, 1].
+double RampShapeValue(RampShape shape, double tau) {
+  switch (shape) {
+    case RampShape::kCosine: return 0.5 * (1 - std::cos(std::numbers::pi * tau));
+    case RampShape::kSmoothStep: return tau * tau * (3 - 2 * tau);
+    case RampShape::kLinear: return tau;
   }
   return tau;
 }
 
-double WinchSchedule::RampShapeIntegral(double tau) const {
-  switch (spec_.shape) {
-    case cablefit::RampShape::kCosine:
-      return 0.5 * (tau - std::sin(std::numbers::pi * tau) / std::numbers::pi);
-    case cablefit::RampShape::kSmoothStep: return tau * tau * tau * (1 - tau / 2);
-    case cablefit::RampShape::kLinear: return tau * tau / 2;
+double RampShapeIntegralValue(RampShape shape, double tau) {
+  switch (shape) {
+    case RampShape::kCosine: return 0.5 * (tau - std::sin(std::numbers::pi * tau) / std::numbers::pi);
+    case RampShape::kSmoothStep: return tau * tau * tau * (1 - tau / 2);
+    case RampShape::kLinear: return tau * tau / 2;
   }
   return tau * tau / 2;
 }
+
+// The fraction of the final speed at t, and the distance covered by then per unit of it.
+std::pair<double, double> RampFractionAndDistance(RampShape shape, double start, double rise, double t) {
+  if (t <= start) return {0.0, 0.0};
+  if (rise <= 0) return {1.0, t - start};
+  const double tau = (t - start) / rise;
+  if (tau < 1.0) return {RampShapeValue(shape, tau), rise * RampShapeIntegralValue(shape, tau)};
+  return {1.0, rise * RampShapeIntegralValue(shape, 1.0) + (t - start - rise)};
+}
+
+}  // namespace
+
+double WinchSchedule::RampShape(double tau) const { return RampShapeValue(spec_.shape, tau); }
+
+double WinchSchedule::RampShapeIntegral(double tau) const { return RampShapeIntegralValue(spec_.shape, tau); }
 
 double WinchSchedule::Speed(double t) const {
   switch (spec_.kind) {
@@ -151,6 +169,11 @@ Vec2 TopMotion::Position(double t) const {
   switch (spec_.kind) {
     case TopMotionKind::kFixed: return spec_.position_m;
     case TopMotionKind::kTable: return {x_.Value(t), y_.Value(t)};
+    case TopMotionKind::kRamp: {
+      const double distance = RampFractionAndDistance(spec_.shape, spec_.start_s, spec_.rise_time_s, t).second;
+      return {spec_.position_m[0] + spec_.velocity_m_s[0] * distance,
+              spec_.position_m[1] + spec_.velocity_m_s[1] * distance};
+    }
     case TopMotionKind::kHarmonic: break;
   }
   if (t < spec_.start_s) return spec_.position_m;
@@ -165,6 +188,10 @@ Vec2 TopMotion::Velocity(double t) const {
   switch (spec_.kind) {
     case TopMotionKind::kFixed: return {0.0, 0.0};
     case TopMotionKind::kTable: return {x_.Derivative(t), y_.Derivative(t)};
+    case TopMotionKind::kRamp: {
+      const double fraction = RampFractionAndDistance(spec_.shape, spec_.start_s, spec_.rise_time_s, t).first;
+      return {spec_.velocity_m_s[0] * fraction, spec_.velocity_m_s[1] * fraction};
+    }
     case TopMotionKind::kHarmonic: break;
   }
   if (t < spec_.start_s) return {0.0, 0.0};
@@ -182,6 +209,7 @@ std::vector<double> TopMotion::Breakpoints() const {
   switch (spec_.kind) {
     case TopMotionKind::kFixed: return {};
     case TopMotionKind::kTable: return x_.knots();  // dU/dt is only C^1 across knots
+    case TopMotionKind::kRamp: return {spec_.start_s, spec_.start_s + spec_.rise_time_s};
     case TopMotionKind::kHarmonic:  // the ramp's end: its acceleration jumps there
       if (spec_.ramp_s > 0.0) return {spec_.start_s, spec_.start_s + spec_.ramp_s};
       return {spec_.start_s};

@@ -8,7 +8,9 @@
 //   table: a natural cubic spline through (t_k, v_k), constant outside the table.
 // Top motion: U(t) fixed; harmonic U_i = U0_i + R(t - t0) A_i sin(2 pi (t - t0)/T + phi_i) per
 //   axis for t >= t0, R(tau) = (1 - cos(pi tau / tr))/2 for tau < tr, else 1 (R = 1 without a
-//   ramp: mooring.md §6); or natural cubic splines through tabulated (t_k, x_k, y_k).
+//   ramp: mooring.md §6); a ramp (a tow from rest), dU/dt = V S((t - t0)/tr) with the winch's
+//   shapes S, V after, U = U0 + V tr int_0^tau S; or natural cubic splines through
+//   tabulated (t_k, x_k, y_k).
 #pragma once
 
 #include <utility>

@@ -286,6 +286,10 @@ std::map<std::string, Preparation> Preparations() {
   p["B68"] = {[](W w) { w.Edit("case.toml", "bad.toml", "\nCm = 1.0", "\nCm = 1.0\nweight_in_water_N_m = 0.2"); }};
   p["B70"] = {[](W) {}};
   p["B75"] = {[](W) {}};
+  p["B79"] = {[](W w) {
+    w.Edit("case.toml", "bad.toml", "kind = \"fixed\"\nposition_m = [0.0, 0.0]",
+           "kind = \"table\"\ntable_time_s = [0.0, 1.0]\ntable_x_m = [0.0, 0.5]\ntable_y_m = [0.0, 0.0]");
+  }};
   p["B74"] = {[](W w) { w.Edit("case.toml", "bad.toml", "\nCm = 1.0", "\nCm = 1.0\nconstruction = \"chain\""); }};
   p["B71"] = {[](W w) {
     w.Edit("exp.toml", "bad_exp.toml", "sigma = 0.0438", "sigma = 0.0438\nvalue_window = [500.0, 600.0]");

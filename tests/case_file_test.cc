@@ -285,6 +285,28 @@ TEST(CaseFile, StraightInitialAndInlineTopTable) {
   EXPECT_EQ(spec.top.position_m, (Vec2{0.0, 0.0}));
 }
 
+// A towed top (top.kind = "ramp"): its keys read; velocity_m_s is required, a shape checked.
+TEST(CaseFile, TowedTop) {
+  const std::string text = AddLine(kBase, "top",
+                                   "kind = \"ramp\"\nposition_m = [0.0, 0.0]\nvelocity_m_s = [0.5, 0.0]\n"
+                                   "rise_time_s = 1.5\nshape = \"smoothstep\"\nstart_s = 0.2");
+  const CaseSpec spec = ParseCaseText(text, "tow.toml");
+  EXPECT_EQ(spec.top.kind, TopMotionKind::kRamp);
+  EXPECT_EQ(spec.top.velocity_m_s, (Vec2{0.5, 0.0}));
+  EXPECT_EQ(spec.top.rise_time_s, 1.5);
+  EXPECT_EQ(spec.top.start_s, 0.2);
+  EXPECT_EQ(spec.top.shape, RampShape::kSmoothStep);
+  const std::string no_velocity = AddLine(kBase, "top", "kind = \"ramp\"\nrise_time_s = 1.5");
+  try {
+    ParseCaseText(no_velocity, "tow.toml");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing required key top.velocity_m_s for top.kind = \"ramp\""),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 // ---------------------------------------------------------------------------------------
 // CSV tables.
 

@@ -8,6 +8,7 @@
 // plus material bookkeeping during payout and the error raised by a diverging run.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <numbers>
@@ -281,6 +282,29 @@ TEST(Bookkeeping, UnstretchedScheduleIsFollowedExactly) {
     EXPECT_NEAR(r.unstretched_length_m[k], 1.52 + x, 1e-12) << t;
     EXPECT_NEAR(r.stretched_length_m[k], -r.sphere_y_m[k], 1e-10 * r.stretched_length_m[k]) << t;
   }
+}
+
+// A towed top (top.kind = "ramp", the cosine shape): the prescribed end follows
+// U = U0 + V tr (tau - sin(pi tau)/pi)/2 during the rise and U0 + V (tr/2 + t - t0 - tr)
+// after, to round-off (the top node's position is the schedule itself), while the line
+// behind it runs (a sideways tow of the rubber line: it leans back, the sphere trails).
+TEST(Bookkeeping, TowedTopFollowsItsRamp) {
+  CaseSpec spec = VerificationCase(Material::kRubber, 1.52, 10);
+  spec.top.kind = TopMotionKind::kRamp;
+  spec.top.velocity_m_s = {0.3, 0.0};
+  spec.top.rise_time_s = 0.5;
+  spec.top.start_s = 0.25;
+  spec.numerics.duration_s = 2.0;
+  const SimulationResult r = Simulate(spec);
+  const Eigen::Index top = static_cast<Eigen::Index>(r.node_sigma.size()) - 1;
+  for (size_t k = 0; k < r.time_s.size(); ++k) {
+    const double t = r.time_s[k], tau = std::clamp((t - 0.25) / 0.5, 0.0, 1.0);
+    const double distance = t < 0.75 ? 0.5 * 0.5 * (tau - std::sin(std::numbers::pi * tau) / std::numbers::pi)
+                                     : 0.5 * 0.5 + (t - 0.75);
+    EXPECT_NEAR(r.node_x_m(static_cast<Eigen::Index>(k), top), spec.top.position_m[0] + 0.3 * distance, 1e-12) << t;
+  }
+  EXPECT_LT(r.sphere_x_m.back(), r.node_x_m(static_cast<Eigen::Index>(r.time_s.size()) - 1, top) - 0.01)
+      << "the sphere trails the towed top";
 }
 
 // winch.speed_reference = stretched: the length is a state with d lambda/dt = l_dot / e_top.

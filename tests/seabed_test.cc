@@ -14,7 +14,9 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <vector>
 
+#include "src/case_file.h"
 #include "src/cable_model.h"
 #include "src/cable_system.h"
 #include "src/error.h"
@@ -23,6 +25,7 @@
 #include "src/schedules.h"
 #include "src/spectral_mesh.h"
 #include "tests/model_under_test.h"
+#include "tests/test_support.h"
 
 namespace cablefit {
 // Named after the file, not anonymous: files share a unity translation unit
@@ -229,6 +232,59 @@ TEST(TopMotion, RampedCircleStartsAtRestAndIsSmooth) {
                   1e-8)
           << t;
   }
+}
+
+// A tow from rest (top.kind = "ramp"): dU/dt = V S((t - t0)/tr), the cosine shape S =
+// (1 - cos(pi tau))/2, so U = U0 + V (tau tr / 2 - tr sin(pi tau) / (2 pi)) during the rise
+// and U0 + V (tr/2 + t - t0 - tr) after (closed forms); the velocity the position's
+// derivative (central differences, h = 1e-6 s: error ~ h^2 |d3U/dt3| ~ 1e-12 m/s); at rest
+// before t0; the rise's ends are breakpoints.
+TEST(TopMotion, RampIsATowFromRest) {
+  TopMotionSpec spec;
+  spec.kind = TopMotionKind::kRamp;
+  spec.position_m = {1.0, -0.5};
+  spec.velocity_m_s = {0.6, -0.1};
+  spec.start_s = 0.5;
+  spec.rise_time_s = 2.0;
+  const TopMotion motion(spec);
+  EXPECT_EQ(motion.Position(0.2)[0], 1.0);
+  EXPECT_EQ(motion.Velocity(0.2)[1], 0.0);
+  for (double t : {0.7, 1.5, 2.49, 2.51, 4.0}) {
+    const double tau = (t - 0.5) / 2.0;
+    const double distance = tau < 1 ? tau * 2.0 / 2 - 2.0 * std::sin(std::numbers::pi * tau) / (2 * std::numbers::pi)
+                                    : 1.0 + (t - 2.5);
+    EXPECT_NEAR(motion.Position(t)[0], 1.0 + 0.6 * distance, 1e-14) << t;
+    EXPECT_NEAR(motion.Position(t)[1], -0.5 - 0.1 * distance, 1e-14) << t;
+    const double h = 1e-6;
+    for (int axis = 0; axis < 2; ++axis)
+      EXPECT_NEAR(motion.Velocity(t)[axis], (motion.Position(t + h)[axis] - motion.Position(t - h)[axis]) / (2 * h),
+                  1e-8)
+          << t;
+  }
+  EXPECT_EQ(motion.Velocity(3.0)[0], 0.6);
+  EXPECT_EQ(motion.Breakpoints(), (std::vector<double>{0.5, 2.5}));
+}
+
+// A [top] table that starts after t = 0 already moving: the top jumps there from rest, and
+// the initial state says so (a warning; the run is the user's to want). At rest there: none.
+TEST(TopMotion, ALateTableThatStartsMovingIsWarnedOf) {
+  CaseSpec spec = ReadCaseFile(testing::DataPath("data/cases/ward_rubber_payout.toml"));
+  spec.winch.kind = WinchKind::kFixed;
+  spec.top.kind = TopMotionKind::kTable;
+  spec.top.table_time_s = {0.5, 1.5, 2.5};
+  spec.top.table_x_m = {0.0, 0.4, 0.8};
+  spec.top.table_y_m = {0.0, 0.0, 0.0};
+  spec.top.position_m = {0.0, 0.0};
+  auto warnings = [](const CaseSpec& s) {
+    const CableSystem sys = MakeCableSystem(s);
+    return MakeInitialState(s, sys, MakeSpectralMesh(s.numerics)).warnings;
+  };
+  const std::vector<std::string> moving = warnings(spec);
+  ASSERT_EQ(moving.size(), 1u);
+  EXPECT_NE(moving[0].find("the [top] table starts at t = 0.5 s moving at (0.4, 0) m/s"), std::string::npos)
+      << moving[0];
+  spec.top.table_x_m = {0.0, 0.0, 0.0};  // a table that holds the top: no jump
+  for (const std::string& w : warnings(spec)) EXPECT_EQ(w.find("[top] table"), std::string::npos) << w;
 }
 
 // The Kelvin-Voigt damping in a slack segment (docs/case-format.md,
