@@ -314,6 +314,29 @@ void WriteContents(const Hdf5Writer& w, hid_t file, const SimulationResult& r,
                  "node effective tension, samples x nodes");
   }
   {
+    // The prescribed end's motion, under its group as the other ends' is: the last node's
+    // (HDF5 only: CSV columns stay as they were).
+    Handle top(w.Check(H5Gopen2(file, "top", H5P_DEFAULT), "open group top"), H5Gclose);
+    struct Motion {
+      const char* name;
+      const SimulationResult::NodeHistory* nodes;
+      const char* unit;
+      const char* description;
+    };
+    const Motion motion[] = {{"x_m", &r.node_x_m, "m", "prescribed (top) end position x"},
+                             {"y_m", &r.node_y_m, "m", "prescribed (top) end position y"},
+                             {"vx_m_s", &r.node_vx_m_s, "m/s", "prescribed (top) end velocity x"},
+                             {"vy_m_s", &r.node_vy_m_s, "m/s", "prescribed (top) end velocity y"}};
+    for (const Motion& m : motion) {
+      std::vector<double> column(samples, 0.0);
+      if (nodes > 0 && static_cast<size_t>(m.nodes->rows()) == samples) {
+        const Eigen::Index last = static_cast<Eigen::Index>(nodes) - 1;
+        for (size_t i = 0; i < samples; ++i) column[i] = (*m.nodes)(static_cast<Eigen::Index>(i), last);
+      }
+      w.Series(top.get(), m.name, column, m.unit, m.description);
+    }
+  }
+  {
     Handle integrator = w.CreateGroup(file, "integrator");
     const IntegratorStats& s = r.stats;
     w.StringAttribute(integrator.get(), "name", internal::SchemeName(r.spec.numerics.integrator));

@@ -141,6 +141,13 @@ TEST_F(CliTest, Hdf5ReadsBackWithPlainH5py) {
   EXPECT_EQ(j["datasets"]["time_s"]["units"], "s");
   EXPECT_EQ(j["datasets"]["sphere/vx_m_s"]["units"], "m/s");
   EXPECT_EQ(j["datasets"]["top/tension_N"]["units"], "N");
+  // The prescribed end's motion: the last node's, as in nodes/ (the matrices' last column).
+  for (const auto& [top, node] : {std::pair{"top/x_m", "nodes/x_m"}, std::pair{"top/vy_m_s", "nodes/vy_m_s"}}) {
+    const json& series = j["datasets"][top]["data"];
+    const json& matrix = j["datasets"][node]["data"];
+    ASSERT_EQ(series.size(), matrix.size()) << top;
+    for (size_t i = 0; i < series.size(); ++i) EXPECT_EQ(series[i], matrix[i].back()) << top << " " << i;
+  }
   EXPECT_EQ(j["datasets"]["nodes/sigma"]["data"], json::array({0.0, 0.5, 1.0}));
 
   for (int q = 0; q < 5; ++q) {
