@@ -138,7 +138,7 @@ const std::initializer_list<std::pair<std::string_view, HandbookCoefficient>> kC
 const std::vector<std::string_view> kEntryKeys = {"id",   "coefficient", "body",       "name",   "citation",
                                                   "kind", "correlation", "re_min",     "re_max", "value",
                                                   "low",  "high",        "convention", "note",
-                                                  "construction", "added_mass_area"};
+                                                  "construction", "added_mass_area", "cable_diameter_m"};
 
 // The body a coefficient belongs to, as in the case files: the cable has Cn, Ct and Cm,
 // the sphere CD and CLm (so a sphere's added mass is CLm, never Cm).
@@ -249,6 +249,11 @@ HandbookEntry ReadEntry(const std::string& path, const toml::table& table, std::
     entry.construction = NameOf(kCableConstructionNames, s.Enum("construction", kCableConstructionNames, "round"));
   } else if (s.Has("construction")) {
     s.Fail("construction", "only cable entries have a construction (round, studless_chain, studlink_chain)");
+  }
+  // A value found for one test cable holds for that cable, not for every round one.
+  if (s.Has("cable_diameter_m")) {
+    if (entry.body != "cable") s.Fail("cable_diameter_m", "only cable entries are for one cable");
+    entry.cable_diameter_m = s.RequiredNumber("cable_diameter_m", Range::kPositive);
   }
   // Cm on which area: a chain's displaced (steel) area and the disc of its diameter differ.
   if (entry.coefficient == HandbookCoefficient::kCm) {

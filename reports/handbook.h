@@ -12,6 +12,7 @@
 // Data stay double; no simulator, no I/O beyond reading the TOML file.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,10 @@ struct HandbookEntry {
   // Cm entries: the area Cm refers to, "displaced" (by default) or "diameter" (the disc of
   // the hydrodynamic diameter); converted to the case's own convention for the comparison.
   std::string added_mass_area;
+  // Cable entries found for one test cable (the paper's nylon or rubber line): its
+  // hydrodynamic diameter, m; a case's cable is compared with it only within 1% of that
+  // diameter. NaN (not given): every cable of its construction.
+  double cable_diameter_m = std::numeric_limits<double>::quiet_NaN();
   std::string note;        // optional
 };
 

@@ -40,6 +40,9 @@ std::vector<HandbookComparison> CompareWithHandbook(const Handbook& handbook, co
     const std::string construction = entry->construction.empty() ? "round" : entry->construction;
     const std::string added_mass_area = entry->added_mass_area.empty() ? "displaced" : entry->added_mass_area;
     if (entry->body == "cable" && construction != cable.construction) continue;
+    if (entry->body == "cable" && std::isfinite(entry->cable_diameter_m) &&
+        !(std::fabs(cable.diameter_m - entry->cable_diameter_m) <= 0.01 * entry->cable_diameter_m))
+      continue;  // found for another test cable
     HandbookComparison c;
     c.source = entry->name;
     c.citation = entry->citation;

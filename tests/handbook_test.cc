@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "reports/handbook_comparison.h"
+#include "reports/report.h"
 #include "src/error.h"
 
 namespace cablefit {
@@ -508,6 +510,26 @@ TEST_F(BadHandbookFile, ConstructionAndAddedMassArea) {
   ExpectFails("ct_with_added_mass_area",
               kWater + RangeText("low = 0.01\nhigh = 0.03\n", "convention = \"diameter\"\nadded_mass_area = \"diameter\"\n"),
               {"entry[0].added_mass_area = \"diameter\"", "only Cm entries have an added-mass area"});
+}
+
+// An entry found for one test cable (cable_diameter_m) is compared with that cable only:
+// the paper's nylon Ct beside the 1.5 mm nylon line, its rubber Ct beside the 4.04 mm rubber
+// line, neither beside the other (reference: the entries' own diameters in the file).
+TEST(HandbookFile, EntriesForOneCableStayWithIt) {
+  const Handbook handbook = ReadHandbook(kBundledHandbook);
+  auto sources = [&](double diameter_m) {
+    CableConventions cable;
+    cable.diameter_m = diameter_m;
+    std::set<std::string> names;
+    for (const HandbookComparison& c : CompareWithHandbook(handbook, "Ct", {}, cable)) names.insert(c.source);
+    return names;
+  };
+  const std::set<std::string> nylon = sources(0.0015), rubber = sources(0.00404);
+  EXPECT_TRUE(nylon.count("Nylon cable tangential drag found by the paper"));
+  EXPECT_FALSE(nylon.count("Rubber cable tangential drag assumed by the paper"));
+  EXPECT_TRUE(rubber.count("Rubber cable tangential drag assumed by the paper"));
+  EXPECT_FALSE(rubber.count("Nylon cable tangential drag found by the paper"));
+  EXPECT_FALSE(sources(0.01).count("Nylon cable tangential drag found by the paper"));
 }
 
 TEST_F(BadHandbookFile, DuplicateAndMalformedIds) {
