@@ -96,10 +96,13 @@ const char* DelimiterName(char c) { return c == ',' ? "','" : c == ';' ? "';'" :
 
 // Parses a number cell; "" if it is fine, else what is wrong. decimal_comma: a ',' is the
 // decimal mark (as '.' is).
-std::string ParseNumber(const std::string& text_in, double* value, bool decimal_comma = false) {
-  std::string text = text_in;
-  if (decimal_comma) std::replace(text.begin(), text.end(), ',', '.');
-  std::string_view digits(text);
+std::string ParseNumber(const std::string& text, double* value, bool decimal_comma = false) {
+  std::string dotted;  // a copy only where a decimal comma is to be read
+  if (decimal_comma && text.find(',') != std::string::npos) {
+    dotted = text;
+    std::replace(dotted.begin(), dotted.end(), ',', '.');
+  }
+  std::string_view digits(dotted.empty() ? text : dotted);
   if (!digits.empty() && digits.front() == '+') digits.remove_prefix(1);
   if (digits.empty()) return "must be a number, not an empty cell";
   const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), *value);

@@ -92,7 +92,8 @@ double CableModel<T>::MaxFrequency(double t, const T* y) const {
   // step is then the same at every state: a step that moved with the state would make the
   // discrete model, and with it a central-difference fit's cost, jump between
   // neighbouring coefficients. Only a steeper node shortens it. With m alone (a vertical
-  // node) the step was 1.6 times shorter on Lindahl's chain.
+  // node) the contact root was 13 500 rad/s on Lindahl's chain, at 15 deg 9 300 (flat:
+  // 8 300): its RK4 step 1.64e-4 s became 2.33e-4 s.
   constexpr double kContactBand_m = 0.01;
   const bool bed = sys_.seabed.present;
   const double contact_above = sys_.seabed.y + sys_.seabed.smoothing + kContactBand_m;

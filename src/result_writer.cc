@@ -249,9 +249,13 @@ class Hdf5Writer {
   // samples x nodes, in C order like the matrix.
   void NodeMatrix(hid_t loc, const std::string& name, const SimulationResult::NodeHistory& m, size_t samples,
                   size_t nodes, const char* units, const std::string& description) const {
-    std::vector<double> empty(samples * nodes, 0.0);  // a result without node histories
     const bool whole = static_cast<size_t>(m.rows()) == samples && static_cast<size_t>(m.cols()) == nodes;
-    Dataset(loc, name, {samples, nodes}, whole ? m.data() : empty.data(), units, description);
+    if (whole) {
+      Dataset(loc, name, {samples, nodes}, m.data(), units, description);
+      return;
+    }
+    const std::vector<double> zeros(samples * nodes, 0.0);  // a result without node histories
+    Dataset(loc, name, {samples, nodes}, zeros.data(), units, description);
   }
 
  private:

@@ -287,6 +287,35 @@ TEST(TopMotion, ALateTableThatStartsMovingIsWarnedOf) {
   for (const std::string& w : warnings(spec)) EXPECT_EQ(w.find("[top] table"), std::string::npos) << w;
 }
 
+// The explicit schemes' step on a floor (CableModel::MaxFrequency): the contact term is the
+// fastest root of m_y s^2 + c s + k = 0 with 1/m_y = sin^2/m + cos^2/(m + m_a) at 15 deg (the
+// static Lindahl chain lies flatter), added in quadrature to the axial estimate, which the
+// same case without a floor gives (closed form; round-off). It is also the same at another
+// state of the line on its floor (a lifted middle), so the step does not follow the state.
+TEST(SeabedContact, StepEstimateUsesTheNodesInertiaAlongTheNormal) {
+  CaseSpec spec = ReadCaseFile(testing::DataPath("data/cases/lindahl_T3.5s.toml"));
+  const SpectralMesh mesh = MakeSpectralMesh(spec.numerics);
+  const CableSystem sys = MakeCableSystem(spec);
+  const InitialState init = MakeInitialState(spec, sys, mesh);
+  const CableModel<double> model(sys, sys.coefficients, mesh, init.lambda0);
+  CaseSpec floorless = spec;
+  floorless.seabed.present = false;
+  const CableSystem free_sys = MakeCableSystem(floorless);
+  const CableModel<double> free_model(free_sys, free_sys.coefficients, mesh, init.lambda0);
+  const double axial = free_model.MaxFrequency(0.0, init.y.data());
+  const double m = sys.m, ma = spec.cable.Cm * sys.rho * sys.a_added_mass, angle = 15.0 * std::numbers::pi / 180.0;
+  const double my = 1.0 / (std::sin(angle) * std::sin(angle) / m + std::cos(angle) * std::cos(angle) / (m + ma));
+  const double k = sys.seabed.stiffness, c = sys.seabed.damping, disc = c * c - 4.0 * my * k;
+  const double contact = disc > 0 ? (c + std::sqrt(disc)) / (2.0 * my) : std::sqrt(k / my);
+  EXPECT_NEAR(model.MaxFrequency(0.0, init.y.data()), std::hypot(axial, contact), 1e-9 * contact);
+  EXPECT_LT(contact, 0.75 * (c + std::sqrt(c * c - 4.0 * m * k)) / (2.0 * m)) << "below the chain's mass alone";
+  VectorX<double> lifted = init.y;
+  const StateLayout& layout = model.layout();
+  for (int j = layout.first_free_node(); j <= layout.last_free_node(); ++j)
+    lifted[layout.Position(j, 1)] += 0.002 * std::sin(std::numbers::pi * mesh.sigma[j]);
+  EXPECT_EQ(model.MaxFrequency(0.0, lifted.data()), model.MaxFrequency(0.0, init.y.data()));
+}
+
 // The Kelvin-Voigt damping in a slack segment (docs/case-format.md,
 // model.axial_damping_when_slack). The chain at rest, then every free node pulled halfway
 // towards the anchor (the law's strain e - 1 ~ -0.5: slack) and moving on towards it with
