@@ -14,12 +14,13 @@
 namespace cablefit {
 
 ExperimentCost::ExperimentCost(const Experiment& experiment, std::vector<double> sigma, std::vector<double> scales,
-                               bool parallel_directions)
+                               bool parallel_directions, SpareThreads* spare_threads)
     : experiment_(experiment),
       sigma_(std::move(sigma)),
       scales_(std::move(scales)),
       clocks_(HistoryClocks(experiment.histories)),
-      parallel_directions_(parallel_directions) {
+      parallel_directions_(parallel_directions),
+      spare_threads_(spare_threads) {
   for (int c : clocks_) num_clocks_ = std::max(num_clocks_, c + 1);
   if (scales_.empty()) scales_.assign(kNumCoefficients + num_clocks_, 1.0);
   int total = 0;
@@ -112,7 +113,9 @@ void ExperimentCost::EvaluateWithDerivatives(double const* const* parameters, co
           pass(std::vector<int>(chunk.begin() + 6, chunk.end()), nullptr, nullptr);
         }
       };
-  if (!parallel_directions_ || directions.size() <= 1) {
+  SpareThreads::Loan loan;
+  if (!parallel_directions_ && directions.size() > 1 && spare_threads_ != nullptr) loan = spare_threads_->Borrow();
+  if ((!parallel_directions_ && !loan) || directions.size() <= 1) {
     pass(directions, values, rates);
     return;
   }
@@ -172,7 +175,9 @@ void ExperimentCost::DifferenceDerivatives(const double coefficients[kNumCoeffic
   // On two threads (a fit with a thread to spare): the odd points on the other one. Each
   // point is its own simulation, so the split does not change a bit.
   std::future<void> other;
-  if (parallel_directions_ && points.size() > 1) {
+  SpareThreads::Loan loan;
+  if (!parallel_directions_ && points.size() > 1 && spare_threads_ != nullptr) loan = spare_threads_->Borrow();
+  if ((parallel_directions_ || loan) && points.size() > 1) {
     try {
       other = std::async(std::launch::async, [&] {
         for (std::size_t i = 1; i < points.size(); i += 2) run(i);

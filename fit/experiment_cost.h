@@ -23,6 +23,7 @@
 
 #include "fit/coefficient_table.h"
 #include "fit/experiment.h"
+#include "fit/spare_threads.h"
 #include "src/model_sampler.h"
 
 namespace cablefit {
@@ -38,9 +39,10 @@ class ExperimentCost final : public ceres::CostFunction {
   // (nearly) equal size on two threads (for a fit with a thread to spare, e.g. one
   // experiment on two threads). The chunks give the same Jacobian, bit for bit, as one
   // six-direction pass (src/integrator_sdirk3.h says why), so results do not depend
-  // on it.
+  // on it. spare_threads (may be null): where parallel_directions is false, a thread
+  // borrowed from there, when one is spare, does the second chunk.
   ExperimentCost(const Experiment& experiment, std::vector<double> sigma, std::vector<double> scales = {},
-                 bool parallel_directions = false);
+                 bool parallel_directions = false, SpareThreads* spare_threads = nullptr);
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 
@@ -91,6 +93,7 @@ class ExperimentCost final : public ceres::CostFunction {
   std::vector<int> clocks_;  // per history
   int num_clocks_ = 0;
   bool parallel_directions_ = false;
+  SpareThreads* spare_threads_ = nullptr;
   // The last evaluation with derivatives, by its exact parameter values: the solver's
   // final Jacobian, the identifiability check's and the covariance's are at one point,
   // and a simulation with duals is the expensive part of a fit. Evaluations without

@@ -19,6 +19,7 @@
 #include "fit/bootstrap.h"
 #include "fit/local_solve.h"
 #include "fit/multi_start.h"
+#include "fit/spare_threads.h"
 #include "fit/experiment_cost.h"
 #include "fit/fit_problem.h"
 #include "fit/parameter_layout.h"
@@ -198,10 +199,12 @@ void AddAutocorrelatedErrors(FitProblem& fit, const std::vector<bool>& held_at_b
 
 // The local solves of every start (fit/multi_start.h) on up to settings.threads threads,
 // one start each (then each solve's own Ceres runs on one thread: its results do not
-// depend on the thread count, fit/experiment_cost.h). A single start keeps every thread
-// and prints its iterations; several print one line per finished start instead.
+// depend on the thread count, fit/experiment_cost.h). A worker that finds no start left
+// lends its thread to the solves still running (fit/spare_threads.h), so that the last
+// long start does not leave a core idle. A single start keeps every thread and prints its
+// iterations; several print one line per finished start instead.
 std::vector<LocalSolve> SolveFromEveryStart(const std::vector<Experiment>& experiments, const Layout& layout,
-                                            const FitSettings& settings) {
+                                            const FitSettings& settings, SpareThreads* spare) {
   const std::vector<Layout> layouts = StartLayouts(layout, settings.starts);
   std::vector<LocalSolve> solves(layouts.size());
   if (layouts.size() == 1) {
@@ -210,6 +213,7 @@ std::vector<LocalSolve> SolveFromEveryStart(const std::vector<Experiment>& exper
   }
   FitSettings one = settings;
   one.threads = 1;
+  one.spare_threads = spare;
   std::atomic<size_t> next{0};
   std::mutex progress_mutex;
   std::exception_ptr failure;
@@ -233,6 +237,7 @@ std::vector<LocalSolve> SolveFromEveryStart(const std::vector<Experiment>& exper
                          << '\n';
       settings.progress->flush();
     }
+    spare->Give();  // no start left: the solves still running may use this thread
   };
   const int workers = std::clamp(settings.threads, 1, static_cast<int>(layouts.size()));
   std::vector<std::thread> threads;
@@ -245,6 +250,10 @@ std::vector<LocalSolve> SolveFromEveryStart(const std::vector<Experiment>& exper
   }
   work();
   for (std::thread& t : threads) t.join();
+  // What follows runs on this thread, with the best solve's costs, which were built for
+  // one thread: they borrow the others, so that its covariance, profiles and adjusted
+  // errors use settings.threads as a single start's do.
+  spare->Reset(std::max(1, settings.threads) - 1);
   if (failure) std::rethrow_exception(failure);
   return solves;
 }
@@ -265,7 +274,8 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
   result.starts = settings.starts;
 
   // Every start, the best by its likelihood (ties: the lowest start).
-  std::vector<LocalSolve> solves = SolveFromEveryStart(experiments, layout, settings);
+  SpareThreads spare;  // outlives the solves, whose costs point to it
+  std::vector<LocalSolve> solves = SolveFromEveryStart(experiments, layout, settings, &spare);
   std::vector<double> likelihood;
   size_t best = 0;
   for (size_t k = 0; k < solves.size(); ++k) {

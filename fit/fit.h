@@ -27,6 +27,8 @@
 
 namespace cablefit {
 
+class SpareThreads;  // fit/spare_threads.h
+
 struct ParameterBounds {
   double lower = kNotGiven;
   double upper = kNotGiven;
@@ -57,6 +59,9 @@ struct FitSettings {
   // Jacobians by central differences of the residuals instead of the exact Jets
   // (fit/numeric_experiment_cost.h): for cross-checks and the benchmark only.
   bool numeric_jacobian = false;
+  // Set by Fit() for a multi-start's solves (fit/spare_threads.h): the threads whose
+  // workers have no start left, which a solve borrows for its Jacobians. Null: none.
+  SpareThreads* spare_threads = nullptr;
 };
 
 // One free time shift scanned before the local solve (fit/time_shift_scan.h).

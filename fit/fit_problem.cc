@@ -13,7 +13,8 @@ FitProblem::FitProblem(const std::vector<Experiment>& experiments, const Layout&
       // Threads beyond one per experiment go to splitting each Jacobian's directions in
       // two (the Jacobian is the same either way, so results do not depend on the thread
       // count).
-      parallel_directions_(settings.threads >= 2 * static_cast<int>(experiments.size())) {
+      parallel_directions_(settings.threads >= 2 * static_cast<int>(experiments.size())),
+      spare_threads_(settings.spare_threads) {
   for (const Parameter& p : layout_.parameters) {
     scale_.push_back(TypicalScale(p.coefficient, p.start));
     values_.push_back(p.start / scale_.back());
@@ -27,7 +28,7 @@ void FitProblem::Build(const std::vector<std::vector<double>>& sigma) {
   for (std::size_t e = 0; e < experiments_.size(); ++e) {
     std::vector<double> block_scales;
     for (int b : layout_.blocks[e]) block_scales.push_back(scale_[b]);
-    auto* cost = new ExperimentCost(experiments_[e], sigma[e], block_scales, parallel_directions_);
+    auto* cost = new ExperimentCost(experiments_[e], sigma[e], block_scales, parallel_directions_, spare_threads_);
     costs_.push_back(cost);  // with numeric Jacobians, owned by the wrapper (as long as the problem)
     problem_costs_.push_back(numeric_jacobian_ ? MakeNumericExperimentCost(cost) : cost);
     problem_->AddResidualBlock(problem_costs_.back(), nullptr, Blocks(e));

@@ -54,6 +54,7 @@ class FitProblem {
   const Layout& layout_;
   bool numeric_jacobian_ = false;
   bool parallel_directions_ = false;
+  SpareThreads* spare_threads_ = nullptr;
   std::vector<double> scale_;
   std::deque<double> values_;  // stable addresses for Ceres
   std::unique_ptr<ceres::Problem> problem_;

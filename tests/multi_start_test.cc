@@ -15,6 +15,7 @@
 #include "fit/fit.h"
 #include "fit/multi_start.h"
 #include "fit/parameter_layout.h"
+#include "fit/spare_threads.h"
 #include "tests/test_support.h"
 
 namespace cablefit {
@@ -133,6 +134,25 @@ TEST(MultiStart, SameResultOnOneAndTwoThreads) {
   EXPECT_NEAR(one.minima[0].negative_log_likelihood, one.final_cost, 1e-9 * one.final_cost);
   // The minimum's values are the result's.
   for (size_t i = 0; i < one.parameters.size(); ++i) EXPECT_EQ(one.minima[0].values[i], one.parameters[i].value);
+}
+
+// A finished worker's thread (fit/spare_threads.h) is lent to one solve at a time and
+// comes back when the loan ends, also after the loan has moved.
+TEST(SpareThreads, ALoanTakesOneThreadAndGivesItBack) {
+  SpareThreads spare;
+  EXPECT_FALSE(spare.Borrow());
+  spare.Give();
+  {
+    SpareThreads::Loan first = spare.Borrow();
+    EXPECT_TRUE(first);
+    EXPECT_FALSE(spare.Borrow());
+    SpareThreads::Loan moved = std::move(first);
+    EXPECT_TRUE(moved);
+    EXPECT_EQ(spare.spare(), 0);
+  }
+  EXPECT_EQ(spare.spare(), 1);
+  spare.Reset(0);
+  EXPECT_FALSE(spare.Borrow());
 }
 
 }  // namespace multi_start_test
