@@ -94,6 +94,7 @@ add_custom_target(cablefit_version
 set(CABLEFIT_SOURCE_DIR ${PROJECT_SOURCE_DIR})
 add_subdirectory(src)
 add_subdirectory(fit)
+add_subdirectory(campaign)
 add_subdirectory(reports)
 add_subdirectory(apps)
 if(CABLEFIT_BUILD_TESTS)

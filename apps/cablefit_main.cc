@@ -161,6 +161,34 @@ CLI::App* AddValidateCommand(CLI::App* app, ValidateOptions* options) {
   return command;
 }
 
+CLI::App* AddCampaignCommand(CLI::App* app, CampaignOptions* options) {
+  CLI::App* command = app->add_subcommand(
+      "campaign", "Plan a campaign of many fits, bootstrap replicates, predictions and sweeps; run its tasks "
+                  "(Slurm, GNU parallel, a loop); merge them (docs/campaigns.md)");
+  command->require_subcommand(1);
+  CLI::App* plan = command->add_subcommand("plan", "Expand CAMPAIGN into numbered tasks and launchers in DIR");
+  plan->add_option("CAMPAIGN", options->campaign_path, "Campaign file (TOML, docs/campaigns.md)")->required();
+  plan->add_option("--out,-o", options->dir, "Campaign directory (manifest.json, slurm.sh, parallel.sh, tasks/)")
+      ->required();
+  CLI::App* run = command->add_subcommand("run", "Run one task (what each array element calls); a done task is a no-op");
+  run->add_option("DIR", options->dir, "Campaign directory")->required();
+  run->add_option("--task", options->task, "Task id (1, 2, ...; Slurm: $SLURM_ARRAY_TASK_ID)")->required()
+      ->check(CLI::PositiveNumber);
+  run->add_flag("--quiet,-q", options->quiet, "No progress lines");
+  CLI::App* status = command->add_subcommand("status", "Each task: done, running, failed or missing");
+  status->add_option("DIR", options->dir, "Campaign directory")->required();
+  status->add_flag("--unfinished", options->unfinished,
+                   "Print only the unfinished tasks' ids as an array list (sbatch --array=$(...))");
+  CLI::App* merge = command->add_subcommand("merge", "Collect every done task into DIR/merged (JSON, CSV, HDF5, report)");
+  merge->add_option("DIR", options->dir, "Campaign directory")->required();
+  merge->add_flag("--quiet,-q", options->quiet, "No summary");
+  for (CLI::App* action : {plan, run, status, merge})
+    action->parse_complete_callback([options, action] { options->action = action->get_name(); });
+  command->footer("Exit codes: 0 ok, 1 usage, 2 input (campaign file, manifest, changed inputs), 3 a task failed or,\n"
+                  "for status and merge, some task is not done (merge writes what there is), 4 output I/O.");
+  return command;
+}
+
 }  // namespace
 
 
@@ -184,6 +212,7 @@ int Main(int argc, char** argv) {
       "  cablefit fit EXPERIMENT [EXPERIMENT ...] [--free Cn,CD] [--fix EA] [--out DIR]\n"
       "  cablefit report FIT_DIR [FIT_DIR ...] [--predict EXPERIMENT ...] [--out DIR]\n"
       "  cablefit validate [--only NAME,...] [--out reports/out]\n"
+      "  cablefit campaign plan CAMPAIGN --out DIR; sbatch DIR/slurm.sh; cablefit campaign merge DIR\n"
       "  cablefit simulate --help, cablefit fit --help, ...");
 
   SimulateOptions simulate_options;
@@ -194,13 +223,15 @@ int Main(int argc, char** argv) {
   CLI::App* report = AddReportCommand(&app, &report_options);
   ValidateOptions validate_options;
   CLI::App* validate = AddValidateCommand(&app, &validate_options);
+  CampaignOptions campaign_options;
+  CLI::App* campaign = AddCampaignCommand(&app, &campaign_options);
 
   // CLI11 would say only "A subcommand is required" for `cablefit simlate case.toml`.
-  const std::vector<std::string> subcommands = {"simulate", "fit", "report", "validate"};
+  const std::vector<std::string> subcommands = {"simulate", "fit", "report", "validate", "campaign"};
   if (argc > 1 && argv[1][0] != '-' &&
       std::find(subcommands.begin(), subcommands.end(), argv[1]) == subcommands.end()) {
     std::cerr << "cablefit: error: unknown subcommand '" << Excerpt(argv[1])
-              << "' (one of simulate, fit, report, validate)\nRun with --help for more information.\n";
+              << "' (one of simulate, fit, report, validate, campaign)\nRun with --help for more information.\n";
     return kExitUsage;
   }
   try {
@@ -221,6 +252,11 @@ int Main(int argc, char** argv) {
   if (validate->parsed()) {
     int code = kExitOk;
     const int error = RunReportingErrors([&] { code = RunValidate(validate_options, command_line); });
+    return error != kExitOk ? error : code;
+  }
+  if (campaign->parsed()) {
+    int code = kExitOk;
+    const int error = RunReportingErrors([&] { code = RunCampaign(campaign_options, command_line); });
     return error != kExitOk ? error : code;
   }
   std::cerr << "cablefit: error: no subcommand\n";

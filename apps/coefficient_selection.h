@@ -26,9 +26,4 @@ std::array<bool, kNumCoefficients> SelectFreeCoefficients(const std::vector<std:
                                                           const std::vector<std::string>& fix,
                                                           const std::array<bool, kNumCoefficients>& defaults);
 
-// The default free set of a fit of `experiments`: the union of each one's [fit] free, or of
-// `fallback` for one that gives none.
-std::array<bool, kNumCoefficients> DefaultFreeSet(const std::vector<Experiment>& experiments,
-                                                  const std::array<bool, kNumCoefficients>& fallback);
-
 }  // namespace cablefit::app

@@ -5,6 +5,7 @@
 //   cablefit fit EXPERIMENT... [--free ...] [--fix ...] [--out DIR]           (fit_command.cc)
 //   cablefit report FIT_DIR... [--out DIR] [--handbook FILE]                  (report_command.cc)
 //   cablefit validate [--experiments DIR] [--only NAME...] [--out DIR]        (report_command.cc)
+//   cablefit campaign plan|run|status|merge ...                               (campaign_command.cc)
 #pragma once
 
 #include <string>
@@ -78,5 +79,18 @@ struct ValidateOptions {
 };
 
 int RunValidate(const ValidateOptions& options, const std::string& command_line);
+
+struct CampaignOptions {
+  std::string action;         // plan, run, status, merge
+  std::string campaign_path;  // plan: the campaign file
+  std::string dir;            // plan: --out; the others: DIR
+  int task = 0;               // run: --task
+  bool quiet = false;
+  bool unfinished = false;    // status: print only the unfinished tasks' ids, as Slurm's --array list
+};
+
+// The exit code: 0; for merge and status kExitNumerical while some task is not done
+// (merge still writes what there is); for run, that of the task's error.
+int RunCampaign(const CampaignOptions& options, const std::string& command_line);
 
 }  // namespace cablefit::app

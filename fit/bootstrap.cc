@@ -33,13 +33,16 @@ double Quantile(const std::vector<double>& sorted, double p) {
 
 }  // namespace
 
-BootstrapResult Bootstrap(const std::vector<Experiment>& experiments, const Layout& layout,
-                          const std::vector<double>& values, const std::vector<std::vector<std::vector<double>>>& model,
-                          const std::vector<std::vector<double>>& rho, int replicates, const FitSettings& settings) {
-  BootstrapResult result;
+BootstrapSetup PrepareBootstrap(const std::vector<Experiment>& experiments, const Layout& layout,
+                                const std::vector<double>& values,
+                                const std::vector<std::vector<std::vector<double>>>& model,
+                                const std::vector<std::vector<double>>& rho, const FitSettings& settings) {
+  BootstrapSetup setup;
+  setup.experiments = experiments;
+  setup.model = model;
   // The centred residuals and block lengths.
-  std::vector<std::vector<std::vector<double>>> residuals(experiments.size());
-  result.block_length.resize(experiments.size());
+  setup.residuals.resize(experiments.size());
+  setup.block_length.resize(experiments.size());
   for (size_t e = 0; e < experiments.size(); ++e)
     for (size_t h = 0; h < experiments[e].histories.size(); ++h) {
       const MeasuredHistory& history = experiments[e].histories[h];
@@ -50,38 +53,72 @@ BootstrapResult Bootstrap(const std::vector<Experiment>& experiments, const Layo
         mean += r.back() / static_cast<double>(history.value.size());
       }
       for (double& x : r) x -= mean;
-      residuals[e].push_back(r);
-      result.block_length[e].push_back(BlockLength(static_cast<int>(r.size()), rho[e][h]));
+      setup.residuals[e].push_back(r);
+      setup.block_length[e].push_back(BlockLength(static_cast<int>(r.size()), rho[e][h]));
     }
-  Layout at_optimum = layout;
-  for (size_t i = 0; i < at_optimum.parameters.size(); ++i) at_optimum.parameters[i].start = values[i];
-  FitSettings one = settings;
-  one.threads = 1;
-  one.starts = 1;
-  one.scan_time_shifts = false;
-  one.progress = nullptr;
+  setup.at_optimum = layout;
+  for (size_t i = 0; i < setup.at_optimum.parameters.size(); ++i) setup.at_optimum.parameters[i].start = values[i];
+  setup.settings = settings;
+  setup.settings.threads = 1;
+  setup.settings.starts = 1;
+  setup.settings.scan_time_shifts = false;
+  setup.settings.progress = nullptr;
+  setup.settings.spare_threads = nullptr;
+  return setup;
+}
 
+std::vector<double> FitBootstrapReplicate(const BootstrapSetup& setup, size_t b) {
+  std::mt19937_64 rng(b + 1);
+  std::vector<Experiment> data = setup.experiments;
+  for (size_t e = 0; e < data.size(); ++e)
+    for (size_t h = 0; h < data[e].histories.size(); ++h) {
+      const std::vector<double>& r = setup.residuals[e][h];
+      const int n = static_cast<int>(r.size()), length = setup.block_length[e][h];
+      std::uniform_int_distribution<int> start(0, n - 1);
+      std::vector<double>& y = data[e].histories[h].value;
+      for (int i = 0; i < n;) {
+        const int first = start(rng);
+        for (int k = 0; k < length && i < n; ++k, ++i) y[i] = setup.model[e][h][i] + r[(first + k) % n];
+      }
+    }
+  LocalSolve solve = SolveLocally(data, setup.at_optimum, setup.settings, nullptr);
+  std::vector<double> fitted;
+  if (!solve.failure.empty() || !solve.converged) return fitted;
+  for (size_t i = 0; i < setup.at_optimum.parameters.size(); ++i) fitted.push_back(solve.fit->Physical(i));
+  return fitted;
+}
+
+void SummarizeBootstrap(const Layout& layout, const std::vector<std::vector<double>>& fitted, BootstrapResult* result) {
+  const size_t count = layout.parameters.size();
+  result->std_error.assign(count, kNotGiven);
+  result->ci95_low.assign(count, kNotGiven);
+  result->ci95_high.assign(count, kNotGiven);
+  for (size_t i = 0; i < count; ++i) {
+    if (!layout.parameters[i].free) continue;
+    std::vector<double> v;
+    for (const std::vector<double>& f : fitted)
+      if (!f.empty()) v.push_back(f[i]);
+    if (v.size() < 2) continue;
+    double mean = 0.0;
+    for (double x : v) mean += x / static_cast<double>(v.size());
+    double ss = 0.0;
+    for (double x : v) ss += (x - mean) * (x - mean);
+    result->std_error[i] = std::sqrt(ss / static_cast<double>(v.size() - 1));
+    std::sort(v.begin(), v.end());
+    result->ci95_low[i] = Quantile(v, 0.025);
+    result->ci95_high[i] = Quantile(v, 0.975);
+  }
+}
+
+BootstrapResult Bootstrap(const std::vector<Experiment>& experiments, const Layout& layout,
+                          const std::vector<double>& values, const std::vector<std::vector<std::vector<double>>>& model,
+                          const std::vector<std::vector<double>>& rho, int replicates, const FitSettings& settings) {
+  BootstrapResult result;
+  const BootstrapSetup setup = PrepareBootstrap(experiments, layout, values, model, rho, settings);
+  result.block_length = setup.block_length;
   // Per replicate: the fitted values, or empty where its fit failed or did not converge.
   std::vector<std::vector<double>> fitted(static_cast<size_t>(replicates));
   std::vector<char> ran(static_cast<size_t>(replicates), 0);  // not vector<bool>: threads write apart
-  auto replicate = [&](size_t b) {
-    std::mt19937_64 rng(b + 1);
-    std::vector<Experiment> data = experiments;
-    for (size_t e = 0; e < data.size(); ++e)
-      for (size_t h = 0; h < data[e].histories.size(); ++h) {
-        const std::vector<double>& r = residuals[e][h];
-        const int n = static_cast<int>(r.size()), length = result.block_length[e][h];
-        std::uniform_int_distribution<int> start(0, n - 1);
-        std::vector<double>& y = data[e].histories[h].value;
-        for (int i = 0; i < n;) {
-          const int first = start(rng);
-          for (int k = 0; k < length && i < n; ++k, ++i) y[i] = model[e][h][i] + r[(first + k) % n];
-        }
-      }
-    LocalSolve solve = SolveLocally(data, at_optimum, one, nullptr);
-    if (!solve.failure.empty() || !solve.converged) return;
-    for (size_t i = 0; i < values.size(); ++i) fitted[b].push_back(solve.fit->Physical(i));
-  };
   std::atomic<size_t> next{0};
   std::mutex failure_mutex;
   std::exception_ptr failure;
@@ -89,7 +126,7 @@ BootstrapResult Bootstrap(const std::vector<Experiment>& experiments, const Layo
     for (size_t b = next++; b < fitted.size(); b = next++) {
       if (settings.stop_requested != nullptr && settings.stop_requested->load()) return;
       try {
-        replicate(b);
+        fitted[b] = FitBootstrapReplicate(setup, b);
       } catch (...) {
         std::lock_guard<std::mutex> lock(failure_mutex);
         if (!failure) failure = std::current_exception();
@@ -109,29 +146,14 @@ BootstrapResult Bootstrap(const std::vector<Experiment>& experiments, const Layo
   for (std::thread& t : threads) t.join();
   if (failure) std::rethrow_exception(failure);
 
+  std::vector<std::vector<double>> done;
   for (size_t b = 0; b < fitted.size(); ++b) {
     if (!ran[b]) continue;
     ++result.replicates;
     result.failed += fitted[b].empty();
+    done.push_back(fitted[b]);
   }
-  result.std_error.assign(values.size(), kNotGiven);
-  result.ci95_low.assign(values.size(), kNotGiven);
-  result.ci95_high.assign(values.size(), kNotGiven);
-  for (size_t i = 0; i < values.size(); ++i) {
-    if (!layout.parameters[i].free) continue;
-    std::vector<double> v;
-    for (const std::vector<double>& f : fitted)
-      if (!f.empty()) v.push_back(f[i]);
-    if (v.size() < 2) continue;
-    double mean = 0.0;
-    for (double x : v) mean += x / static_cast<double>(v.size());
-    double ss = 0.0;
-    for (double x : v) ss += (x - mean) * (x - mean);
-    result.std_error[i] = std::sqrt(ss / static_cast<double>(v.size() - 1));
-    std::sort(v.begin(), v.end());
-    result.ci95_low[i] = Quantile(v, 0.025);
-    result.ci95_high[i] = Quantile(v, 0.975);
-  }
+  SummarizeBootstrap(layout, done, &result);
   return result;
 }
 

@@ -44,6 +44,32 @@ BootstrapResult Bootstrap(const std::vector<Experiment>& experiments, const Layo
                           const std::vector<double>& values, const std::vector<std::vector<std::vector<double>>>& model,
                           const std::vector<std::vector<double>>& rho, int replicates, const FitSettings& settings);
 
+// What every replicate shares: the experiments as fitted, each history's model values at
+// the optimum, its centred residuals and block length, the layout with its starts at the
+// optimum, and the settings of a replicate's local solve (one thread, one start, no scan).
+struct BootstrapSetup {
+  std::vector<Experiment> experiments;
+  Layout at_optimum;
+  std::vector<std::vector<std::vector<double>>> model, residuals;  // per experiment, history, sample
+  std::vector<std::vector<int>> block_length;                      // per experiment, history
+  FitSettings settings;
+};
+
+// Arguments as Bootstrap's.
+BootstrapSetup PrepareBootstrap(const std::vector<Experiment>& experiments, const Layout& layout,
+                                const std::vector<double>& values,
+                                const std::vector<std::vector<std::vector<double>>>& model,
+                                const std::vector<std::vector<double>>& rho, const FitSettings& settings);
+
+// Replicate b (0-based; its noise from a generator seeded with b + 1): its fitted values,
+// one per parameter of the layout, or empty where its fit failed or did not converge. The
+// same numbers in any process: a campaign's bootstrap tasks (campaign/) run one each.
+std::vector<double> FitBootstrapReplicate(const BootstrapSetup& setup, size_t b);
+
+// The standard errors and percentile intervals of the free parameters from the
+// replicates' values (empty entries: failed replicates, left out), into *result.
+void SummarizeBootstrap(const Layout& layout, const std::vector<std::vector<double>>& fitted, BootstrapResult* result);
+
 // The block length for n samples with lag-1 residual correlation rho (above).
 int BlockLength(int n, double rho);
 

@@ -503,4 +503,16 @@ Experiment ParseExperimentText(const std::string& text, const std::string& path)
   return experiment;
 }
 
+std::array<bool, kNumCoefficients> DefaultFreeSet(const std::vector<Experiment>& experiments,
+                                                  const std::array<bool, kNumCoefficients>& fallback) {
+  if (experiments.empty()) return fallback;
+  std::array<bool, kNumCoefficients> set{};
+  for (const Experiment& e : experiments) {
+    const std::array<bool, kNumCoefficients>& own = e.default_free ? *e.default_free : fallback;
+    for (int k = 0; k < kNumCoefficients; ++k) set[k] = set[k] || own[k];
+  }
+  return set;
+}
+
+
 }  // namespace cablefit

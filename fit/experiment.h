@@ -118,4 +118,9 @@ Experiment ReadExperimentFile(const std::string& path);
 // from disk. Throws InputError.
 Experiment ParseExperimentText(const std::string& text, const std::string& source_name);
 
+// The default free set of a fit of `experiments`: the union of each one's [fit] free, or of
+// `fallback` for one that gives none.
+std::array<bool, kNumCoefficients> DefaultFreeSet(const std::vector<Experiment>& experiments,
+                                                  const std::array<bool, kNumCoefficients>& fallback);
+
 }  // namespace cablefit

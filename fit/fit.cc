@@ -260,14 +260,17 @@ std::vector<LocalSolve> SolveFromEveryStart(const std::vector<Experiment>& exper
 
 }  // namespace
 
+std::vector<Experiment> ExperimentsAsFitted(const std::vector<Experiment>& experiments, const FitSettings& settings) {
+  return WithFrozenSteps(experiments, MakeLayout(experiments, settings), settings.starts);
+}
+
 FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& settings) {
   const auto start_time = std::chrono::steady_clock::now();
   if (experiments_in.empty()) throw InputError("fit: no experiment given");
   if (settings.starts < 1) throw InputError("fit: starts = " + std::to_string(settings.starts) + ": at least 1");
   CheckNamesAreDistinct(experiments_in);
   // The layout depends on the case files' coefficients and the histories, not on the steps.
-  const std::vector<Experiment> experiments =
-      WithFrozenSteps(experiments_in, MakeLayout(experiments_in, settings), settings.starts);
+  const std::vector<Experiment> experiments = ExperimentsAsFitted(experiments_in, settings);
   const Layout layout = MakeLayout(experiments, settings);
   FitResult result;
   result.warnings = layout.warnings;

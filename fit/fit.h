@@ -176,4 +176,10 @@ struct FitResult {
 // the start, lower > upper), naming the parameter.
 FitResult Fit(const std::vector<Experiment>& experiments, const FitSettings& settings);
 
+// The experiments as Fit() integrates them: an explicit scheme's step frozen at a
+// fraction of its stable step at the start values (fit.cc says why and how much). A
+// replicate of a fit run in another process (a campaign's bootstrap task) starts from
+// these, so that it integrates as the fit did.
+std::vector<Experiment> ExperimentsAsFitted(const std::vector<Experiment>& experiments, const FitSettings& settings);
+
 }  // namespace cablefit

@@ -22,6 +22,9 @@ packages=(
   python3-jsonschema    # the report test checks metrics.json against docs/metrics.schema.json
   clang                 # the sanitizer tree (scripts/sanitizer-tree.sh): twice as fast as GCC there, and libFuzzer
   libclang-rt-14-dev    # libFuzzer, ASan and UBSan runtimes (libclang_rt.fuzzer-x86_64.a)
+  slurm-wlm             # campaigns as job arrays: the test command starts a single-node Slurm
+  munge                 # Slurm's authentication, for that single node
+  parallel              # campaigns with GNU parallel (DIR/parallel.sh), and its test
 )
 
 missing=()

@@ -9,6 +9,7 @@
 #include <charconv>
 #include <ctime>
 #include <filesystem>
+#include <set>
 #include <stdexcept>
 #include <string_view>
 #include <vector>
@@ -223,12 +224,13 @@ class Hdf5Writer {
   // A float64 dataset of the given shape from row-major data, with `units` and
   // `description` attributes.
   void Dataset(hid_t loc, const std::string& name, const std::vector<hsize_t>& dims,
-               const double* row_major, const char* units, const std::string& description) const {
+               const double* row_major, const char* units, const std::string& description,
+               hid_t lcpl = H5P_DEFAULT, hid_t dcpl = H5P_DEFAULT) const {
     Handle space(Check(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
                        "create the dataspace of " + name),
                  H5Sclose);
-    Handle dataset(Check(H5Dcreate2(loc, name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT,
-                                    H5P_DEFAULT, H5P_DEFAULT),
+    Handle dataset(Check(H5Dcreate2(loc, name.c_str(), H5T_IEEE_F64LE, space.get(), lcpl,
+                                    dcpl, H5P_DEFAULT),
                          "create dataset " + name),
                    H5Dclose);
     hsize_t count = 1;
@@ -447,6 +449,56 @@ void WriteResultsHdf5(const std::vector<ResultGroup>& results, const std::string
         Handle subgroup(sub, H5Gclose);
         w.Series(subgroup.get(), x.name, x.values, x.unit.c_str(), x.description);
       }
+    }
+  });
+}
+
+void WriteTablesHdf5(const std::string& path, const std::vector<std::pair<std::string, std::string>>& root_attributes,
+                     const std::vector<TableDataset>& datasets) {
+  for (const TableDataset& d : datasets) {
+    size_t count = 1;
+    for (size_t n : d.dims) count *= n;
+    if (d.path.empty() || d.path.front() == '/' || d.path.back() == '/')
+      throw std::invalid_argument("dataset path '" + d.path + "' is empty or starts or ends with '/'");
+    if (d.strings.empty() && count != d.values.size())
+      throw std::invalid_argument("dataset " + d.path + ": " + std::to_string(d.values.size()) + " values for " +
+                                  std::to_string(count) + " elements");
+  }
+  WriteHdf5Atomically(path, [&](const Hdf5Writer& w, hid_t file) {
+    for (const auto& [key, value] : root_attributes) w.StringAttribute(file, key, value);
+    // No modification times in the objects' headers, so that equal tables give equal bytes.
+    Handle lcpl(w.Check(H5Pcreate(H5P_LINK_CREATE), "create a link property list"), H5Pclose);
+    w.Check(H5Pset_create_intermediate_group(lcpl.get(), 1), "set intermediate group creation");
+    Handle dcpl(w.Check(H5Pcreate(H5P_DATASET_CREATE), "create a dataset property list"), H5Pclose);
+    w.Check(H5Pset_obj_track_times(dcpl.get(), 0), "turn off time tracking");
+    Handle gcpl(w.Check(H5Pcreate(H5P_GROUP_CREATE), "create a group property list"), H5Pclose);
+    w.Check(H5Pset_obj_track_times(gcpl.get(), 0), "turn off time tracking");
+    std::set<std::string> groups;
+    for (const TableDataset& d : datasets) {
+      for (size_t slash = d.path.find('/'); slash != std::string::npos; slash = d.path.find('/', slash + 1)) {
+        const std::string group = d.path.substr(0, slash);
+        if (!groups.insert(group).second) continue;
+        Handle created(w.Check(H5Gcreate2(file, group.c_str(), H5P_DEFAULT, gcpl.get(), H5P_DEFAULT),
+                               "create group " + group),
+                       H5Gclose);
+      }
+      if (d.strings.empty()) {
+        const std::vector<hsize_t> dims(d.dims.begin(), d.dims.end());
+        w.Dataset(file, d.path, dims, d.values.data(), d.unit.c_str(), d.description, lcpl.get(), dcpl.get());
+        continue;
+      }
+      Handle type(w.VariableStringType(), H5Tclose);
+      const hsize_t dims[1] = {d.strings.size()};
+      Handle space(w.Check(H5Screate_simple(1, dims, nullptr), "create the dataspace of " + d.path), H5Sclose);
+      Handle dataset(w.Check(H5Dcreate2(file, d.path.c_str(), type.get(), space.get(), lcpl.get(), dcpl.get(),
+                                        H5P_DEFAULT),
+                             "create dataset " + d.path),
+                     H5Dclose);
+      std::vector<const char*> data;
+      for (const std::string& text : d.strings) data.push_back(text.c_str());
+      w.Check(H5Dwrite(dataset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), "write dataset " + d.path);
+      w.StringAttribute(dataset.get(), "units", d.unit);
+      w.StringAttribute(dataset.get(), "description", d.description);
     }
   });
 }

@@ -64,6 +64,24 @@ void WriteResultsHdf5(const std::vector<ResultGroup>& results, const std::string
                       const std::string& command_line = "",
                       const std::vector<std::pair<std::string, std::string>>& root_attributes = {});
 
+// A dataset of a file of tables (WriteTablesHdf5): float64 of shape `dims` from row-major
+// `values`, or, where `strings` is not empty, a 1-D array of those strings; `path` names it
+// ("fits/payout/value"), its groups created as needed.
+struct TableDataset {
+  std::string path;
+  std::vector<size_t> dims;
+  std::vector<double> values;
+  std::vector<std::string> strings;
+  std::string unit;  // the `units` attribute ("1" for a dimensionless number, "" for text)
+  std::string description;
+};
+
+// Writes the datasets and the root's string attributes atomically, with no time stamps in
+// the file: the same arguments give the same bytes (a campaign's merged result, whatever
+// ran its tasks). Errors as WriteResultHdf5.
+void WriteTablesHdf5(const std::string& path, const std::vector<std::pair<std::string, std::string>>& root_attributes,
+                     const std::vector<TableDataset>& datasets);
+
 // A label as an HDF5 link name: '/' (the path separator) becomes '_', and an empty or "."
 // name becomes "_". Two labels that map to one name (a/b and a_b) are told apart by the
 // caller (fit/fit_output.cc appends " (2)", ...).

@@ -102,11 +102,11 @@ cablefit_test_group(readers_test
   LIBS cablefit_fit)
 # The fit's active set and time-shift bounds, Student's t and the intervals, the numeric
 # Jacobian, one model path (fit.h5 holds the fitted model's numbers), fit.json round trips,
-# the goodness-of-fit checks.
+# the goodness-of-fit checks, campaigns in process.
 cablefit_test_group(fit_unit_test
   FILES fit_numeric_test fit_bounds_test student_t_test model_path_test fit_json_test goodness_of_fit_test time_shift_scan_test
-        multi_start_test
-  LIBS cablefit_fit nlohmann_json::nlohmann_json COST 100)
+        multi_start_test campaign_test
+  LIBS cablefit_fit cablefit_campaign nlohmann_json::nlohmann_json COST 100)
 cablefit_test_group(fit_test FILES fit_test fit_synthetic_test fit_coverage_test clock_offset_test multi_start_fit_test
   LIBS cablefit_fit nlohmann_json::nlohmann_json SLOW COST 200)
 # The validation metrics one by one, CompareHistories, the handbook, the report, the
@@ -128,4 +128,14 @@ if(CABLEFIT_SLOW_TESTS)
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_browser_check.py
       --cablefit $<TARGET_FILE:cablefit> --source ${CABLEFIT_SOURCE_DIR} --out ${PROJECT_BINARY_DIR}/report_browser_out)
   set_tests_properties(report_browser PROPERTIES LABELS report_browser_slow TIMEOUT 600)
+endif()
+# Campaigns on a real scheduler: the bundled campaign as a loop, with GNU parallel and as a
+# Slurm job array on a single-node Slurm the script starts (munged, slurmctld, slurmd as
+# root), the three merges byte for byte, and a SIGKILLed task resubmitted
+# (tests/campaign_slurm_test.sh). It fails, not skips, where Slurm cannot start.
+if(CABLEFIT_SLOW_TESTS)
+  add_test(NAME campaign_slurm
+    COMMAND /bin/bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign_slurm_test.sh $<TARGET_FILE:cablefit> ${CABLEFIT_SOURCE_DIR}
+      ${PROJECT_BINARY_DIR}/campaign_slurm_out)
+  set_tests_properties(campaign_slurm PROPERTIES LABELS campaign_slurm_slow TIMEOUT 300 COST 150)
 endif()

@@ -341,6 +341,16 @@ std::map<std::string, Preparation> Preparations() {
   // ---- reports
   p["B58"] = {[](W w) { fs::create_directory(w / "not_a_fit"); }};
   p["B59"] = {[](W w) { fs::create_directory(w / "broken_fit"); w.Write("broken_fit/fit.json", "{\"format\": \"cablefit-fit\", "); }};
+  // Campaign files (docs/campaigns.md).
+  const std::string campaign = "[campaign]\nname = \"c\"\n\n";
+  const std::string sweep = "[[sweep]]\nname = \"s\"\ncase = \"case.toml\"\n";
+  p["B80"] = {[=](W w) { w.Write("campaign.toml", campaign + "[[fit]]\nname = \"a\"\nexperiments = [\"nope.toml\"]\n"); }};
+  p["B81"] = {[=](W w) { w.Write("campaign.toml", campaign + sweep + "key = \"sphere.Cx\"\nvalues = [0.5]\n"); }};
+  p["B82"] = {[=](W w) { w.Write("campaign.toml", campaign + sweep + "key = \"sphere.CD\"\nvalues = []\n"); }};
+  p["B83"] = {[=](W w) {
+    w.Write("campaign.toml", campaign + sweep + "key = \"sphere.CD\"\nvalues = [0.5]\n\n" + sweep +
+                                 "key = \"cable.Cn\"\nvalues = [1.0]\n");
+  }};
   return p;
 }
 

@@ -1,0 +1,92 @@
+// cablefit campaign plan|run|status|merge: the command line over campaign/ (docs/campaigns.md).
+#include <linux/limits.h>
+#include <unistd.h>
+
+#include <iostream>
+#include <string>
+
+#include "apps/command_line.h"
+#include "apps/commands.h"
+#include "apps/interrupt.h"
+#include "campaign/campaign_merge.h"
+#include "campaign/campaign_plan.h"
+#include "campaign/campaign_spec.h"
+#include "campaign/campaign_task.h"
+#include "src/error.h"
+
+namespace cablefit::app {
+namespace {
+
+// The light `cablefit` beside this executable: what the launchers call.
+std::string CablefitExecutable() {
+  char self[PATH_MAX + 1];
+  const ssize_t length = readlink("/proc/self/exe", self, PATH_MAX);
+  if (length <= 0) throw IoError("cannot find this executable (/proc/self/exe)");
+  self[length] = '\0';
+  const std::string path(self);
+  return path.substr(0, path.rfind('/') + 1) + "cablefit";
+}
+
+// "1-3,5,9": the ids as Slurm's --array list.
+std::string ArrayList(const std::vector<int>& ids) {
+  std::string list;
+  for (size_t i = 0; i < ids.size();) {
+    size_t j = i;
+    while (j + 1 < ids.size() && ids[j + 1] == ids[j] + 1) ++j;
+    list += (list.empty() ? "" : ",") + std::to_string(ids[i]) + (j > i ? "-" + std::to_string(ids[j]) : "");
+    i = j + 1;
+  }
+  return list;
+}
+
+}  // namespace
+
+int RunCampaign(const CampaignOptions& options, const std::string&) {
+  if (options.action == "plan") {
+    const CampaignSpec spec = ReadCampaignFile(options.campaign_path);
+    PlanCampaign(spec, options.dir, CablefitExecutable());
+    const size_t tasks = ExpandTasks(spec).size();
+    std::cout << "planned " << tasks << " tasks of campaign " << spec.name << " in " << options.dir << "\n"
+              << "  run them:  sbatch " << options.dir << "/slurm.sh   or   bash " << options.dir << "/parallel.sh\n"
+              << "  then:      cablefit campaign merge " << options.dir << "\n";
+    return kExitOk;
+  }
+  if (options.action == "run") {
+    const StopOnInterrupt stop_on_interrupt;
+    const bool ran = RunCampaignTask(options.dir, options.task, options.quiet ? nullptr : &std::cout);
+    if (!options.quiet) std::cout << "task " << options.task << (ran ? ": done\n" : ": already done\n");
+    return kExitOk;
+  }
+  if (options.action == "status") {
+    const std::vector<TaskStatus> states = CampaignStatus(options.dir);
+    std::vector<int> unfinished;
+    int counts[4] = {0, 0, 0, 0};
+    for (const TaskStatus& s : states) {
+      ++counts[static_cast<int>(s.state)];
+      if (s.state != TaskState::kDone) unfinished.push_back(s.task.id);
+      if (!options.unfinished)
+        std::cout << s.task.id << "\t" << TaskStateName(s.state) << "\t" << s.task.name
+                  << (s.message.empty() ? "" : "\t" + s.message) << "\n";
+    }
+    if (options.unfinished) {
+      std::cout << ArrayList(unfinished) << "\n";
+    } else {
+      std::cout << counts[0] << " done, " << counts[1] << " running, " << counts[2] << " failed, " << counts[3]
+                << " missing of " << states.size() << "\n";
+    }
+    return unfinished.empty() ? kExitOk : kExitNumerical;
+  }
+  if (options.action == "merge") {
+    const MergeSummary summary = MergeCampaign(options.dir);
+    if (!options.quiet)
+      std::cout << "merged " << summary.done << " of " << summary.tasks << " tasks into " << options.dir
+                << "/merged (campaign.json, campaign.csv, campaign.h5, index.html)\n";
+    for (const TaskStatus& s : summary.unfinished)
+      std::cerr << "cablefit: warning: task " << s.task.id << " (" << s.task.name << ") is " << TaskStateName(s.state)
+                << (s.message.empty() ? "" : ": " + s.message) << "; the merged results leave it out\n";
+    return summary.unfinished.empty() ? kExitOk : kExitNumerical;
+  }
+  throw UsageError("campaign: no action (plan, run, status or merge)");
+}
+
+}  // namespace cablefit::app
