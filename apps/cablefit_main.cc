@@ -178,7 +178,7 @@ CLI::App* AddCampaignCommand(CLI::App* app, CampaignOptions* options) {
   CLI::App* status = command->add_subcommand("status", "Each task: done, running, failed or missing");
   status->add_option("DIR", options->dir, "Campaign directory")->required();
   status->add_flag("--unfinished", options->unfinished,
-                   "Print only the unfinished tasks' ids as an array list (sbatch --array=$(...))");
+                   "Print only the missing and failed tasks' ids, as an array list (sbatch --array=$(...)); nothing if none");
   CLI::App* merge = command->add_subcommand("merge", "Collect every done task into DIR/merged (JSON, CSV, HDF5, report)");
   merge->add_option("DIR", options->dir, "Campaign directory")->required();
   merge->add_flag("--quiet,-q", options->quiet, "No summary");

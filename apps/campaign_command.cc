@@ -7,7 +7,6 @@
 
 #include "apps/command_line.h"
 #include "apps/commands.h"
-#include "apps/interrupt.h"
 #include "campaign/campaign_merge.h"
 #include "campaign/campaign_plan.h"
 #include "campaign/campaign_spec.h"
@@ -33,7 +32,9 @@ std::string ArrayList(const std::vector<int>& ids) {
   for (size_t i = 0; i < ids.size();) {
     size_t j = i;
     while (j + 1 < ids.size() && ids[j + 1] == ids[j] + 1) ++j;
-    list += (list.empty() ? "" : ",") + std::to_string(ids[i]) + (j > i ? "-" + std::to_string(ids[j]) : "");
+    if (!list.empty()) list += ',';
+    list += std::to_string(ids[i]);
+    if (j > i) list.append("-").append(std::to_string(ids[j]));
     i = j + 1;
   }
   return list;
@@ -52,29 +53,31 @@ int RunCampaign(const CampaignOptions& options, const std::string&) {
     return kExitOk;
   }
   if (options.action == "run") {
-    const StopOnInterrupt stop_on_interrupt;
+    // No SIGINT/SIGTERM handler here (fit's writes the best parameters so far): a task
+    // that is stopped (Ctrl-C, scancel, Slurm's time limit) must end at once and leave
+    // nothing that looks finished, so that a resubmission runs it whole.
     const bool ran = RunCampaignTask(options.dir, options.task, options.quiet ? nullptr : &std::cout);
     if (!options.quiet) std::cout << "task " << options.task << (ran ? ": done\n" : ": already done\n");
     return kExitOk;
   }
   if (options.action == "status") {
     const std::vector<TaskStatus> states = CampaignStatus(options.dir);
-    std::vector<int> unfinished;
+    std::vector<int> resubmit;  // missing or failed: a running task is left to finish
     int counts[4] = {0, 0, 0, 0};
     for (const TaskStatus& s : states) {
       ++counts[static_cast<int>(s.state)];
-      if (s.state != TaskState::kDone) unfinished.push_back(s.task.id);
+      if (s.state == TaskState::kMissing || s.state == TaskState::kFailed) resubmit.push_back(s.task.id);
       if (!options.unfinished)
         std::cout << s.task.id << "\t" << TaskStateName(s.state) << "\t" << s.task.name
                   << (s.message.empty() ? "" : "\t" + s.message) << "\n";
     }
     if (options.unfinished) {
-      std::cout << ArrayList(unfinished) << "\n";
+      if (!resubmit.empty()) std::cout << ArrayList(resubmit) << "\n";  // nothing at all when none
     } else {
       std::cout << counts[0] << " done, " << counts[1] << " running, " << counts[2] << " failed, " << counts[3]
                 << " missing of " << states.size() << "\n";
     }
-    return unfinished.empty() ? kExitOk : kExitNumerical;
+    return counts[static_cast<int>(TaskState::kDone)] == static_cast<int>(states.size()) ? kExitOk : kExitNumerical;
   }
   if (options.action == "merge") {
     const MergeSummary summary = MergeCampaign(options.dir);

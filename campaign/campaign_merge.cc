@@ -12,6 +12,7 @@
 
 #include "fit/bootstrap.h"
 #include "fit/parameter_layout.h"
+#include "reports/figures.h"
 #include "src/atomic_file.h"
 #include "src/error.h"
 #include "src/result_writer.h"
@@ -25,7 +26,9 @@ using json = nlohmann::json;
 
 double Value(const json& j) { return j.is_number() ? j.get<double>() : kNotGiven; }
 json Number(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
-std::string Text(double x) { return std::isfinite(x) ? FormatDouble(x) : ""; }
+std::string Text(double x) { return std::isfinite(x) ? FormatDouble(x) : ""; }  // exact: the CSV's
+// For people (the report): 6 significant digits, "-" for none.
+std::string Shown(double x) { return std::isfinite(x) ? FormatNumber(x, 6) : std::string("-"); }
 
 std::string CsvField(const std::string& text) {
   if (text.find_first_of(",\"\n") == std::string::npos) return text;
@@ -47,6 +50,51 @@ json ReadResult(const std::string& path) {
   } catch (const json::exception& e) {
     throw InputError(path + ": malformed task result: " + e.what());
   }
+}
+
+// A figure inlined in the report, or nothing where it has nothing to draw (a summary
+// that does not move over the grid is in the table).
+std::string Svg(const Figure& figure, const std::string& id) {
+  if (figure.series.empty()) return "";
+  return "<figure>" + SvgWithUniqueIds(RenderSvg(figure), id) + "</figure>\n";
+}
+
+// The replicates' empirical distribution function, as steps, with the fit's value.
+Figure BootstrapFigure(const std::string& parameter, const std::string& unit, std::vector<double> v, double fitted) {
+  std::sort(v.begin(), v.end());
+  Figure f;
+  f.title = parameter + ": bootstrap replicates";
+  f.x_label = parameter.substr(0, parameter.find(' ')) + " (" + unit + ")";
+  f.y_label = "fraction of replicates at or below";
+  FigureSeries steps{"replicates", SeriesStyle::kFitted, {}, {}};
+  for (size_t i = 0; i < v.size(); ++i) {
+    steps.x.insert(steps.x.end(), {v[i], v[i]});
+    steps.y.insert(steps.y.end(), {double(i) / double(v.size()), double(i + 1) / double(v.size())});
+  }
+  f.series.push_back(steps);
+  if (std::isfinite(fitted)) f.series.push_back({"the fit's value", SeriesStyle::kData, {fitted, fitted}, {0.0, 1.0}});
+  return f;
+}
+
+// A sweep's summary over its grid (sorted); none where it does not move.
+Figure SweepFigure(const std::string& key, const std::string& item, const std::string& unit, std::vector<double> x,
+                   std::vector<double> y) {
+  std::vector<size_t> order(x.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return x[a] < x[b]; });
+  Figure f;
+  f.title = item + " over " + key;
+  f.x_label = key;
+  f.y_label = item + " (" + unit + ")";
+  FigureSeries s{"simulated", SeriesStyle::kFitted, {}, {}};
+  double lo = INFINITY, hi = -INFINITY;
+  for (size_t k : order) {
+    s.x.push_back(x[k]);
+    s.y.push_back(y[k]);
+    if (std::isfinite(y[k])) lo = std::min(lo, y[k]), hi = std::max(hi, y[k]);
+  }
+  if (x.size() >= 2 && hi > lo) f.series.push_back(s);
+  return f;
 }
 
 struct Row {
@@ -71,13 +119,16 @@ std::vector<double> GridDerivative(const std::vector<double>& x, const std::vect
   return slope;
 }
 
-MergeSummary MergeCampaign(const std::string& dir) {
+namespace {
+
+MergeSummary Merge(const std::string& dir) {
   const CampaignManifest manifest = ReadManifest(dir);
   const std::vector<TaskStatus> states = CampaignStatus(dir);
   MergeSummary summary;
   summary.tasks = static_cast<int>(states.size());
   std::map<std::string, json> fits;           // by fit name
   std::map<std::string, json> replicates;     // by fit name: list of results
+  std::map<std::string, json> starts;         // by fit name: its start tasks' outcomes
   std::map<std::string, json> predictions;    // by predict name
   std::map<std::string, json> sweeps;         // by sweep name
   std::vector<Row> rows;
@@ -90,8 +141,10 @@ MergeSummary MergeCampaign(const std::string& dir) {
       continue;
     }
     ++summary.done;
-    const json r = ReadResult(TaskDirectory(dir, t) + "/result.json");
+    const std::string path = TaskDirectory(dir, t) + "/result.json";
+    const json r = ReadResult(path);
     const std::string kind = TaskKindName(t.kind);
+    try {
     switch (t.kind) {
       case TaskKind::kFit:
         fits[t.group] = r;
@@ -101,12 +154,17 @@ MergeSummary MergeCampaign(const std::string& dir) {
                             Value(p.at("std_error")), Value(p.at("ci95_low")), Value(p.at("ci95_high")),
                             p.at("unit").get<std::string>()});
         break;
+      case TaskKind::kStart:
+        starts[t.group].push_back(r);
+        rows.push_back({t.id, t.name, kind, t.group, "negative_log_likelihood", kNotGiven,
+                        Value(r.at("negative_log_likelihood")), kNotGiven, kNotGiven, kNotGiven, "1"});
+        break;
       case TaskKind::kBootstrap: {
         replicates[t.group].push_back(r);
         const json& names = r.at("parameters");
         for (size_t i = 0; i < names.size(); ++i)
-          if (r.at("free")[i].get<bool>())
-            rows.push_back({t.id, t.name, kind, t.group, names[i].get<std::string>(), kNotGiven, Value(r.at("values")[i]),
+          if (r.at("free").at(i).get<bool>())
+            rows.push_back({t.id, t.name, kind, t.group, names.at(i).get<std::string>(), kNotGiven, Value(r.at("values").at(i)),
                           kNotGiven, kNotGiven, kNotGiven, ""});
         break;
       }
@@ -122,14 +180,18 @@ MergeSummary MergeCampaign(const std::string& dir) {
       case TaskKind::kSweep:
         sweeps[t.group].push_back(r);
         for (const json& entry : r.at("summary"))
-          rows.push_back({t.id, t.name, kind, t.group, entry[0].get<std::string>(), Value(r.at("value")), Value(entry[1]),
-                          kNotGiven, kNotGiven, kNotGiven, entry[2].get<std::string>()});
+          rows.push_back({t.id, t.name, kind, t.group, entry.at(0).get<std::string>(), Value(r.at("value")), Value(entry.at(1)),
+                          kNotGiven, kNotGiven, kNotGiven, entry.at(2).get<std::string>()});
         break;
+    }
+    } catch (const json::exception& e) {
+      throw InputError(path + ": malformed task result: " + e.what());
     }
   }
 
   // The bootstrap's summaries, by fit/bootstrap.h's own rule.
   json fits_json = json::object();
+  std::map<std::string, std::vector<std::vector<double>>> replicate_values;  // per fit: per replicate (empty: failed)
   std::vector<TableDataset> datasets;
   for (auto& [name, fit] : fits) {
     json entry = fit;
@@ -159,16 +221,24 @@ MergeSummary MergeCampaign(const std::string& dir) {
       std::vector<double> matrix;
       int converged = 0;
       for (const json& r : replicates[name]) {
+        if (r.at("parameters").get<std::vector<std::string>>() != parameter_names)
+          throw InputError(dir + ": bootstrap replicate " + std::to_string(r.at("replicate").get<int>()) + " of " +
+                           name + " has other parameters than its fit");
         std::vector<double> v;
         if (r.at("converged").get<bool>()) {
           ++converged;
           for (const json& x : r.at("values")) v.push_back(Value(x));
+          if (v.size() != parameter_names.size())
+            throw InputError(dir + ": bootstrap replicate " + std::to_string(r.at("replicate").get<int>()) + " of " +
+                             name + " has " + std::to_string(v.size()) + " values for " +
+                             std::to_string(parameter_names.size()) + " parameters");
         }
         for (size_t i = 0; i < parameter_names.size(); ++i) matrix.push_back(v.empty() ? kNotGiven : v[i]);
         fitted.push_back(v);
       }
       BootstrapResult b;
       SummarizeBootstrap(layout, fitted, &b);
+      replicate_values[name] = fitted;
       json summary_json = {{"replicates", replicates[name].size()}, {"converged", converged}, {"std_error", json::array()},
                            {"ci95_low", json::array()}, {"ci95_high", json::array()}};
       for (size_t i = 0; i < parameter_names.size(); ++i) {
@@ -189,6 +259,13 @@ MergeSummary MergeCampaign(const std::string& dir) {
       datasets.push_back({g + "bootstrap/ci95_high", {parameter_names.size()}, b.ci95_high, {}, "various (see unit)",
                           "replicates' 97.5% quantile"});
     }
+    if (starts.count(name)) {
+      json list = json::array();
+      for (const json& o : starts[name])
+        list.push_back({{"negative_log_likelihood", o.at("negative_log_likelihood")}, {"converged", o.at("converged")},
+                        {"iterations", o.at("iterations")}, {"failure", o.at("failure")}});
+      entry["start_outcomes"] = list;
+    }
     fits_json[name] = entry;
   }
 
@@ -196,14 +273,14 @@ MergeSummary MergeCampaign(const std::string& dir) {
   for (auto& [name, points] : sweeps) {
     std::vector<double> x;
     for (const json& p : points) x.push_back(Value(p.at("value")));
-    json entry = {{"key", points[0].at("key")}, {"values", x}, {"summaries", json::object()}};
+    json entry = {{"key", points.at(0).at("key")}, {"values", x}, {"summaries", json::object()}};
     const std::string g = "sweeps/" + name + "/";
-    datasets.push_back({g + "value", {x.size()}, x, {}, "as the case file's key", points[0].at("key").get<std::string>()});
-    for (size_t k = 0; k < points[0].at("summary").size(); ++k) {
-      const std::string item = points[0].at("summary")[k][0].get<std::string>();
-      const std::string unit = points[0].at("summary")[k][2].get<std::string>();
+    datasets.push_back({g + "value", {x.size()}, x, {}, "as the case file's key", points.at(0).at("key").get<std::string>()});
+    for (size_t k = 0; k < points.at(0).at("summary").size(); ++k) {
+      const std::string item = points.at(0).at("summary").at(k).at(0).get<std::string>();
+      const std::string unit = points.at(0).at("summary").at(k).at(2).get<std::string>();
       std::vector<double> y, elasticity;
-      for (const json& p : points) y.push_back(Value(p.at("summary")[k][1]));
+      for (const json& p : points) y.push_back(Value(p.at("summary").at(k).at(1)));
       const std::vector<double> slope = GridDerivative(x, y);
       for (size_t i = 0; i < x.size(); ++i) elasticity.push_back(y[i] != 0.0 ? x[i] / y[i] * slope[i] : kNotGiven);
       json s = {{"unit", unit}, {"value", json::array()}, {"derivative", json::array()}, {"elasticity", json::array()}};
@@ -272,7 +349,7 @@ MergeSummary MergeCampaign(const std::string& dir) {
               (s.message.empty() ? "" : " (" + Html(s.message) + ")") + "</li>\n";
     html += "</ul>\n";
   }
-  auto cell = [](double x) { return "<td>" + (std::isfinite(x) ? FormatDouble(x) : std::string("-")) + "</td>"; };
+  auto cell = [](double x) { return "<td>" + Shown(x) + "</td>"; };
   for (auto& [name, fit] : fits_json.items()) {
     html += "<h2>Fit " + Html(name) + "</h2>\n<p>" + (fit.at("converged").get<bool>() ? "converged" : "<span class=\"bad\">did not converge</span>") +
             "</p>\n<table><tr><th>parameter</th><th>value</th><th>std error</th><th>95% interval</th>";
@@ -280,22 +357,34 @@ MergeSummary MergeCampaign(const std::string& dir) {
     if (bootstrap) html += "<th>bootstrap std error</th><th>bootstrap 95% interval</th>";
     html += "</tr>\n";
     for (size_t i = 0; i < fit.at("parameters").size(); ++i) {
-      const json& p = fit.at("parameters")[i];
+      const json& p = fit.at("parameters").at(i);
       if (!p.at("free").get<bool>()) continue;
       html += "<tr><td>" + Html(p.at("name").get<std::string>()) + "</td>" + cell(Value(p.at("value"))) +
-              cell(Value(p.at("std_error"))) + "<td>[" + Text(Value(p.at("ci95_low"))) + ", " + Text(Value(p.at("ci95_high"))) + "]</td>";
+              cell(Value(p.at("std_error"))) + "<td>[" + Shown(Value(p.at("ci95_low"))) + ", " + Shown(Value(p.at("ci95_high"))) + "]</td>";
       if (bootstrap) {
         const json& b = fit.at("bootstrap");
-        html += cell(Value(b.at("std_error")[i])) + "<td>[" + Text(Value(b.at("ci95_low")[i])) + ", " +
-                Text(Value(b.at("ci95_high")[i])) + "]</td>";
+        html += cell(Value(b.at("std_error").at(i))) + "<td>[" + Shown(Value(b.at("ci95_low").at(i))) + ", " +
+                Shown(Value(b.at("ci95_high").at(i))) + "]</td>";
       }
       html += "</tr>\n";
     }
     html += "</table>\n";
-    if (bootstrap)
+    if (bootstrap) {
       html += "<p>Bootstrap: " + std::to_string(fit.at("bootstrap").at("converged").get<int>()) + " of " +
               std::to_string(fit.at("bootstrap").at("replicates").get<int>()) +
               " replicates converged; fewer than a few hundred give rough quantiles.</p>\n";
+      const std::vector<std::vector<double>>& values = replicate_values[name];
+      for (size_t i = 0; i < fit.at("parameters").size(); ++i) {
+        const json& p = fit.at("parameters").at(i);
+        std::vector<double> v;
+        for (const std::vector<double>& r : values)
+          if (!r.empty() && std::isfinite(r.at(i))) v.push_back(r.at(i));
+        if (!p.at("free").get<bool>() || v.size() < 2) continue;
+        html += Svg(BootstrapFigure(p.at("name").get<std::string>(), p.at("unit").get<std::string>(), v,
+                                    Value(p.at("value"))),
+                    "bootstrap-" + name + "-" + std::to_string(i));
+      }
+    }
   }
   for (auto& [name, list] : predictions_json.items()) {
     html += "<h2>Prediction " + Html(name) + "</h2>\n<table><tr><th>history</th><th>RMS error</th><th>largest error</th>"
@@ -310,18 +399,36 @@ MergeSummary MergeCampaign(const std::string& dir) {
   for (auto& [name, sweep] : sweeps_json.items()) {
     html += "<h2>Sweep " + Html(name) + " over " + Html(sweep.at("key").get<std::string>()) +
             "</h2>\n<table><tr><th>summary</th><th>unit</th>";
-    for (const json& x : sweep.at("values")) html += "<th>" + Text(Value(x)) + "</th>";
+    for (const json& x : sweep.at("values")) html += "<th>" + Shown(Value(x)) + "</th>";
     html += "<th>elasticity (mid-grid)</th></tr>\n";
     for (auto& [item, s] : sweep.at("summaries").items()) {
       html += "<tr><td>" + Html(item) + "</td><td>" + Html(s.at("unit").get<std::string>()) + "</td>";
       for (const json& y : s.at("value")) html += cell(Value(y));
-      html += cell(Value(s.at("elasticity")[s.at("elasticity").size() / 2])) + "</tr>\n";
+      html += cell(Value(s.at("elasticity").at(s.at("elasticity").size() / 2))) + "</tr>\n";
     }
     html += "</table>\n";
+    int k = 0;
+    for (auto& [item, s] : sweep.at("summaries").items()) {
+      std::vector<double> x, y;
+      for (const json& v : sweep.at("values")) x.push_back(Value(v));
+      for (const json& v : s.at("value")) y.push_back(Value(v));
+      html += Svg(SweepFigure(sweep.at("key").get<std::string>(), item, s.at("unit").get<std::string>(), x, y),
+                  "sweep-" + name + "-" + std::to_string(k++));
+    }
   }
   html += "<p>Tables: campaign.csv, campaign.json and campaign.h5 beside this page.</p>\n</body></html>\n";
   WriteFileAtomically(out + "/index.html", html);
   return summary;
+}
+
+}  // namespace
+
+MergeSummary MergeCampaign(const std::string& dir) {
+  try {
+    return Merge(dir);
+  } catch (const nlohmann::json::exception& e) {  // a result that reads but does not fit the others
+    throw InputError(dir + ": the tasks' results do not fit together: " + e.what());
+  }
 }
 
 }  // namespace cablefit

@@ -27,7 +27,7 @@ constexpr const char* kManifestFormat = "cablefit-campaign-manifest";
 
 const std::map<std::string, TaskKind>& KindsByName() {
   static const std::map<std::string, TaskKind> kinds = {
-      {"fit", TaskKind::kFit}, {"sweep", TaskKind::kSweep}, {"bootstrap", TaskKind::kBootstrap}, {"predict", TaskKind::kPredict}};
+      {"start", TaskKind::kStart}, {"fit", TaskKind::kFit}, {"sweep", TaskKind::kSweep}, {"bootstrap", TaskKind::kBootstrap}, {"predict", TaskKind::kPredict}};
   return kinds;
 }
 
@@ -102,6 +102,7 @@ void AddInput(std::vector<CampaignInput>* inputs, std::set<std::string>* seen, c
 
 const char* TaskKindName(TaskKind kind) {
   switch (kind) {
+    case TaskKind::kStart: return "start";
     case TaskKind::kFit: return "fit";
     case TaskKind::kSweep: return "sweep";
     case TaskKind::kBootstrap: return "bootstrap";
@@ -124,6 +125,8 @@ std::vector<CampaignTask> ExpandTasks(const CampaignSpec& spec) {
     if (kind != TaskKind::kFit) t.name.append(".").append(std::to_string(index));
     tasks.push_back(t);
   };
+  for (const CampaignFit& f : spec.fits)
+    for (int k = 1; f.starts > 1 && k <= f.starts; ++k) add(TaskKind::kStart, f.name, k, f.name);
   for (const CampaignFit& f : spec.fits) add(TaskKind::kFit, f.name, 0, "");
   for (const CampaignSweep& s : spec.sweeps)
     for (size_t k = 0; k < s.values.size(); ++k) add(TaskKind::kSweep, s.name, static_cast<int>(k) + 1, "");

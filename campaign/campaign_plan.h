@@ -4,9 +4,10 @@
 //   DIR/slurm.sh        a Slurm job-array script: `sbatch DIR/slurm.sh`, one task per index
 //   DIR/parallel.sh     the same with GNU parallel (local cores, or --sshlogin machines)
 //   DIR/tasks/          each task's outputs, in a directory of its own (campaign_task.h)
-// Task ids run from 1: first every fit, then every sweep point, then the bootstrap
-// replicates and predictions, which use a fit's result (a task that finds its fit not yet
-// done runs it, under that fit task's lock, so tasks may run in any order).
+// Task ids run from 1: first the starts of every multi-start fit (one task per start),
+// then every fit (which gathers its starts' outcomes), then every sweep point, then the
+// bootstrap replicates and predictions, which use a fit's result. A task whose inputs are
+// not done runs them first, each under its own task's lock, so tasks may run in any order.
 #pragma once
 
 #include <string>
@@ -16,15 +17,15 @@
 
 namespace cablefit {
 
-enum class TaskKind { kFit, kSweep, kBootstrap, kPredict };
+enum class TaskKind { kStart, kFit, kSweep, kBootstrap, kPredict };
 
 struct CampaignTask {
   int id = 0;            // 1-based: the array index
-  std::string name;      // "fit.payout", "sweep.cd.2", "bootstrap.payout.1", "predict.x.1"
+  std::string name;      // "start.payout.3", "fit.payout", "sweep.cd.2", "bootstrap.payout.1", "predict.x.1"
   TaskKind kind = TaskKind::kFit;
   std::string group;     // the [[fit]], [[sweep]] or [[predict]] name
-  int index = 0;         // 1-based: sweep point, bootstrap replicate, predicted experiment
-  std::string fit;       // bootstrap and predict: the fit they use
+  int index = 0;         // 1-based: start, sweep point, bootstrap replicate, predicted experiment
+  std::string fit;       // start, bootstrap and predict: the fit they belong to or use
 };
 
 const char* TaskKindName(TaskKind kind);

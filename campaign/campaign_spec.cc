@@ -1,6 +1,7 @@
 // Reading and checking campaign files (see campaign_spec.h).
 #include "campaign/campaign_spec.h"
 
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <set>

@@ -11,6 +11,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include <nlohmann/json.hpp>
 
@@ -35,33 +36,42 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
-// An exclusive flock on a task's lock file for as long as this lives.
+// An exclusive flock on a task's lock file for as long as this lives (waits for another
+// process that holds it).
 class TaskLock {
  public:
-  TaskLock(const std::string& path, bool wait) {
+  explicit TaskLock(const std::string& path) {
     fd_ = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
     if (fd_ < 0) throw IoError("cannot open lock file " + path + ": " + std::strerror(errno));
     int status;
-    do status = flock(fd_, LOCK_EX | (wait ? 0 : LOCK_NB));
+    do status = flock(fd_, LOCK_EX);
     while (status != 0 && errno == EINTR);
-    held_ = status == 0;
-    if (!held_ && errno != EWOULDBLOCK) {
+    if (status != 0) {
       const int error = errno;
       close(fd_);
       throw IoError("cannot lock " + path + ": " + std::strerror(error));
     }
   }
-  ~TaskLock() {
-    if (fd_ >= 0) close(fd_);  // releases the lock
-  }
+  ~TaskLock() { close(fd_); }  // releases the lock
   TaskLock(const TaskLock&) = delete;
   TaskLock& operator=(const TaskLock&) = delete;
-  bool held() const { return held_; }
 
  private:
   int fd_ = -1;
-  bool held_ = false;
 };
+
+// Whether another process holds the task's lock (runs it), probed read-only so that a
+// read-only copy of a campaign directory can be inspected.
+bool LockedByAnother(const std::string& path) {
+  const int fd = open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return false;  // never run, or not here
+  int status;
+  do status = flock(fd, LOCK_SH | LOCK_NB);
+  while (status != 0 && errno == EINTR);
+  const bool locked = status != 0 && errno == EWOULDBLOCK;
+  close(fd);
+  return locked;
+}
 
 std::string LockPath(const std::string& dir, const CampaignTask& t) { return TaskDirectory(dir, t) + ".lock"; }
 std::string FailedPath(const std::string& dir, const CampaignTask& t) { return TaskDirectory(dir, t) + ".failed"; }
@@ -136,12 +146,46 @@ std::vector<std::vector<double>> ModelValuesAt(const Experiment& experiment, con
   return per_history;
 }
 
-json RunFitTask(const CampaignSpec& spec, const CampaignTask& task, const std::string& out, std::ostream* progress) {
+json StartOutcomeJson(const StartOutcome& o) {
+  json values = json::array();
+  for (double v : o.values) values.push_back(Number(v));
+  return {{"failure", o.failure}, {"converged", o.converged}, {"iterations", o.iterations},
+          {"negative_log_likelihood", Number(o.negative_log_likelihood)}, {"values", values}};
+}
+
+// A start task's outcome back (a non-finite L, written as null, is +inf).
+StartOutcome ReadStartOutcome(const std::string& path) {
+  std::ifstream in(path);
+  StartOutcome o;
+  try {
+    const json r = json::parse(in).at("result");
+    o.failure = r.at("failure").get<std::string>();
+    o.converged = r.at("converged").get<bool>();
+    o.iterations = r.at("iterations").get<int>();
+    const json& l = r.at("negative_log_likelihood");
+    o.negative_log_likelihood = l.is_number() ? l.get<double>() : std::numeric_limits<double>::infinity();
+    for (const json& v : r.at("values")) o.values.push_back(v.is_number() ? v.get<double>() : kNotGiven);
+  } catch (const json::exception& e) {
+    throw InputError(path + ": malformed start outcome: " + e.what());
+  }
+  return o;
+}
+
+json RunStartTask(const CampaignSpec& spec, const CampaignTask& task) {
+  const CampaignFit& f = FitOf(spec, task.fit);
+  const std::vector<Experiment> experiments = ReadExperiments(f.experiment_paths);
+  return StartOutcomeJson(SolveStart(experiments, SettingsOf(spec, f, experiments), task.index - 1));
+}
+
+// outcomes: a multi-start fit's, from its start tasks (empty: one start, solved here).
+json RunFitTask(const CampaignSpec& spec, const CampaignTask& task, const std::vector<StartOutcome>& outcomes,
+                const std::string& out, std::ostream* progress) {
   const CampaignFit& f = FitOf(spec, task.group);
   const std::vector<Experiment> experiments = ReadExperiments(f.experiment_paths);
   FitSettings settings = SettingsOf(spec, f, experiments);
   settings.progress = progress;
-  const FitResult result = Fit(experiments, settings);
+  const FitResult result =
+      outcomes.empty() ? Fit(experiments, settings) : FitFromStarts(experiments, settings, outcomes);
   WriteFitOutputs(out, result, experiments, "cablefit campaign run (task " + task.name + ")");
   // The model values the final residuals were computed from, for the bootstrap tasks: a
   // double simulation at the optimum agrees with them (the Jets' values) only to ~1e-12.
@@ -167,6 +211,9 @@ std::vector<std::vector<std::vector<double>>> RecordedModelValues(const std::str
         if (entry.at("experiment") != experiments[e].name || entry.at("label") != h.label)
           throw InputError(path + ": history " + std::to_string(k) + " is not " + experiments[e].name + "/" + h.label);
         model[e].push_back(entry.at("model_value").get<std::vector<double>>());
+        if (model[e].back().empty())
+          throw NumericalError("the fit's model could not be evaluated at its optimum (" + experiments[e].name +
+                               "): there is nothing to resample");
         if (model[e].back().size() != h.value.size())
           throw InputError(path + ": " + experiments[e].name + "/" + h.label + " has " +
                            std::to_string(model[e].back().size()) + " model values for " +
@@ -304,29 +351,52 @@ const CampaignTask& TaskById(const CampaignManifest& m, int id, const std::strin
 bool RunTask(const std::string& dir, const CampaignManifest& manifest, const CampaignSpec& spec, const CampaignTask& task,
              std::ostream* progress);
 
-// The directory of the fit task `name`, running it first if it is not done.
-std::string FitTaskDirectory(const std::string& dir, const CampaignManifest& manifest, const CampaignSpec& spec,
-                             const std::string& name, std::ostream* progress) {
-  for (const CampaignTask& t : manifest.tasks)
-    if (t.kind == TaskKind::kFit && t.group == name) {
-      if (RunTask(dir, manifest, spec, t, progress) && progress != nullptr)
-        *progress << "ran the fit task " << t.name << " first (it was not done)\n";
-      return TaskDirectory(dir, t);
-    }
-  throw InputError(dir + "/manifest.json: no fit task for " + name);
+// The task's .failed marker, with its message; a failure to write it must not hide the
+// task's own error.
+void RecordFailure(const std::string& dir, const CampaignTask& task, const std::string& message) {
+  try {
+    WriteFileAtomically(FailedPath(dir, task), message + "\n");
+  } catch (const std::exception&) {
+  }
 }
 
 bool RunTask(const std::string& dir, const CampaignManifest& manifest, const CampaignSpec& spec, const CampaignTask& task,
              std::ostream* progress) {
   if (IsDone(dir, task)) return false;
-  // The fit a dependent task uses, before this task's lock (never two locks at once).
+  // The tasks this one uses, done first, before this task's lock (never two locks at once).
+  // An input that failed (and is not being rerun) is not run again for every task that
+  // needs it: this one fails at once and says which to rerun.
   FitRecord record;
   std::string fit_dir;
-  if (task.kind == TaskKind::kBootstrap || task.kind == TaskKind::kPredict) {
-    fit_dir = FitTaskDirectory(dir, manifest, spec, task.fit, progress);
-    record = ReadFitJson(fit_dir + "/fit.json");
+  std::vector<StartOutcome> outcomes;  // a multi-start fit's, from its start tasks
+  try {
+    for (const CampaignTask& t : manifest.tasks) {
+      const bool input = (t.kind == TaskKind::kStart && task.kind == TaskKind::kFit && t.fit == task.group) ||
+                         (t.kind == TaskKind::kFit && (task.kind == TaskKind::kBootstrap || task.kind == TaskKind::kPredict) &&
+                          t.group == task.fit);
+      if (!input) continue;
+      std::error_code ec;
+      if (!IsDone(dir, t) && fs::exists(FailedPath(dir, t), ec) && !LockedByAnother(LockPath(dir, t))) {
+        std::ifstream in(FailedPath(dir, t));
+        std::string message;
+        std::getline(in, message);
+        throw NumericalError("task " + std::to_string(t.id) + " (" + t.name + "), which this one uses, failed: " +
+                             message + "; rerun it first: cablefit campaign run " + dir + " --task " +
+                             std::to_string(t.id));
+      }
+      if (RunTask(dir, manifest, spec, t, progress) && progress != nullptr)
+        *progress << "ran task " << t.id << " (" << t.name << ") first: this one uses it\n";
+      if (t.kind == TaskKind::kStart) outcomes.push_back(ReadStartOutcome(TaskDirectory(dir, t) + "/result.json"));
+      if (t.kind == TaskKind::kFit) {
+        fit_dir = TaskDirectory(dir, t);
+        record = ReadFitJson(fit_dir + "/fit.json");
+      }
+    }
+  } catch (const std::exception& e) {
+    RecordFailure(dir, task, e.what());
+    throw;
   }
-  const TaskLock lock(LockPath(dir, task), /*wait=*/true);
+  const TaskLock lock(LockPath(dir, task));
   if (IsDone(dir, task)) return false;  // another process finished it meanwhile
   const fs::path final_dir = TaskDirectory(dir, task);
   // (Appended, not "." + name: GCC 12's -Wrestrict misfires on the latter.)
@@ -340,7 +410,8 @@ bool RunTask(const std::string& dir, const CampaignManifest& manifest, const Cam
   try {
     json result;
     switch (task.kind) {
-      case TaskKind::kFit: result = RunFitTask(spec, task, temporary.string(), progress); break;
+      case TaskKind::kStart: result = RunStartTask(spec, task); break;
+      case TaskKind::kFit: result = RunFitTask(spec, task, outcomes, temporary.string(), progress); break;
       case TaskKind::kBootstrap: result = RunBootstrapTask(spec, task, record, fit_dir); break;
       case TaskKind::kPredict: result = RunPredictTask(spec, task, record); break;
       case TaskKind::kSweep: result = RunSweepTask(spec, task); break;
@@ -348,11 +419,17 @@ bool RunTask(const std::string& dir, const CampaignManifest& manifest, const Cam
     const json document = {{"task", task.name}, {"id", task.id}, {"kind", TaskKindName(task.kind)},
                            {"group", task.group}, {"index", task.index}, {"result", result}};
     WriteFileAtomically((temporary / "result.json").string(), document.dump(2) + "\n");
-    fs::rename(temporary, final_dir);
+    fs::rename(temporary, final_dir, ec);
+    if (ec) {
+      // Done meanwhile by a process whose lock this one could not see (a file system
+      // without shared locks): the same bytes, so this copy is dropped.
+      if (!IsDone(dir, task)) throw fs::filesystem_error("cannot rename", temporary, final_dir, ec);
+      fs::remove_all(temporary, ec);
+    }
     fs::remove(FailedPath(dir, task), ec);
   } catch (const std::exception& e) {
     fs::remove_all(temporary, ec);
-    WriteFileAtomically(FailedPath(dir, task), std::string(e.what()) + "\n");
+    RecordFailure(dir, task, e.what());
     throw;
   }
   return true;
@@ -380,6 +457,15 @@ bool RunCampaignTask(const std::string& dir, int id, std::ostream* progress) {
   if (IsDone(dir, task)) return false;
   CheckInputsUnchanged(manifest, dir);
   const CampaignSpec spec = ReadCampaignFile(manifest.campaign_path, /*read_inputs=*/false);
+  const std::vector<CampaignTask> expected = ExpandTasks(spec);
+  bool same = expected.size() == manifest.tasks.size();
+  for (size_t i = 0; same && i < expected.size(); ++i) {
+    const CampaignTask &a = expected[i], &b = manifest.tasks[i];
+    same = a.id == b.id && a.name == b.name && a.kind == b.kind && a.group == b.group && a.index == b.index && a.fit == b.fit;
+  }
+  if (!same)
+    throw InputError(dir + "/manifest.json: its tasks are not those of " + manifest.campaign_path +
+                     " (edited by hand, or planned by another version?): plan the campaign into a new directory");
   return RunTask(dir, manifest, spec, task, progress);
 }
 
@@ -392,8 +478,8 @@ std::vector<TaskStatus> CampaignStatus(const std::string& dir) {
     std::error_code ec;
     if (IsDone(dir, t)) {
       s.state = TaskState::kDone;
-    } else if (fs::exists(LockPath(dir, t), ec) && !TaskLock(LockPath(dir, t), /*wait=*/false).held()) {
-      s.state = TaskState::kRunning;
+    } else if (LockedByAnother(LockPath(dir, t))) {
+      s.state = IsDone(dir, t) ? TaskState::kDone : TaskState::kRunning;  // it may have finished meanwhile
     } else if (fs::exists(FailedPath(dir, t), ec)) {
       s.state = TaskState::kFailed;
       std::ifstream in(FailedPath(dir, t));

@@ -7,7 +7,9 @@
 // the run), so that the same task gives the same bytes wherever it runs. While it runs it
 // holds an flock on DIR/tasks/<task dir>.lock; a failure leaves DIR/tasks/<task dir>.failed
 // with the message (removed when a later run succeeds). The kinds:
-//   fit        `cablefit fit` of the [[fit]]'s experiments: fit.json, fit.h5 and result.json;
+//   start      start k of a multi-start fit (fit/fit.h SolveStart): its outcome;
+//   fit        `cablefit fit` of the [[fit]]'s experiments: fit.json, fit.h5 and result.json
+//              (with several starts, from its start tasks' outcomes: FitFromStarts);
 //   bootstrap  replicate b of that fit (fit/bootstrap.h, the same numbers as
 //              `cablefit fit --bootstrap N`'s replicate b): result.json with its values;
 //   predict    an experiment predicted with the fit's coefficients (as `report --predict`:
@@ -37,8 +39,9 @@ struct TaskStatus {
 std::string TaskDirectory(const std::string& dir, const CampaignTask& task);
 
 // Runs task `id` of the campaign planned in `dir`, unless it is done (then returns false at
-// once). A bootstrap or predict task whose fit is not done runs that fit first (under its
-// lock: a fit another process is running is waited for, not repeated). Throws InputError
+// once). A task whose inputs are not done (a fit's starts; the fit of a bootstrap or
+// predict task) runs them first, each under its own lock: one that another process is
+// running is waited for, not repeated. Throws InputError
 // for an unknown id or changed inputs, and the task's own error (recorded in .failed).
 bool RunCampaignTask(const std::string& dir, int id, std::ostream* progress);
 

@@ -13,6 +13,7 @@
 #include <exception>
 #include <mutex>
 #include <system_error>
+#include <limits>
 #include <thread>
 
 #include "fit/active_set.h"
@@ -264,6 +265,18 @@ std::vector<Experiment> ExperimentsAsFitted(const std::vector<Experiment>& exper
   return WithFrozenSteps(experiments, MakeLayout(experiments, settings), settings.starts);
 }
 
+namespace {
+
+// Fit() from here on: the starts' outcomes (every start's, in order), and `solves` either
+// every start's solve (in process) or empty (the outcomes come from elsewhere; the best
+// start is then solved again, to the same numbers).
+// experiments: as fitted (ExperimentsAsFitted), layout: theirs.
+FitResult FinishFit(const std::vector<Experiment>& experiments, const Layout& layout, const FitSettings& settings,
+                    std::vector<StartOutcome> outcomes, std::vector<LocalSolve> solves,
+                    std::chrono::steady_clock::time_point start_time);
+
+}  // namespace
+
 FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& settings) {
   const auto start_time = std::chrono::steady_clock::now();
   if (experiments_in.empty()) throw InputError("fit: no experiment given");
@@ -272,33 +285,79 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
   // The layout depends on the case files' coefficients and the histories, not on the steps.
   const std::vector<Experiment> experiments = ExperimentsAsFitted(experiments_in, settings);
   const Layout layout = MakeLayout(experiments, settings);
+  SpareThreads spare;  // outlives the solves, whose costs point to it
+  std::vector<LocalSolve> solves = SolveFromEveryStart(experiments, layout, settings, &spare);
+  std::vector<StartOutcome> outcomes;
+  for (LocalSolve& solve : solves) outcomes.push_back(OutcomeOf(solve));
+  return FinishFit(experiments, layout, settings, std::move(outcomes), std::move(solves), start_time);
+}
+
+StartOutcome SolveStart(const std::vector<Experiment>& experiments_in, const FitSettings& settings, int k) {
+  if (k < 0 || k >= settings.starts)
+    throw InputError("fit: start " + std::to_string(k + 1) + " of " + std::to_string(settings.starts));
+  CheckNamesAreDistinct(experiments_in);
+  const std::vector<Experiment> experiments = ExperimentsAsFitted(experiments_in, settings);
+  const Layout layout = MakeLayout(experiments, settings);
+  // As SolveFromEveryStart runs each of several starts: one thread, no progress lines.
+  FitSettings one = settings;
+  one.threads = 1;
+  one.spare_threads = nullptr;
+  LocalSolve solve = SolveLocally(experiments, StartLayouts(layout, settings.starts)[static_cast<size_t>(k)],
+                                  settings.starts == 1 ? settings : one, settings.starts == 1 ? settings.progress : nullptr);
+  return OutcomeOf(solve);
+}
+
+FitResult FitFromStarts(const std::vector<Experiment>& experiments_in, const FitSettings& settings,
+                        const std::vector<StartOutcome>& outcomes) {
+  const auto start_time = std::chrono::steady_clock::now();
+  if (experiments_in.empty()) throw InputError("fit: no experiment given");
+  if (static_cast<int>(outcomes.size()) != settings.starts)
+    throw InputError("fit: " + std::to_string(outcomes.size()) + " start outcomes for " +
+                     std::to_string(settings.starts) + " starts");
+  CheckNamesAreDistinct(experiments_in);
+  const std::vector<Experiment> experiments = ExperimentsAsFitted(experiments_in, settings);
+  return FinishFit(experiments, MakeLayout(experiments, settings), settings, outcomes, {}, start_time);
+}
+
+namespace {
+
+FitResult FinishFit(const std::vector<Experiment>& experiments, const Layout& layout, const FitSettings& settings,
+                    std::vector<StartOutcome> outcomes, std::vector<LocalSolve> solves,
+                    std::chrono::steady_clock::time_point start_time) {
   FitResult result;
   result.warnings = layout.warnings;
   result.starts = settings.starts;
 
-  // Every start, the best by its likelihood (ties: the lowest start).
-  SpareThreads spare;  // outlives the solves, whose costs point to it
-  std::vector<LocalSolve> solves = SolveFromEveryStart(experiments, layout, settings, &spare);
-  std::vector<double> likelihood;
+  // The best by its likelihood (ties: the lowest start).
   size_t best = 0;
-  for (size_t k = 0; k < solves.size(); ++k) {
-    likelihood.push_back(NegativeLogLikelihood(solves[k]));
-    if (likelihood[k] < likelihood[best] || !solves[best].failure.empty()) best = k;
+  for (size_t k = 0; k < outcomes.size(); ++k) {
+    if (!outcomes[k].failure.empty()) outcomes[k].negative_log_likelihood = std::numeric_limits<double>::infinity();
+    if (outcomes[k].negative_log_likelihood < outcomes[best].negative_log_likelihood || !outcomes[best].failure.empty())
+      best = k;
   }
-  if (!solves[best].failure.empty()) throw NumericalError("fit: " + solves[0].failure);
+  if (!outcomes[best].failure.empty()) throw NumericalError("fit: " + outcomes[0].failure);
+  const std::vector<Layout> start_layouts = StartLayouts(layout, settings.starts);
   int failed = 0;
-  for (size_t k = 0; k < solves.size(); ++k) {
-    if (solves[k].failure.empty()) continue;
+  for (size_t k = 0; k < outcomes.size(); ++k) {
+    if (outcomes[k].failure.empty()) continue;
     if (failed++ > 0) continue;
     std::string at;
-    for (const Parameter& p : solves[k].layout->parameters)
+    for (const Parameter& p : start_layouts[k].parameters)
       if (p.free && p.coefficient != "time_shift") at += (at.empty() ? "" : ", ") + p.coefficient + " " + FormatNumber(p.start);
-    result.warnings.push_back("start " + std::to_string(k + 1) + " of " + std::to_string(solves.size()) + " (" + at +
-                              ") failed: " + solves[k].failure);
+    result.warnings.push_back("start " + std::to_string(k + 1) + " of " + std::to_string(outcomes.size()) + " (" + at +
+                              ") failed: " + outcomes[k].failure);
   }
   if (failed > 1)
-    result.warnings.push_back(std::to_string(failed) + " of " + std::to_string(solves.size()) +
+    result.warnings.push_back(std::to_string(failed) + " of " + std::to_string(outcomes.size()) +
                               " starts failed (the model could not be evaluated at their start values)");
+  SpareThreads spare;  // for a best solved again here: it is built on settings.threads anyway
+  if (solves.empty()) {
+    solves.resize(best + 1);
+    FitSettings one = settings;
+    if (settings.starts > 1) one.threads = 1, one.spare_threads = &spare, one.progress = nullptr;
+    spare.Reset(std::max(1, settings.threads) - 1);
+    solves[best] = SolveLocally(experiments, start_layouts[best], one, one.progress);
+  }
   LocalSolve& local = solves[best];
   FitProblem& fit = *local.fit;
   const HistorySigmas& sigmas = local.sigmas;
@@ -342,7 +401,7 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
   result.interval_factor = u.interval_factor;
   result.interval_dof = u.interval_dof;
   result.parameters = FittedParameters(fit, u, &result.warnings);
-  result.minima = DistinctMinima(solves, likelihood, best, result.parameters, &result.warnings);
+  result.minima = DistinctMinima(outcomes, best, local, result.parameters, &result.warnings);
   AddProfileIntervals(fit, sigmas, u, local.solve.held_at_bound, settings, UsesCentralDifferences(experiments), &result);
   AddExperimentResults(fit, sigmas, &result);
   result.goodness = AssessGoodnessOfFit(result.histories, local.layout->FreeCount());
@@ -352,5 +411,7 @@ FitResult Fit(const std::vector<Experiment>& experiments_in, const FitSettings& 
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
   return result;
 }
+
+}  // namespace
 
 }  // namespace cablefit

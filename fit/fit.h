@@ -172,9 +172,30 @@ struct FitResult {
   std::vector<CaseSpec> model_cases;
 };
 
+// What one start's local solve of a multi-start fit (fit/multi_start.h) ended in: all that
+// the fit needs of the starts other than the best. A campaign runs each start as a task of
+// its own (campaign/) and hands the outcomes to FitFromStarts.
+struct StartOutcome {
+  std::string failure;  // "" unless the model could not be evaluated at the start values
+  bool converged = false;
+  int iterations = 0;
+  double negative_log_likelihood = kNotGiven;  // L at its optimum (+inf where it failed)
+  std::vector<double> values;                  // per parameter, physical (empty where it failed)
+};
+
 // Throws InputError for an impossible request (no free parameter, bounds that exclude
 // the start, lower > upper), naming the parameter.
 FitResult Fit(const std::vector<Experiment>& experiments, const FitSettings& settings);
+
+// Start k (0-based, of settings.starts) of the fit of `experiments` (as read), solved on
+// its own: the outcome that start has inside Fit(), bit for bit.
+StartOutcome SolveStart(const std::vector<Experiment>& experiments, const FitSettings& settings, int k);
+
+// Fit() with every start's outcome given (one per start, from SolveStart in any process):
+// the best one is solved again here, which gives the numbers it had, and the fit finishes
+// as Fit() does. The result equals Fit()'s (the wall time aside).
+FitResult FitFromStarts(const std::vector<Experiment>& experiments, const FitSettings& settings,
+                        const std::vector<StartOutcome>& outcomes);
 
 // The experiments as Fit() integrates them: an explicit scheme's step frozen at a
 // fraction of its stable step at the start values (fit.cc says why and how much). A

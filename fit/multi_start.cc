@@ -81,23 +81,35 @@ double NegativeLogLikelihood(LocalSolve& solve) {
   return likelihood;
 }
 
-std::vector<LocalMinimum> DistinctMinima(std::vector<LocalSolve>& solves, const std::vector<double>& likelihood,
-                                         size_t best, const std::vector<FittedParameter>& fitted,
+StartOutcome OutcomeOf(LocalSolve& solve) {
+  StartOutcome outcome;
+  outcome.failure = solve.failure;
+  outcome.converged = solve.converged;
+  outcome.iterations = solve.iterations;
+  outcome.negative_log_likelihood = NegativeLogLikelihood(solve);
+  if (solve.failure.empty())
+    for (size_t i = 0; i < solve.layout->parameters.size(); ++i) outcome.values.push_back(solve.fit->Physical(i));
+  return outcome;
+}
+
+std::vector<LocalMinimum> DistinctMinima(const std::vector<StartOutcome>& outcomes, size_t best,
+                                         const LocalSolve& best_solve, const std::vector<FittedParameter>& fitted,
                                          std::vector<std::string>* warnings) {
+  auto likelihood = [&](size_t k) { return outcomes[k].negative_log_likelihood; };
   std::vector<size_t> order;
-  for (size_t k = 0; k < solves.size(); ++k)
-    if (solves[k].failure.empty() && std::isfinite(likelihood[k])) order.push_back(k);
-  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return likelihood[a] < likelihood[b]; });
+  for (size_t k = 0; k < outcomes.size(); ++k)
+    if (outcomes[k].failure.empty() && std::isfinite(likelihood(k))) order.push_back(k);
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return likelihood(a) < likelihood(b); });
   // The best first, whatever a tie in L says.
   std::stable_partition(order.begin(), order.end(), [&](size_t k) { return k == best; });
 
-  const Layout& reference = *solves[best].layout;
-  auto value = [&](size_t k, size_t i) { return solves[k].fit->Physical(i); };
+  const Layout& reference = *best_solve.layout;
+  auto value = [&](size_t k, size_t i) { return outcomes[k].values[i]; };
   auto same = [&](size_t a, size_t b) {
     for (size_t i = 0; i < fitted.size(); ++i) {
       const FittedParameter& p = fitted[i];
       if (!p.free) continue;
-      const bool at_bound = i < solves[best].solve.held_at_bound.size() && solves[best].solve.held_at_bound[i];
+      const bool at_bound = i < best_solve.solve.held_at_bound.size() && best_solve.solve.held_at_bound[i];
       if (!p.identifiable && !at_bound) continue;  // undetermined: its own warning says so
       const double tolerance = IsGiven(p.std_error)
                                    ? 0.1 * p.std_error
@@ -113,8 +125,8 @@ std::vector<LocalMinimum> DistinctMinima(std::vector<LocalSolve>& solves, const 
     while (m < minima.size() && !same(representative[m], k)) ++m;
     if (m == minima.size()) {
       LocalMinimum minimum;
-      minimum.negative_log_likelihood = likelihood[k];
-      minimum.converged = solves[k].converged;
+      minimum.negative_log_likelihood = likelihood(k);
+      minimum.converged = outcomes[k].converged;
       for (size_t i = 0; i < fitted.size(); ++i) minimum.values.push_back(value(k, i));
       minima.push_back(minimum);
       representative.push_back(k);

@@ -48,12 +48,16 @@ std::vector<Layout> StartLayouts(const Layout& layout, int starts);
 // L of a solve at its optimum (above); +inf if its residuals cannot be evaluated.
 double NegativeLogLikelihood(LocalSolve& solve);
 
-// Groups the solves into distinct minima, ordered by L (ties by the lowest start), with
-// `best` (an index into solves) first; std_error: at the best optimum, per parameter
-// (kNotGiven where none). Failed solves (failure set) are left out. Adds a warning for
-// each distinct minimum within the margin.
-std::vector<LocalMinimum> DistinctMinima(std::vector<LocalSolve>& solves, const std::vector<double>& likelihood,
-                                         size_t best, const std::vector<FittedParameter>& fitted,
+// What a solve ended in (fit/fit.h StartOutcome), its L included.
+StartOutcome OutcomeOf(LocalSolve& solve);
+
+// Groups the starts' outcomes into distinct minima, ordered by L (ties by the lowest
+// start), with `best` (an index into outcomes) first; `best_solve` is its solve (its
+// layout and the parameters it held at their bounds); fitted: at the best optimum.
+// Failed starts (failure set) are left out. Adds a warning for each distinct minimum
+// within the margin.
+std::vector<LocalMinimum> DistinctMinima(const std::vector<StartOutcome>& outcomes, size_t best,
+                                         const LocalSolve& best_solve, const std::vector<FittedParameter>& fitted,
                                          std::vector<std::string>* warnings);
 
 }  // namespace cablefit

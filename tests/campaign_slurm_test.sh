@@ -6,7 +6,7 @@
 #   3. as a Slurm job array (sbatch DIR/slurm.sh) on a single-node Slurm this script starts
 #      (scripts/slurm-single-node.sh: munged, slurmctld, slurmd as root);
 # and the three merges must be the same bytes (campaign.json, .csv, .h5, index.html). Then
-# a task killed with SIGKILL part-way (tests/data/campaign_kill.toml's fit) leaves nothing
+# a task killed with SIGKILL part-way (a sweep point of tests/data/campaign_kill.toml) leaves nothing
 # that looks finished, `status --unfinished` names it, and the array resubmitted for it
 # completes the campaign with the merge of an uninterrupted loop. If Slurm cannot start
 # here the test fails with the daemons' reason; it never skips.
@@ -75,26 +75,30 @@ plan "$kill_campaign" reference
 run_loop reference
 merge reference
 plan "$kill_campaign" killed
-"$cablefit" campaign run "$work/killed" --task 1 --quiet >/dev/null 2>&1 &
+victim=$(python3 -c "import json,sys; print([t['id'] for t in json.load(open(sys.argv[1]))['tasks'] if t['name'] == 'sweep.buoy_cn.1'][0])" "$work/killed/manifest.json")
+victim_dir=$(printf '%04d-sweep.buoy_cn.1' "$victim")
+"$cablefit" campaign run "$work/killed" --task "$victim" --quiet >/dev/null 2>&1 &
 runner=$!
 for _ in $(seq 1 2000); do
-  compgen -G "$work/killed/tasks/.0001-fit.payout.tmp.*" >/dev/null && break
+  compgen -G "$work/killed/tasks/.$victim_dir.tmp.*" >/dev/null && break
   sleep 0.005
 done
 sleep 0.1
-kill -9 "$runner" 2>/dev/null || fail "the fit task finished before it could be killed"
+kill -9 "$runner" 2>/dev/null || fail "the sweep task finished before it could be killed"
 wait "$runner" 2>/dev/null || true
-[[ -e $work/killed/tasks/0001-fit.payout ]] && fail "a killed task left a finished-looking directory"
-compgen -G "$work/killed/tasks/.0001-fit.payout.tmp.*" >/dev/null || fail "the killed task left no temporary directory (was it killed part-way?)"
-for i in 2 3 4; do "$cablefit" campaign run "$work/killed" --task "$i" --quiet; done
-state=$({ "$cablefit" campaign status "$work/killed" || true; } | awk -F'\t' '$1 == 1 {print $2}')
+[[ -e $work/killed/tasks/$victim_dir ]] && fail "a killed task left a finished-looking directory"
+compgen -G "$work/killed/tasks/.$victim_dir.tmp.*" >/dev/null || fail "the killed task left no temporary directory (was it killed part-way?)"
+for i in $(seq 1 "$(task_count killed)"); do
+  [[ $i == "$victim" ]] || "$cablefit" campaign run "$work/killed" --task "$i" --quiet
+done
+state=$({ "$cablefit" campaign status "$work/killed" || true; } | awk -F'\t' -v id="$victim" '$1 == id {print $2}')
 [[ $state == missing ]] || fail "the killed task's state is '$state', not missing"
 unfinished=$("$cablefit" campaign status "$work/killed" --unfinished || true)
-[[ $unfinished == 1 ]] || fail "status --unfinished says '$unfinished', not 1"
+[[ $unfinished == "$victim" ]] || fail "status --unfinished says '$unfinished', not $victim"
 run_slurm killed --array="$unfinished"
 merge killed
 same_merge reference killed
-compgen -G "$work/killed/tasks/.0001-fit.payout.tmp.*" >/dev/null && fail "the resubmitted task left the killed run's temporary directory"
+compgen -G "$work/killed/tasks/.$victim_dir.tmp.*" >/dev/null && fail "the resubmitted task left the killed run's temporary directory"
 
 printf 'campaign_slurm_test: passed (loop %.1f s, GNU parallel -j2 %.1f s, Slurm array with start-up %.1f s)\n' \
   "$(echo "$after_loop - $start" | bc)" "$(echo "$after_parallel - $after_loop" | bc)" \
