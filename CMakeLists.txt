@@ -55,6 +55,15 @@ function(cablefit_numeric_sources)
                                 PROPERTIES COMPILE_OPTIONS "${CABLEFIT_NUMERIC_SANITIZE_OPTIONS}")
   endif()
 endfunction()
+# Sources off the numerical hot path (reading and writing files, the command line, the
+# report, campaigns) compile at -O1 in an optimised tree: 40% less compile time than -O3
+# (campaign_merge.cc 13.0 -> 7.7 s, cablefit_main.cc 9.6 -> 6.1 s), and nothing measured
+# runs in them (docs/performance.md). The sanitizer tree is at -O1 throughout.
+function(cablefit_cold_sources)
+  if(NOT CABLEFIT_SANITIZE AND CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
+    set_source_files_properties(${ARGN} DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR} PROPERTIES COMPILE_OPTIONS -O1)
+  endif()
+endfunction()
 if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   # The sources silence GCC-only warnings (-Wstringop-truncation) that Clang does not know.
   add_compile_options(-Wno-unknown-warning-option)

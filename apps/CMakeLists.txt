@@ -8,9 +8,11 @@
 add_library(cablefit_cli OBJECT cablefit_main.cc command_line.cc simulate_command.cc)
 target_link_libraries(cablefit_cli PUBLIC cablefit_sim cablefit_fit_record CLI11::CLI11)
 
-add_executable(cablefit-analysis campaign_command.cc coefficient_selection.cc fit_command.cc interrupt.cc report_command.cc report_builder.cc)
+add_executable(cablefit-analysis campaign_command.cc check_command.cc coefficient_selection.cc fit_command.cc interrupt.cc report_command.cc report_builder.cc)
 target_link_libraries(cablefit-analysis PRIVATE cablefit_cli cablefit_campaign cablefit_fit cablefit_reports cablefit_handbook cablefit_sim)
 
 add_executable(cablefit analysis_exec.cc)
 target_link_libraries(cablefit PRIVATE cablefit_cli cablefit_sim)
 add_dependencies(cablefit cablefit-analysis)
+cablefit_cold_sources(cablefit_main.cc command_line.cc campaign_command.cc check_command.cc coefficient_selection.cc
+                      fit_command.cc report_command.cc report_builder.cc)

@@ -1,4 +1,4 @@
-// fit, report, validate and campaign of the light `cablefit` executable: they run in
+// fit, report, validate, check and campaign of the light `cablefit` executable: they run in
 // cablefit-analysis, the executable beside it that holds every subcommand, which this
 // process becomes by execv. The same process id (signals, a parent's waitpid), the same
 // standard streams and exit code, and the same argv, argv[0] included, so that outputs
@@ -53,5 +53,7 @@ void RunReport(const ReportOptions&, const std::string&, const std::vector<std::
 int RunValidate(const ValidateOptions&, const std::string&) { BecomeAnalysis(); }
 
 int RunCampaign(const CampaignOptions&, const std::string&) { BecomeAnalysis(); }
+
+int RunCheck(const CheckOptions&, const std::string&) { BecomeAnalysis(); }
 
 }  // namespace cablefit::app

@@ -161,6 +161,20 @@ CLI::App* AddValidateCommand(CLI::App* app, ValidateOptions* options) {
   return command;
 }
 
+CLI::App* AddCheckCommand(CLI::App* app, CheckOptions* options) {
+  CLI::App* command = app->add_subcommand(
+      "check", "Check experiments without fitting: what their data can determine, and roughly how well, from the "
+               "sensitivities at the case files' values");
+  command->add_option("EXPERIMENT", options->experiment_paths, "Experiment files (docs/experiment-format.md)")
+      ->required();
+  command->add_option("--free", options->free, "Exactly the coefficients a fit would free (as for fit)")->delimiter(',');
+  command->add_option("--fix", options->fix, "Coefficients a fit would hold (as for fit)")->delimiter(',');
+  command->add_option("--threads", options->threads, "Threads (default 2)")->check(CLI::Range(1, 64));
+  command->footer("Fits nothing and writes nothing. Exit codes: 0 checked, 1 usage, 2 input, 3 numerical (the model\n"
+                  "cannot be evaluated at the start values).");
+  return command;
+}
+
 CLI::App* AddCampaignCommand(CLI::App* app, CampaignOptions* options) {
   CLI::App* command = app->add_subcommand(
       "campaign", "Plan a campaign of many fits, bootstrap replicates, predictions and sweeps; run its tasks "
@@ -168,12 +182,15 @@ CLI::App* AddCampaignCommand(CLI::App* app, CampaignOptions* options) {
   command->require_subcommand(1);
   CLI::App* plan = command->add_subcommand("plan", "Expand CAMPAIGN into numbered tasks and launchers in DIR");
   plan->add_option("CAMPAIGN", options->campaign_path, "Campaign file (TOML, docs/campaigns.md)")->required();
-  plan->add_option("--out,-o", options->dir, "Campaign directory (manifest.json, slurm.sh, parallel.sh, tasks/)")
-      ->required();
+  plan->add_option("--out,-o", options->dir,
+                   "Campaign directory (manifest.json, tasks.tsv, slurm.sh, parallel.sh, tasks/); default: the "
+                   "campaign file's [campaign] results");
   CLI::App* run = command->add_subcommand("run", "Run one task (what each array element calls); a done task is a no-op");
   run->add_option("DIR", options->dir, "Campaign directory")->required();
-  run->add_option("--task", options->task, "Task id (1, 2, ...; Slurm: $SLURM_ARRAY_TASK_ID)")->required()
-      ->check(CLI::PositiveNumber);
+  CLI::Option* task = run->add_option("--task", options->task, "Task id (1, 2, ...; Slurm: $SLURM_ARRAY_TASK_ID)")
+                          ->check(CLI::PositiveNumber);
+  CLI::Option* all = run->add_flag("--all", options->all, "Every task not done, in id order, in this one process");
+  task->excludes(all);
   run->add_flag("--quiet,-q", options->quiet, "No progress lines");
   CLI::App* status = command->add_subcommand("status", "Each task: done, running, failed or missing");
   status->add_option("DIR", options->dir, "Campaign directory")->required();
@@ -212,6 +229,7 @@ int Main(int argc, char** argv) {
       "  cablefit fit EXPERIMENT [EXPERIMENT ...] [--free Cn,CD] [--fix EA] [--out DIR]\n"
       "  cablefit report FIT_DIR [FIT_DIR ...] [--predict EXPERIMENT ...] [--out DIR]\n"
       "  cablefit validate [--only NAME,...] [--out reports/out]\n"
+      "  cablefit check EXPERIMENT [EXPERIMENT ...] [--free Cn,CD]   (what the data can determine)\n"
       "  cablefit campaign plan CAMPAIGN --out DIR; sbatch DIR/slurm.sh; cablefit campaign merge DIR\n"
       "  cablefit simulate --help, cablefit fit --help, ...");
 
@@ -223,15 +241,17 @@ int Main(int argc, char** argv) {
   CLI::App* report = AddReportCommand(&app, &report_options);
   ValidateOptions validate_options;
   CLI::App* validate = AddValidateCommand(&app, &validate_options);
+  CheckOptions check_options;
+  CLI::App* check = AddCheckCommand(&app, &check_options);
   CampaignOptions campaign_options;
   CLI::App* campaign = AddCampaignCommand(&app, &campaign_options);
 
   // CLI11 would say only "A subcommand is required" for `cablefit simlate case.toml`.
-  const std::vector<std::string> subcommands = {"simulate", "fit", "report", "validate", "campaign"};
+  const std::vector<std::string> subcommands = {"simulate", "fit", "report", "validate", "check", "campaign"};
   if (argc > 1 && argv[1][0] != '-' &&
       std::find(subcommands.begin(), subcommands.end(), argv[1]) == subcommands.end()) {
     std::cerr << "cablefit: error: unknown subcommand '" << Excerpt(argv[1])
-              << "' (one of simulate, fit, report, validate, campaign)\nRun with --help for more information.\n";
+              << "' (one of simulate, fit, report, validate, check, campaign)\nRun with --help for more information.\n";
     return kExitUsage;
   }
   try {
@@ -252,6 +272,11 @@ int Main(int argc, char** argv) {
   if (validate->parsed()) {
     int code = kExitOk;
     const int error = RunReportingErrors([&] { code = RunValidate(validate_options, command_line); });
+    return error != kExitOk ? error : code;
+  }
+  if (check->parsed()) {
+    int code = kExitOk;
+    const int error = RunReportingErrors([&] { code = RunCheck(check_options, command_line); });
     return error != kExitOk ? error : code;
   }
   if (campaign->parsed()) {

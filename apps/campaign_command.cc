@@ -45,19 +45,31 @@ std::string ArrayList(const std::vector<int>& ids) {
 int RunCampaign(const CampaignOptions& options, const std::string&) {
   if (options.action == "plan") {
     const CampaignSpec spec = ReadCampaignFile(options.campaign_path);
-    PlanCampaign(spec, options.dir, CablefitExecutable());
+    const std::string dir = !options.dir.empty() ? options.dir : spec.results_dir;
+    if (dir.empty())
+      throw UsageError("campaign plan: no --out, and " + options.campaign_path + " names no [campaign] results");
+    PlanCampaign(spec, dir, CablefitExecutable());
     const size_t tasks = ExpandTasks(spec).size();
-    std::cout << "planned " << tasks << " tasks of campaign " << spec.name << " in " << options.dir << "\n"
-              << "  run them:  sbatch " << options.dir << "/slurm.sh   or   bash " << options.dir << "/parallel.sh\n"
-              << "  then:      cablefit campaign merge " << options.dir << "\n";
+    std::cout << "planned " << tasks << " tasks of campaign " << spec.name << " in " << dir << "\n"
+              << "  run them:  sbatch " << dir << "/slurm.sh   or   bash " << dir << "/parallel.sh\n"
+              << "  then:      cablefit campaign merge " << dir << "\n";
     return kExitOk;
   }
   if (options.action == "run") {
     // No SIGINT/SIGTERM handler here (fit's writes the best parameters so far): a task
     // that is stopped (Ctrl-C, scancel, Slurm's time limit) must end at once and leave
     // nothing that looks finished, so that a resubmission runs it whole.
-    const bool ran = RunCampaignTask(options.dir, options.task, options.quiet ? nullptr : &std::cout);
-    if (!options.quiet) std::cout << "task " << options.task << (ran ? ": done\n" : ": already done\n");
+    if (!options.all && options.task == 0) throw UsageError("campaign run: give --task ID or --all");
+    std::vector<int> ids{options.task};
+    if (options.all) {
+      ids.clear();
+      for (const TaskStatus& s : CampaignStatus(options.dir))
+        if (s.state != TaskState::kDone) ids.push_back(s.task.id);
+    }
+    for (int id : ids) {
+      const bool ran = RunCampaignTask(options.dir, id, options.quiet ? nullptr : &std::cout);
+      if (!options.quiet) std::cout << "task " << id << (ran ? ": done\n" : ": already done\n");
+    }
     return kExitOk;
   }
   if (options.action == "status") {

@@ -6,6 +6,7 @@
 //   cablefit report FIT_DIR... [--out DIR] [--handbook FILE]                  (report_command.cc)
 //   cablefit validate [--experiments DIR] [--only NAME...] [--out DIR]        (report_command.cc)
 //   cablefit campaign plan|run|status|merge ...                               (campaign_command.cc)
+//   cablefit check EXPERIMENT... [--free ...] [--fix ...]                     (check_command.cc)
 #pragma once
 
 #include <string>
@@ -80,11 +81,22 @@ struct ValidateOptions {
 
 int RunValidate(const ValidateOptions& options, const std::string& command_line);
 
+struct CheckOptions {
+  std::vector<std::string> experiment_paths;
+  std::vector<std::string> free, fix;  // as fit's
+  int threads = 2;
+};
+
+// Reads the experiments and prints what they can determine (fit/identifiability_check.h);
+// fits nothing, writes nothing. The exit code: 0.
+int RunCheck(const CheckOptions& options, const std::string& command_line);
+
 struct CampaignOptions {
   std::string action;         // plan, run, status, merge
   std::string campaign_path;  // plan: the campaign file
   std::string dir;            // plan: --out; the others: DIR
   int task = 0;               // run: --task
+  bool all = false;           // run: --all, every task not done, in this process
   bool quiet = false;
   bool unfinished = false;    // status: print only the unfinished tasks' ids, as Slurm's --array list
 };

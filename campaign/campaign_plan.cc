@@ -232,6 +232,10 @@ void PlanCampaign(const CampaignSpec& spec, const std::string& dir, const std::s
   fs::create_directories(dir + "/tasks");
   fs::create_directories(dir + "/logs");
   WriteFileAtomically(dir + "/manifest.json", wanted.dump(2) + "\n");
+  std::string list = "id\ttask\tkind\n";  // for people and shell loops; manifest.json is the record
+  for (const CampaignTask& t : manifest.tasks)
+    list += std::to_string(t.id) + "\t" + t.name + "\t" + TaskKindName(t.kind) + "\n";
+  WriteFileAtomically(dir + "/tasks.tsv", list);
   const int tasks = static_cast<int>(manifest.tasks.size());
   WriteFileAtomically(dir + "/slurm.sh", SlurmScript(spec, dir, cablefit, tasks));
   WriteFileAtomically(dir + "/parallel.sh", ParallelScript(spec, dir, cablefit, tasks));

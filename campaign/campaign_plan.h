@@ -1,6 +1,7 @@
 // A campaign expanded into numbered independent tasks, and the directory that holds them
 // (docs/campaigns.md):
 //   DIR/manifest.json   the campaign file and every input with its SHA-256, and the tasks
+//   DIR/tasks.tsv       the task list: id, name, kind
 //   DIR/slurm.sh        a Slurm job-array script: `sbatch DIR/slurm.sh`, one task per index
 //   DIR/parallel.sh     the same with GNU parallel (local cores, or --sshlogin machines)
 //   DIR/tasks/          each task's outputs, in a directory of its own (campaign_task.h)
@@ -58,7 +59,7 @@ CampaignManifest ReadManifest(const std::string& dir);
 // changed inputs: the finished ones would not match).
 void CheckInputsUnchanged(const CampaignManifest& manifest, const std::string& dir);
 
-// Writes DIR/manifest.json, DIR/slurm.sh and DIR/parallel.sh (and DIR/tasks, DIR/logs).
+// Writes DIR/manifest.json, DIR/tasks.tsv, DIR/slurm.sh and DIR/parallel.sh (and DIR/tasks, DIR/logs).
 // A DIR planned before for the same campaign with the same inputs and tasks is kept (its
 // finished tasks stay finished); one with another campaign's manifest, or this campaign's
 // with other inputs or tasks, is an InputError naming DIR. `cablefit` is the executable

@@ -111,10 +111,15 @@ CampaignSpec ReadCampaignFile(const std::string& path_in, bool read_inputs) {
   const fs::path directory = fs::path(spec.path).parent_path();
 
   const TomlSection c = OpenSection(file, root, "campaign", /*required=*/true,
-                                    {"name", "description", "threads_per_task", "memory_per_task_mb", "minutes_per_task"});
+                                    {"name", "description", "results", "threads_per_task", "memory_per_task_mb",
+                                     "minutes_per_task"});
   spec.name = c.RequiredString("name");
   CheckName(c, "name", spec.name);
   spec.description = c.String("description", "");
+  if (c.Has("results")) {
+    const fs::path results(c.RequiredString("results"));
+    spec.results_dir = fs::absolute(results.is_absolute() ? results : directory / results, ec).lexically_normal().string();
+  }
   spec.threads_per_task = c.Integer("threads_per_task", 1, 64, 1);
   spec.memory_per_task_mb = c.Integer("memory_per_task_mb", 64, 1 << 20, 2048);
   spec.minutes_per_task = c.Integer("minutes_per_task", 1, 100000, 60);

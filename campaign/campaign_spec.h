@@ -45,6 +45,9 @@ struct CampaignSpec {
   std::string path;  // the campaign file, absolute
   std::string name;
   std::string description;
+  // Where the campaign's directory goes when `plan` is given no --out: [campaign] results,
+  // relative to the campaign file, absolute here; empty if not given.
+  std::string results_dir;
   // Per task, for the launchers (a fit task uses this many threads).
   int threads_per_task = 1;
   int memory_per_task_mb = 2048;

@@ -79,7 +79,8 @@ std::vector<std::string> ApplyFittedCoefficients(const FitRecord& fit, const Coe
       continue;
     }
     double* field = CaseCoefficientField(spec, k);
-    lines.push_back(name + ": " + FormatNumber(*field) + " -> " + FormatNumber(p.value) + " " + p.unit + " (fitted)");
+    const std::string unit = p.unit.empty() || p.unit == "1" ? "" : " " + p.unit;  // no "1" after a drag coefficient
+    lines.push_back(name + ": " + FormatNumber(*field) + " -> " + FormatNumber(p.value) + unit + " (fitted)");
     *field = p.value;
     ++applied;
   }

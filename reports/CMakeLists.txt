@@ -21,3 +21,4 @@ add_library(cablefit_reports report.cc reynolds.cc handbook_comparison.cc)
 target_include_directories(cablefit_reports PUBLIC ${CABLEFIT_SOURCE_DIR})
 target_link_libraries(cablefit_reports PUBLIC cablefit_metrics cablefit_figures cablefit_handbook cablefit_sim
   PRIVATE nlohmann_json::nlohmann_json)
+cablefit_cold_sources(report.cc handbook.cc handbook_comparison.cc)

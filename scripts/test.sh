@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the dependencies, builds cablefit and runs every test, in three stages
 # (docs/reliability.md):
-#   1. Release build in build/, the whole test suite;
+#   1. Release build in build/, the whole test suite (the campaign test on a single-node
+#      Slurm, tests/campaign_slurm_test.sh, runs beside the sanitizer build);
 #   2. the library, command line and fast tests again under AddressSanitizer and
 #      UndefinedBehaviorSanitizer in build-asan/ (clang -O1, scripts/sanitizer-tree.sh; the
 #      slow fits and the browser test are left out there, CABLEFIT_SLOW_TESTS=OFF, and so
@@ -19,11 +20,22 @@ jobs=$(nproc 2>/dev/null || echo 2)
 echo "== 1/3 Release build and the whole test suite"
 bash scripts/cmake-tree.sh build -DCMAKE_BUILD_TYPE=Release -DCABLEFIT_BUILD_TESTS=ON -DCABLEFIT_BUILD_BENCH=ON
 cmake --build build -j"$jobs"
-ctest --test-dir build --output-on-failure -j"$jobs"
+# All but the campaign on a real Slurm, which mostly waits for the scheduler: it runs
+# beside the sanitizer build below instead of holding one of ctest's two slots.
+ctest --test-dir build --output-on-failure -j"$jobs" -LE '^campaign_slurm_slow$'
+slurm_log=build/campaign_slurm.log
+bash tests/campaign_slurm_test.sh build/apps/cablefit "$PWD" build/campaign_slurm_out >"$slurm_log" 2>&1 &
+slurm_test=$!
 
 echo "== 2/3 AddressSanitizer + UndefinedBehaviorSanitizer build (clang) and the fast tests"
 bash scripts/sanitizer-tree.sh
 cmake --build build-asan -j"$jobs"
+if ! wait "$slurm_test"; then
+  cat "$slurm_log"
+  echo "test.sh: the campaign test on Slurm (tests/campaign_slurm_test.sh) failed" >&2
+  exit 1
+fi
+cat "$slurm_log"
 # Leaks are reported too (LeakSanitizer is part of ASan); any report fails its test. Exit
 # code 99 for a report, so that it cannot pass for one of cablefit's own (1 is usage).
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1:exitcode=99 \

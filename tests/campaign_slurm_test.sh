@@ -2,10 +2,11 @@
 # Campaigns on a real scheduler (issue 14): the bundled campaign data/campaigns/ward_rubber.toml
 # (8 tasks: two fits, two bootstrap replicates, a prediction, a 3-point sweep) run
 #   1. as a loop of `cablefit campaign run DIR --task I`,
-#   2. with GNU parallel, 2 jobs (DIR/parallel.sh),
-#   3. as a Slurm job array (sbatch DIR/slurm.sh) on a single-node Slurm this script starts
+#   2. in one process (`cablefit campaign run DIR --all`),
+#   3. with GNU parallel, 2 jobs (DIR/parallel.sh),
+#   4. as a Slurm job array (sbatch DIR/slurm.sh) on a single-node Slurm this script starts
 #      (scripts/slurm-single-node.sh: munged, slurmctld, slurmd as root);
-# and the three merges must be the same bytes (campaign.json, .csv, .h5, index.html). Then
+# and the four merges must be the same bytes (campaign.json, .csv, .h5, index.html). Then
 # a task killed with SIGKILL part-way (a sweep point of tests/data/campaign_kill.toml) leaves nothing
 # that looks finished, `status --unfinished` names it, and the array resubmitted for it
 # completes the campaign with the merge of an uninterrupted loop. If Slurm cannot start
@@ -55,6 +56,11 @@ plan "$bundled" loop
 run_loop loop
 merge loop
 after_loop=$(date +%s.%N)
+
+plan "$bundled" one_process
+"$cablefit" campaign run "$work/one_process" --all --quiet
+merge one_process
+same_merge loop one_process
 
 plan "$bundled" parallel
 JOBS=2 bash "$work/parallel/parallel.sh" >/dev/null || fail "parallel.sh exited $?"

@@ -88,6 +88,31 @@ TEST_F(CliTest, UnwritableOutputFailsBeforeSimulating) {
   EXPECT_NE(r.err.find(out), std::string::npos) << r.err;
 }
 
+// `cablefit check`: the reel-in's top tension determines EA, Ct and CD, not Cn or Cm (as
+// its experiment file's provenance says), it writes nothing, and a misspelt --free name
+// is a usage error with the nearest coefficient.
+TEST_F(CliTest, CheckSaysWhatTheDataDetermineAndWritesNothing) {
+  REQUIRE_BINARY();
+  const std::string experiment = ShellQuote(CABLEFIT_SOURCE_DIR "/data/experiments/ward_nylon_reelin_synthetic.toml");
+  const CommandResult r = RunCablefit("check " + experiment);
+  ASSERT_EQ(r.exit_code, kExitOk) << r.err;
+  for (const char* line : {"EA [cable d=1.5 mm, 1.18 g/m]", "Ct [cable d=1.5 mm, 1.18 g/m]", "CD [sphere of"}) {
+    const size_t at = r.out.find(line);
+    ASSERT_NE(at, std::string::npos) << r.out;
+    EXPECT_NE(r.out.substr(at, r.out.find('\n', at) - at).find("well determined"), std::string::npos) << r.out;
+  }
+  for (const char* line : {"Cn [cable d=1.5 mm, 1.18 g/m]", "Cm [cable d=1.5 mm, 1.18 g/m]"}) {
+    const size_t at = r.out.find(line);
+    ASSERT_NE(at, std::string::npos) << r.out;
+    EXPECT_NE(r.out.substr(at, r.out.find('\n', at) - at).find("not determined by these data"), std::string::npos)
+        << r.out;
+  }
+  EXPECT_TRUE(std::filesystem::is_empty(dir_));
+  const CommandResult typo = RunCablefit("check " + experiment + " --free EA,Cd");
+  EXPECT_EQ(typo.exit_code, kExitUsage);
+  EXPECT_NE(typo.err.find("did you mean CD?"), std::string::npos) << typo.err;
+}
+
 // fit, report and validate check --out before any work: under a regular file it cannot be
 // created, and each exits 4 naming the file, having fitted, simulated and written nothing.
 TEST_F(CliTest, UnwritableOutputDirectoryFailsBeforeFitting) {
@@ -138,7 +163,7 @@ TEST_F(CliTest, SimulateWithAFitsCoefficients) {
                                       ShellQuote(out.string()) + " --csv " + ShellQuote(csv.string()));
   ASSERT_EQ(r.exit_code, kExitOk) << r.out << r.err;
   EXPECT_NE(r.out.find("EA [cable d=4.04 mm, 13.7 g/m]: 9 -> " + ea + " N (fitted)"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("CD [sphere of ward_rubber_payout_synthetic]: 0.5 -> " + cd + " 1 (fitted)"),
+  EXPECT_NE(r.out.find("CD [sphere of ward_rubber_payout_synthetic]: 0.5 -> " + cd + " (fitted)"),
             std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("CLm [sphere of ward_rubber_payout_synthetic]: fixed in the fit"), std::string::npos) << r.out;
