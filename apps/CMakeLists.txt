@@ -5,7 +5,7 @@
 #                      report and validate by becoming cablefit-analysis (execv, same argv:
 #                      apps/analysis_exec.cc), which is built with it.
 # cablefit_cli: the parser and dispatch (the one file with CLI11) and simulate, compiled once.
-add_library(cablefit_cli OBJECT cablefit_main.cc command_line.cc simulate_command.cc)
+add_library(cablefit_cli OBJECT cablefit_main.cc command_line.cc init_command.cc simulate_command.cc)
 target_link_libraries(cablefit_cli PUBLIC cablefit_sim cablefit_fit_record CLI11::CLI11)
 
 add_executable(cablefit-analysis campaign_command.cc check_command.cc coefficient_selection.cc fit_command.cc interrupt.cc report_command.cc report_builder.cc)
@@ -14,5 +14,5 @@ target_link_libraries(cablefit-analysis PRIVATE cablefit_cli cablefit_campaign c
 add_executable(cablefit analysis_exec.cc)
 target_link_libraries(cablefit PRIVATE cablefit_cli cablefit_sim)
 add_dependencies(cablefit cablefit-analysis)
-cablefit_cold_sources(cablefit_main.cc command_line.cc campaign_command.cc check_command.cc coefficient_selection.cc
+cablefit_cold_sources(cablefit_main.cc command_line.cc campaign_command.cc check_command.cc coefficient_selection.cc init_command.cc
                       fit_command.cc report_command.cc report_builder.cc)

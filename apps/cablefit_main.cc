@@ -161,6 +161,17 @@ CLI::App* AddValidateCommand(CLI::App* app, ValidateOptions* options) {
   return command;
 }
 
+CLI::App* AddInitCommand(CLI::App* app, InitOptions* options) {
+  CLI::App* command = app->add_subcommand(
+      "init", "Write a commented template case file, experiment file and example record for a kind of test "
+              "(payout, reelin, tow, release) that simulate and fit as they stand");
+  command->add_option("KIND", options->kind, "The kind of test: payout, reelin, tow or release")->required();
+  command->add_option("--out,-o", options->out_dir, "Directory for case.toml, experiment.toml and the CSVs")
+      ->required();
+  command->footer("Existing files are not overwritten. Exit codes: 0 written, 1 usage (an unknown kind), 4 output I/O.");
+  return command;
+}
+
 CLI::App* AddCheckCommand(CLI::App* app, CheckOptions* options) {
   CLI::App* command = app->add_subcommand(
       "check", "Check experiments without fitting: what their data can determine, and roughly how well, from the "
@@ -225,6 +236,7 @@ int Main(int argc, char** argv) {
   });
   app.footer(
       "Examples:\n"
+      "  cablefit init payout --out my_test        (a template that simulates and fits as it stands)\n"
       "  cablefit simulate CASE [--out RESULT.h5] [--csv RESULT.csv] [--quiet]\n"
       "  cablefit fit EXPERIMENT [EXPERIMENT ...] [--free Cn,CD] [--fix EA] [--out DIR]\n"
       "  cablefit report FIT_DIR [FIT_DIR ...] [--predict EXPERIMENT ...] [--out DIR]\n"
@@ -241,17 +253,19 @@ int Main(int argc, char** argv) {
   CLI::App* report = AddReportCommand(&app, &report_options);
   ValidateOptions validate_options;
   CLI::App* validate = AddValidateCommand(&app, &validate_options);
+  InitOptions init_options;
+  CLI::App* init = AddInitCommand(&app, &init_options);
   CheckOptions check_options;
   CLI::App* check = AddCheckCommand(&app, &check_options);
   CampaignOptions campaign_options;
   CLI::App* campaign = AddCampaignCommand(&app, &campaign_options);
 
   // CLI11 would say only "A subcommand is required" for `cablefit simlate case.toml`.
-  const std::vector<std::string> subcommands = {"simulate", "fit", "report", "validate", "check", "campaign"};
+  const std::vector<std::string> subcommands = {"init", "simulate", "fit", "report", "validate", "check", "campaign"};
   if (argc > 1 && argv[1][0] != '-' &&
       std::find(subcommands.begin(), subcommands.end(), argv[1]) == subcommands.end()) {
     std::cerr << "cablefit: error: unknown subcommand '" << Excerpt(argv[1])
-              << "' (one of simulate, fit, report, validate, check, campaign)\nRun with --help for more information.\n";
+              << "' (one of init, simulate, fit, report, validate, check, campaign)\nRun with --help for more information.\n";
     return kExitUsage;
   }
   try {
@@ -274,6 +288,7 @@ int Main(int argc, char** argv) {
     const int error = RunReportingErrors([&] { code = RunValidate(validate_options, command_line); });
     return error != kExitOk ? error : code;
   }
+  if (init->parsed()) return RunReportingErrors([&] { RunInit(init_options, command_line); });
   if (check->parsed()) {
     int code = kExitOk;
     const int error = RunReportingErrors([&] { code = RunCheck(check_options, command_line); });

@@ -7,6 +7,7 @@
 //   cablefit validate [--experiments DIR] [--only NAME...] [--out DIR]        (report_command.cc)
 //   cablefit campaign plan|run|status|merge ...                               (campaign_command.cc)
 //   cablefit check EXPERIMENT... [--free ...] [--fix ...]                     (check_command.cc)
+//   cablefit init KIND --out DIR                                              (init_command.cc)
 #pragma once
 
 #include <string>
@@ -80,6 +81,15 @@ struct ValidateOptions {
 };
 
 int RunValidate(const ValidateOptions& options, const std::string& command_line);
+
+struct InitOptions {
+  std::string kind;  // a directory of templates_dir
+  std::string out_dir;
+  std::string templates_dir = std::string(kDataDir) + "/templates";
+};
+
+// Copies the template of a kind of test into out_dir (not over existing files).
+void RunInit(const InitOptions& options, const std::string& command_line);
 
 struct CheckOptions {
   std::vector<std::string> experiment_paths;

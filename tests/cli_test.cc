@@ -17,6 +17,7 @@
 
 #include "src/error.h"
 #include "src/version.h"
+#include "tests/binary_test.h"
 #include "tests/cli_test_support.h"
 
 namespace cablefit {
@@ -86,6 +87,49 @@ TEST_F(CliTest, UnwritableOutputFailsBeforeSimulating) {
   EXPECT_EQ(r.exit_code, kExitIo) << r.out << r.err;
   EXPECT_EQ(r.err.rfind("cablefit: error: ", 0), 0u) << r.err;
   EXPECT_NE(r.err.find(out), std::string::npos) << r.err;
+}
+
+// `cablefit init KIND`: every template simulates and checks as it stands, and its fit
+// finds the coefficients its example record was made with (scripts/make-template-data.py)
+// within the fit's 95% intervals: payout EA 9.5 N, CD 0.56; reel-in EA 1050 N, Ct 0.012,
+// CD 0.45; tow Cn 1.5, CD 0.45; release Cn 1.5, Cm 1.2, CD 0.45. (The tow and release fits,
+// 1 and 2 s in Release, run only there.) It does not overwrite, and names the kinds.
+TEST_F(CliTest, InitTemplatesSimulateCheckAndFitAsTheyStand) {
+  REQUIRE_BINARY();
+  const std::vector<std::pair<std::string, std::vector<std::pair<std::string, double>>>> kinds = {
+      {"payout", {{"EA", 9.5}, {"CD", 0.56}}},
+      {"reelin", {{"EA", 1050.0}, {"Ct", 0.012}, {"CD", 0.45}}},
+      {"tow", {{"Cn", 1.5}, {"CD", 0.45}}},
+      {"release", {{"Cn", 1.5}, {"Cm", 1.2}, {"CD", 0.45}}}};
+  for (const auto& [kind, truth] : kinds) {
+    const CommandResult init = RunCablefit("init " + kind + " --out " + kind);
+    ASSERT_EQ(init.exit_code, kExitOk) << kind << init.err;
+    EXPECT_TRUE(fs::exists(dir_ / kind / "case.toml") && fs::exists(dir_ / kind / "experiment.toml")) << kind;
+    EXPECT_EQ(RunCablefit("simulate " + kind + "/case.toml --out " + kind + "/sim.h5 --quiet").exit_code, kExitOk) << kind;
+    const CommandResult check = RunCablefit("check " + kind + "/experiment.toml");
+    EXPECT_EQ(check.exit_code, kExitOk) << kind << check.err;
+    EXPECT_EQ(check.out.find("not determined"), std::string::npos) << check.out;
+    if (testing_support::kSanitizedBuild && (kind == "tow" || kind == "release")) continue;
+    const CommandResult fit = RunCablefit("fit " + kind + "/experiment.toml --quiet --out " + kind + "/fit");
+    ASSERT_EQ(fit.exit_code, kExitOk) << kind << fit.err;
+    const nlohmann::json j = nlohmann::json::parse(testing_support::ReadFile(dir_ / kind / "fit/fit.json"));
+    for (const auto& [coefficient, value] : truth) {
+      bool found = false;
+      for (const nlohmann::json& p : j.at("parameters")) {
+        if (p.at("coefficient") != coefficient) continue;
+        found = true;
+        EXPECT_LE(p.at("ci95").at(0).get<double>(), value) << kind << " " << coefficient;
+        EXPECT_GE(p.at("ci95").at(1).get<double>(), value) << kind << " " << coefficient;
+      }
+      EXPECT_TRUE(found) << kind << " " << coefficient;
+    }
+  }
+  const CommandResult again = RunCablefit("init payout --out payout");
+  EXPECT_EQ(again.exit_code, kExitIo);
+  EXPECT_NE(again.err.find("exists; not overwritten"), std::string::npos) << again.err;
+  const CommandResult unknown = RunCablefit("init mooring --out m");
+  EXPECT_EQ(unknown.exit_code, kExitUsage);
+  EXPECT_NE(unknown.err.find("(one of payout, reelin, release, tow)"), std::string::npos) << unknown.err;
 }
 
 // `cablefit check`: the reel-in's top tension determines EA, Ct and CD, not Cn or Cm (as
