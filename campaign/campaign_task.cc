@@ -124,10 +124,9 @@ json FitResultJson(const FitResult& r) {
           {"warnings", r.warnings}};
 }
 
-// The model values of each history of `experiment` at the parameters `values` (one per
-// layout parameter, physical), by the fit's own cost with unit scales: the same numbers
-// as the fit's, whose scaled parameters map to these values exactly.
-// blocks: the cost's parameter blocks (the seven coefficients, then each clock's shift).
+// The model values of each history of `experiment` at `blocks`, the cost's parameter
+// blocks (the seven coefficients, then each clock's shift; physical), by the fit's own cost
+// with unit scales (a prediction's model values).
 std::vector<std::vector<double>> ModelValuesAt(const Experiment& experiment, const std::vector<double>& blocks) {
   std::vector<double> sigma;
   for (const MeasuredHistory& h : experiment.histories) sigma.push_back(IsGiven(h.sigma) ? h.sigma : 1.0);

@@ -92,8 +92,9 @@ TEST_F(CliTest, UnwritableOutputFailsBeforeSimulating) {
 // `cablefit init KIND`: every template simulates and checks as it stands, and its fit
 // finds the coefficients its example record was made with (scripts/make-template-data.py)
 // within the fit's 95% intervals: payout EA 9.5 N, CD 0.56; reel-in EA 1050 N, Ct 0.012,
-// CD 0.45; tow Cn 1.5, CD 0.45; release Cn 1.5, Cm 1.2, CD 0.45. (The tow and release fits,
-// 1 and 2 s in Release, run only there.) It does not overwrite, and names the kinds.
+// CD 0.45; tow Cn 1.5, CD 0.45; release Cn 1.5, Cm 1.2, CD 0.45. (The tow and release,
+// 1 and 2 s to fit in Release, are left to that tree.) It does not overwrite, and names
+// the kinds.
 TEST_F(CliTest, InitTemplatesSimulateCheckAndFitAsTheyStand) {
   REQUIRE_BINARY();
   const std::vector<std::pair<std::string, std::vector<std::pair<std::string, double>>>> kinds = {
@@ -102,6 +103,8 @@ TEST_F(CliTest, InitTemplatesSimulateCheckAndFitAsTheyStand) {
       {"tow", {{"Cn", 1.5}, {"CD", 0.45}}},
       {"release", {{"Cn", 1.5}, {"Cm", 1.2}, {"CD", 0.45}}}};
   for (const auto& [kind, truth] : kinds) {
+    // Under the sanitizers the payout and the reel-in: the same code, a fifth of the time.
+    if (testing_support::kSanitizedBuild && (kind == "tow" || kind == "release")) continue;
     const CommandResult init = RunCablefit("init " + kind + " --out " + kind);
     ASSERT_EQ(init.exit_code, kExitOk) << kind << init.err;
     EXPECT_TRUE(fs::exists(dir_ / kind / "case.toml") && fs::exists(dir_ / kind / "experiment.toml")) << kind;
@@ -109,7 +112,6 @@ TEST_F(CliTest, InitTemplatesSimulateCheckAndFitAsTheyStand) {
     const CommandResult check = RunCablefit("check " + kind + "/experiment.toml");
     EXPECT_EQ(check.exit_code, kExitOk) << kind << check.err;
     EXPECT_EQ(check.out.find("not determined"), std::string::npos) << check.out;
-    if (testing_support::kSanitizedBuild && (kind == "tow" || kind == "release")) continue;
     const CommandResult fit = RunCablefit("fit " + kind + "/experiment.toml --quiet --out " + kind + "/fit");
     ASSERT_EQ(fit.exit_code, kExitOk) << kind << fit.err;
     const nlohmann::json j = nlohmann::json::parse(testing_support::ReadFile(dir_ / kind / "fit/fit.json"));
