@@ -204,6 +204,9 @@ TEST(CentralDifferences, FlaggedProfilesWaitForTheProfileOption) {
   Experiment e = NoiseFreePayout();
   e.derivatives = {DerivativeMethod::kCentralDifferences, 1e-3};
   FitSettings settings;
+  // EA, Ct and CD: what the payout determines (Cn and Cm are at their truth and move
+  // nothing here); each Jacobian is 7 simulations instead of the default set's 11.
+  settings.free = {true, false, true, false, true, false, false};
   settings.bounds[4].upper = 0.56;
   const auto cd = [](const FitResult& r) {
     for (const FittedParameter& p : r.parameters)
