@@ -316,7 +316,13 @@ FitResult FitFromStarts(const std::vector<Experiment>& experiments_in, const Fit
                      std::to_string(settings.starts) + " starts");
   CheckNamesAreDistinct(experiments_in);
   const std::vector<Experiment> experiments = ExperimentsAsFitted(experiments_in, settings);
-  return FinishFit(experiments, MakeLayout(experiments, settings), settings, outcomes, {}, start_time);
+  const Layout layout = MakeLayout(experiments, settings);
+  for (size_t k = 0; k < outcomes.size(); ++k)
+    if (outcomes[k].failure.empty() && outcomes[k].values.size() != layout.parameters.size())
+      throw InputError("fit: start " + std::to_string(k + 1) + "'s outcome has " +
+                       std::to_string(outcomes[k].values.size()) + " values for " +
+                       std::to_string(layout.parameters.size()) + " parameters (another fit's?)");
+  return FinishFit(experiments, layout, settings, outcomes, {}, start_time);
 }
 
 namespace {
@@ -350,7 +356,9 @@ FitResult FinishFit(const std::vector<Experiment>& experiments, const Layout& la
   if (failed > 1)
     result.warnings.push_back(std::to_string(failed) + " of " + std::to_string(outcomes.size()) +
                               " starts failed (the model could not be evaluated at their start values)");
-  SpareThreads spare;  // for a best solved again here: it is built on settings.threads anyway
+  // The threads that the best start's solve, run again here, may borrow: as in Fit(), where
+  // the finished workers lend theirs (the numbers do not depend on it).
+  SpareThreads spare;
   if (solves.empty()) {
     solves.resize(best + 1);
     FitSettings one = settings;

@@ -16,6 +16,7 @@
 #include "fit/multi_start.h"
 #include "fit/parameter_layout.h"
 #include "fit/spare_threads.h"
+#include "src/error.h"
 #include "tests/test_support.h"
 
 namespace cablefit {
@@ -134,6 +135,20 @@ TEST(MultiStart, SameResultOnOneAndTwoThreads) {
   EXPECT_NEAR(one.minima[0].negative_log_likelihood, one.final_cost, 1e-9 * one.final_cost);
   // The minimum's values are the result's.
   for (size_t i = 0; i < one.parameters.size(); ++i) EXPECT_EQ(one.minima[0].values[i], one.parameters[i].value);
+}
+
+// Start outcomes from elsewhere (a campaign's start tasks) that do not fit the layout, e.g.
+// another fit's, are refused with a message, not read past their end.
+TEST(MultiStart, FitFromStartsRefusesOutcomesOfAnotherFit) {
+  const Experiment e = ReadExperimentFile(testing::DataPath("data/experiments/ward_rubber_payout_synthetic.toml"));
+  FitSettings settings;
+  settings.free = {true, false, false, false, true, false, false};
+  settings.starts = 2;
+  StartOutcome other;
+  other.negative_log_likelihood = 1.0;
+  other.values = {9.0, 0.5};  // two values: the layout has eight parameters
+  EXPECT_THROW(FitFromStarts({e}, settings, {other, other}), InputError);
+  EXPECT_THROW(FitFromStarts({e}, settings, {other}), InputError);  // one outcome for two starts
 }
 
 // A finished worker's thread (fit/spare_threads.h) is lent to one solve at a time and
