@@ -11,7 +11,7 @@ target_link_libraries(cablefit_handbook PUBLIC cablefit_sim PRIVATE tomlplusplus
 # cablefit_figures: line figures through PLplot's SVG device (figures.h).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++)
-add_library(cablefit_figures figures.cc)
+add_library(cablefit_figures figures.cc svg_compact.cc)
 target_include_directories(cablefit_figures PUBLIC ${CABLEFIT_SOURCE_DIR})
 target_link_libraries(cablefit_figures PUBLIC cablefit_sim PRIVATE PkgConfig::PLPLOT)
 # cablefit_reports: the report's data, HTML / Markdown / JSON renderings (report.h), the

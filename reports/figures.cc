@@ -16,6 +16,7 @@
 #include <limits>
 #include <sstream>
 
+#include "reports/svg_compact.h"
 #include "src/error.h"
 
 namespace cablefit {
@@ -52,51 +53,6 @@ struct Range {
   }
 };
 
-// PLplot's SVG device writes a line as many short <polyline> elements of a few points
-// each, every one with its full attribute list (~150 bytes for ~6 points). Joins each run
-// of polylines with identical attributes where one starts at the previous one's last
-// point: the same picture at a fifth of the size.
-std::string MergePolylines(const std::string& svg) {
-  std::string out;
-  out.reserve(svg.size());
-  std::string pending_attributes, pending_points;  // the polyline being extended
-  auto flush = [&] {
-    if (pending_attributes.empty()) return;
-    out += pending_attributes + "points=\"" + pending_points + "\"\n      />";
-    pending_attributes.clear();
-    pending_points.clear();
-  };
-  size_t at = 0;
-  while (true) {
-    const size_t open = svg.find("<polyline", at);
-    if (open == std::string::npos) break;
-    const size_t points = svg.find("points=\"", open);
-    const size_t points_end = points == std::string::npos ? points : svg.find('"', points + 8);
-    const size_t close = points_end == std::string::npos ? points_end : svg.find("/>", points_end);
-    if (close == std::string::npos) break;
-    const std::string between = svg.substr(at, open - at);
-    const bool only_space = between.find_first_not_of(" \t\r\n") == std::string::npos;
-    const std::string attributes = svg.substr(open, points - open);
-    const std::string list = svg.substr(points + 8, points_end - points - 8);
-    const size_t first_end = list.find(' ');
-    const std::string first = list.substr(0, first_end);
-    const size_t last_start = pending_points.rfind(' ');
-    const std::string last = last_start == std::string::npos ? pending_points : pending_points.substr(last_start + 1);
-    if (only_space && attributes == pending_attributes && first == last && first_end != std::string::npos) {
-      pending_points += list.substr(first_end);
-    } else {
-      flush();
-      out += between;
-      pending_attributes = attributes;
-      pending_points = list;
-    }
-    at = close + 2;
-  }
-  flush();
-  out += svg.substr(at);
-  return out;
-}
-
 // PLplot reads '#' as the start of an escape sequence (#u superscript, #d subscript...):
 // a literal one is "##".
 std::string PlplotText(const std::string& text) {
@@ -111,15 +67,15 @@ std::string PlplotText(const std::string& text) {
 std::string InlineSvg(const std::string& svg) {
   const size_t start = svg.find("<svg");
   if (start == std::string::npos) throw IoError("PLplot wrote no <svg> element");
-  std::string out = MergePolylines(svg.substr(start));
+  std::string out = CompactSvg(svg.substr(start));
   // Scalable: width 100% of the page, no height (the viewBox keeps the aspect ratio).
   auto replace_attribute = [&](const std::string& name, const std::string& replacement) {
-    const size_t at = out.find(name + "=\"");
+    const size_t at = out.find(" " + name + "=\"");
     if (at == std::string::npos || at > out.find('>')) return;
-    const size_t end = out.find('"', at + name.size() + 2);
+    const size_t end = out.find('"', at + name.size() + 3);
     out.replace(at, end + 1 - at, replacement);
   };
-  replace_attribute("width", "width=\"100%\"");
+  replace_attribute("width", " width=\"100%\"");
   replace_attribute("height", "");
   return out;
 }

@@ -29,11 +29,11 @@ import jsonschema
 
 
 class Dom(html.parser.HTMLParser):
-    """Counts figures, their SVGs and drawn polylines; collects external references."""
+    """Counts figures, their SVGs and drawn lines (polylines, paths); collects external references."""
 
     def __init__(self):
         super().__init__()
-        self.figures = []  # per <figure>: number of <svg> and of polylines with points
+        self.figures = []  # per <figure>: number of <svg> and of drawn lines
         self.in_figure = False
         self.references = []
 
@@ -49,6 +49,8 @@ class Dom(html.parser.HTMLParser):
         elif self.in_figure and tag == "svg":
             self.figures[-1]["svg"] += 1
         elif self.in_figure and tag == "polyline" and len(a.get("points", "").split()) >= 2:
+            self.figures[-1]["lines"] += 1
+        elif self.in_figure and tag == "path" and "l" in a.get("d", ""):  # reports/svg_compact.h
             self.figures[-1]["lines"] += 1
 
     def handle_endtag(self, tag):

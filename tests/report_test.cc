@@ -171,12 +171,12 @@ TEST(FigureTest, SvgIsInlinableAndDrawn) {
   EXPECT_NE(svg.find("width=\"100%\""), std::string::npos);
   EXPECT_NE(svg.find("viewBox"), std::string::npos);
   EXPECT_EQ(svg.substr(0, svg.find('>')).find("height="), std::string::npos) << "the viewBox sets the height";
-  size_t lines = 0;
-  for (size_t at = svg.find("<polyline"); at != std::string::npos; at = svg.find("<polyline", at + 1)) ++lines;
+  size_t lines = 0;  // subpaths: CompactSvg joins a style's polylines into one path
+  for (size_t at = svg.find("<path "); at != std::string::npos; at = svg.find("<path ", at + 1))
+    for (size_t m = svg.find('M', svg.find(" d=\"", at)); m < svg.find("/>", at); m = svg.find('M', m + 1)) ++lines;
   EXPECT_GT(lines, 10u);  // axes, ticks, three data runs, the legend's samples
-  // PLplot writes text as character references: the title "a <sine> & co" is there, its
-  // '<' escaped ("&#x3c;"), never raw.
-  EXPECT_NE(svg.find("&#x73;&#x69;&#x6e;&#x65;"), std::string::npos) << "the title's \"sine\"";
+  // The title "a <sine> & co" is there, its '<' escaped ("&#x3c;" as PLplot writes it), never raw.
+  EXPECT_NE(svg.find("a &#x3c;sine&#x3e; &#x26; co"), std::string::npos) << "the title";
   EXPECT_NE(svg.find("&#x3c;"), std::string::npos);
   EXPECT_EQ(svg.find("<sine>"), std::string::npos);
 }
@@ -208,7 +208,7 @@ TEST(FigureTest, HashInALabelIsLiteral) {
   Figure f = SineFigure();
   f.title = "load #2";
   const std::string svg = RenderSvg(f);
-  EXPECT_NE(svg.find("&#x23;&#x32;"), std::string::npos) << "'#2' drawn as text";
+  EXPECT_NE(svg.find("load #2"), std::string::npos) << "'#2' drawn as text";
 }
 
 TEST(FigureTest, BadFiguresAreErrors) {
@@ -330,15 +330,18 @@ Report SmallReport() {
   return r;
 }
 
-// Several PLplot SVGs in one page: each one's ids (its clip paths, numbered from 0 in every
-// file) and their references carry the figure's prefix, so no id repeats in the HTML.
+// Several SVGs in one page: each one's ids (PLplot numbers its clip paths from 0 in every
+// file; CompactSvg removes those that clip to the page, not others) and their references
+// carry the figure's prefix, so no id repeats in the HTML.
 TEST(FigureTest, InlineSvgsKeepTheirIdsUnique) {
-  const std::string svg = RenderSvg(SineFigure());
-  ASSERT_NE(svg.find(" id=\""), std::string::npos) << "PLplot's SVG has ids (its clip paths)";
+  const std::string svg =
+      "<svg viewBox=\"0 0 10 10\"><clipPath id=\"text-clipping0\"><polygon points=\"1,1 1,2 2,2\"/></clipPath>"
+      "<g clip-path=\"url(#text-clipping0)\"><use href=\"#text-clipping0\"/></g></svg>";
   const std::string a = SvgWithUniqueIds(svg, "figure1"), b = SvgWithUniqueIds(svg, "figure2");
   EXPECT_EQ(a.find(" id=\"text-clipping0\""), std::string::npos);
   EXPECT_NE(a.find(" id=\"figure1-text-clipping0\""), std::string::npos);
   EXPECT_EQ(a.find("url(#text-clipping0)"), std::string::npos);
+  EXPECT_NE(a.find("href=\"#figure1-text-clipping0\""), std::string::npos);
   EXPECT_NE(b.find("url(#figure2-text-clipping0)"), std::string::npos);
   const std::string html = ReportHtml(SmallReport());  // two figures of one history
   std::map<std::string, int> ids;
