@@ -15,6 +15,7 @@
 
 #include "apps/command_line.h"
 #include "apps/commands.h"
+#include "reports/tolerance.h"
 #include "src/enum_names.h"
 #include "src/error.h"
 
@@ -117,6 +118,20 @@ CLI::App* AddFitCommand(CLI::App* app, FitOptions* options) {
   return command;
 }
 
+// --tolerance as reports/verdict.h reads it: a usage error (exit 1) naming the text.
+CLI::Validator ToleranceValidator() {
+  return CLI::Validator(
+      [](std::string& text) {
+        try {
+          ParseTolerance(text);
+          return std::string();
+        } catch (const InputError& e) {
+          return std::string(e.what());
+        }
+      },
+      "TOLERANCE");
+}
+
 CLI::App* AddReportCommand(CLI::App* app, ReportOptions* options) {
   CLI::App* command = app->add_subcommand(
       "report", "Write a validation report (index.html, report.md, metrics.json) for one or more fit directories");
@@ -128,6 +143,10 @@ CLI::App* AddReportCommand(CLI::App* app, ReportOptions* options) {
                       "case's; free clocks scanned, nothing else fitted)");
   command->add_option("--handbook", options->handbook, "Handbook coefficients (default: the bundled data/handbook.toml)")
       ->capture_default_str();
+  command->add_option("--tolerance", options->tolerance,
+                      "Each history's verdict: its RMS error within this share of its amplitude reference "
+                      "(steady tension, else the data's range), as 5% or 0.05 (default 5%)")
+      ->check(ToleranceValidator());
   command->add_flag("--quiet,-q", options->quiet, "No progress lines");
   command->footer("Exit codes: 0 written, 1 usage, 2 input, 3 numerical, 4 output I/O.");
   return command;
@@ -149,6 +168,10 @@ CLI::App* AddValidateCommand(CLI::App* app, ValidateOptions* options) {
   command->add_option("--out,-o", options->out_dir, "Report directory; fits go to its fits/ (default reports/out)");
   command->add_option("--handbook", options->handbook, "Handbook coefficients (default: the bundled data/handbook.toml)")
       ->capture_default_str();
+  command->add_option("--tolerance", options->tolerance,
+                      "Each history's verdict: its RMS error within this share of its amplitude reference "
+                      "(steady tension, else the data's range), as 5% or 0.05 (default 5%)")
+      ->check(ToleranceValidator());
   command->add_option("--threads", options->threads, "Threads evaluating the experiments (default 2)")
       ->check(CLI::Range(1, 64));
   command->add_flag("--quiet,-q", options->quiet, "No progress lines");

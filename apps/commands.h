@@ -64,6 +64,7 @@ struct ReportOptions {
   std::vector<std::vector<std::string>> fit_predictions;  // or per fit_dirs entry (validate)
   std::string out_dir = "reports/out";
   std::string handbook = std::string(kDataDir) + "/handbook.toml";
+  std::string tolerance = "5%";  // of the verdicts: reports/verdict.h ParseTolerance
   bool quiet = false;
 };
 
@@ -76,6 +77,7 @@ struct ValidateOptions {
   std::vector<std::string> free, fix;  // as fit's --free / --fix, for every fit (apps/coefficient_selection.h)
   std::string out_dir = "reports/out";
   std::string handbook = std::string(kDataDir) + "/handbook.toml";
+  std::string tolerance = "5%";
   int threads = 2;
   bool quiet = false;
 };

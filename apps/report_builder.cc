@@ -43,6 +43,11 @@ constexpr int kGridSamples = 4000;
 // Figures draw every 4th grid point (1000 intervals on 720 points of width): the page
 // stays small (a few hundred kB per history) with no visible difference.
 constexpr size_t kPlotStride = 4;
+// A record of at most this many samples is sparse (a digitized curve, a slow logger): drawn
+// with a marker at each sample and a +-sigma band, since a line alone would hide where the
+// data are and how far they can be trusted. 250 samples on a 720-point-wide figure leave
+// about 3 points between markers.
+constexpr size_t kSparseSamples = 250;
 
 bool IsTension(Quantity q) { return q == Quantity::kTopTension || q == Quantity::kSphereTension; }
 
@@ -88,7 +93,7 @@ UniformSignal OnGrid(const std::vector<double>& values, size_t offset, const Gri
 // ramp (a record of the periodic steady state, the Lindahl test's): no static value
 // precedes it, so both signals' reference is the model's mean over the window.
 MetricOptions OptionsFor(Quantity q, const UniformSignal& data, const UniformSignal& model, double sigma,
-                         double period_s, bool in_steady_state) {
+                         double period_s, bool in_steady_state, std::string* reference_name = nullptr) {
   MetricOptions o;
   // The static value before the transient, for both signals: the model's at the window's
   // start. The data's first sample would be a noisy estimate of it (a digitized point;
@@ -115,10 +120,15 @@ MetricOptions OptionsFor(Quantity q, const UniformSignal& data, const UniformSig
   double plateau = 0;
   for (size_t i = data.value.size() - tail; i < data.value.size(); ++i) plateau += data.value[i];
   plateau = std::fabs(plateau / static_cast<double>(tail));
-  o.amplitude_reference = IsTension(q) && plateau > 0.1 * range && !periodic ? plateau : range;
+  const bool steady = IsTension(q) && plateau > 0.1 * range && !periodic;
+  o.amplitude_reference = steady ? plateau : range;
   if (!(o.amplitude_reference > 0)) o.amplitude_reference = 1.0;
+  if (reference_name)
+    *reference_name = (steady ? "steady tension " : "data's range ") + FormatNumber(o.amplitude_reference, 3) + " " + SiUnit(q);
   return o;
 }
+
+bool IsSparse(const MeasuredHistory& data) { return data.time_s.size() <= kSparseSamples; }
 
 Figure ComparisonFigure(const HistoryReport& h, const MeasuredHistory& data, const UniformSignal& handbook,
                         const UniformSignal& fitted, Quantity q) {
@@ -126,7 +136,13 @@ Figure ComparisonFigure(const HistoryReport& h, const MeasuredHistory& data, con
   f.title = h.label;
   f.x_label = "time (s)";
   f.y_label = QuantityLabel(q);
-  f.series.push_back({"data", SeriesStyle::kData, data.time_s, data.value});
+  FigureSeries measured{"data", SeriesStyle::kData, data.time_s, data.value};
+  if (h.sparse) {
+    measured.markers = true;
+    measured.band = h.sigma;
+    measured.band_label = h.sigma_estimated ? "data ± sigma (estimated)" : "data ± sigma";
+  }
+  f.series.push_back(std::move(measured));
   auto series = [](const std::string& label, SeriesStyle style, const UniformSignal& s) {
     FigureSeries out{label, style, {}, {}};
     for (size_t i = 0; i < s.value.size(); i += kPlotStride) {
@@ -309,8 +325,18 @@ ExperimentReport BuildExperiment(const RecordedExperiment& recorded, const Handb
     // The measurement's sigma (the fit's estimate where it was estimated) sets the noise
     // level below which extrema and settling do not count.
     double sigma = h.sigma;
+    bool sigma_estimated = false;
+    double residual_autocorrelation = std::nan("");  // the fit's, where it tested them
     for (const RecordedHistory& rh : recorded.histories)
-      if (rh.label == h.label) sigma = rh.sigma;
+      if (rh.label == h.label) {
+        sigma = rh.sigma;
+        sigma_estimated = rh.sigma_estimated.value_or(false);
+        if (rh.goodness) residual_autocorrelation = rh.goodness->lag1_autocorrelation;
+      }
+    hr.sigma = sigma;
+    hr.sigma_estimated = sigma_estimated;
+    hr.samples = h.time_s.size();
+    hr.sparse = IsSparse(h);
     // A history the metrics cannot judge (a model with no dynamic part, a constant data
     // record) keeps NaN metrics and says why, rather than losing the whole report.
     auto no_metrics = [&](ComparisonMetrics* out) {
@@ -358,6 +384,20 @@ ExperimentReport BuildExperiment(const RecordedExperiment& recorded, const Handb
     };
     compare(model_handbook, "handbook", &hr.handbook);
     compare(model_fitted, "fitted", &hr.fitted);
+    // The verdicts' inputs (reports/verdict.h): the RMS error at the data's own samples.
+    std::string reference_name;
+    const double reference =
+        OptionsFor(h.quantity, data, model_fitted, sigma, period_s, in_steady_state, &reference_name).amplitude_reference;
+    for (auto [model, in] : {std::pair{&model_handbook, &hr.handbook_verdict_inputs},
+                             std::pair{&model_fitted, &hr.fitted_verdict_inputs}}) {
+      in->rms_at_samples = RmsErrorAtSamples(h.time_s, h.value, *model);
+      in->amplitude_reference = reference;
+      in->reference_name = reference_name;
+      in->sigma = sigma;
+      in->sigma_estimated = sigma_estimated;
+      in->samples = h.time_s.size();
+      in->noise_autocorrelation = residual_autocorrelation;
+    }
     hr.comparison_svg = RenderSvg(ComparisonFigure(hr, h, model_handbook, model_fitted, h.quantity));
     hr.residual_svg = RenderSvg(ResidualFigure(hr, data, model_handbook, model_fitted, h.quantity));
     er.histories.push_back(std::move(hr));
@@ -491,6 +531,13 @@ Report BuildReport(const ReportInputs& inputs) {
     if (titles[f.title] > 1) f.title += " (" + f.fit_dir + ")";
   r.files.push_back({"handbook", inputs.handbook_path, Sha256File(inputs.handbook_path)});
   r.notes = inputs.notes;
+  r.tolerance = inputs.tolerance;
+  for (FitReport& f : r.fits)
+    for (ExperimentReport& e : f.experiments)
+      for (HistoryReport& h : e.histories) {
+        h.handbook_verdict = JudgeHistory(h.handbook_verdict_inputs, r.tolerance);
+        h.fitted_verdict = JudgeHistory(h.fitted_verdict_inputs, r.tolerance);
+      }
   return r;
 }
 

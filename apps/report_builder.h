@@ -26,6 +26,7 @@ struct ReportInputs {
   std::string command_line;
   std::ostream* progress = nullptr;
   std::vector<std::string> notes;  // shown at the top (e.g. fits that failed)
+  double tolerance = kDefaultTolerance;  // of the verdicts (reports/verdict.h)
 };
 
 // Throws InputError (bad fit.json, experiment or handbook file, naming it), IoError,

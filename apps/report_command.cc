@@ -17,6 +17,7 @@
 #include "fit/fit.h"
 #include "fit/fit_output.h"
 #include "fit/parameter_layout.h"
+#include "reports/tolerance.h"
 #include "src/atomic_file.h"
 #include "src/error.h"
 
@@ -52,6 +53,7 @@ void RunReport(const ReportOptions& options, const std::string& command_line,
   inputs.predictions = options.predict;
   inputs.fit_predictions = options.fit_predictions;
   inputs.handbook_path = options.handbook;
+  inputs.tolerance = ParseTolerance(options.tolerance);
   inputs.command_line = command_line;
   inputs.progress = options.quiet ? nullptr : &std::cout;
   const Report report = BuildReport(inputs);
@@ -166,6 +168,7 @@ int RunValidate(const ValidateOptions& options, const std::string& command_line)
   report.fit_predictions = fit_predictions;
   report.out_dir = options.out_dir;
   report.handbook = options.handbook;
+  report.tolerance = options.tolerance;
   report.quiet = options.quiet;
   RunReport(report, command_line, failures);
   if (g_stop_requested.load()) {

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <numbers>
 #include <sstream>
 
 #include "reports/svg_compact.h"
@@ -32,7 +33,8 @@ constexpr PLINT kCornerFlags[4] = {PL_POSITION_TOP | PL_POSITION_RIGHT, PL_POSIT
 // PLplot keeps global state: figures are drawn one at a time (from one thread).
 
 // cmap0 indices set up in RenderSvg.
-enum Colour { kBackground = 0, kBlack = 1, kOrange = 2, kBlue = 3, kGrey = 4 };
+enum Colour { kBackground = 0, kBlack = 1, kOrange = 2, kBlue = 3, kGrey = 4, kBand = 5 };
+constexpr double kMarkerRadiusPt = 1.8;
 
 struct Range {
   double lo = std::numeric_limits<double>::infinity();
@@ -157,11 +159,33 @@ void SimplifyWithin(std::vector<PLFLT>* xs, std::vector<PLFLT>* ys, const Range&
 
 }  // namespace
 
+namespace {
+
+bool HasBand(const FigureSeries& s) { return std::isfinite(s.band) && s.band > 0; }
+
+// draw(xs, ys) for each run of a series' finite points: a NaN breaks a line.
+template <typename Draw>
+void ForEachFiniteRun(const FigureSeries& s, Draw draw) {
+  std::vector<PLFLT> xs, ys;
+  for (size_t i = 0; i <= s.x.size(); ++i) {
+    if (i < s.x.size() && std::isfinite(s.x[i]) && std::isfinite(s.y[i])) {
+      xs.push_back(s.x[i]);
+      ys.push_back(s.y[i]);
+      continue;
+    }
+    if (!xs.empty()) draw(xs, ys);
+    xs.clear();
+    ys.clear();
+  }
+}
+
+}  // namespace
+
 LegendCorner BestLegendCorner(const Figure& figure) {
   Range x, y;
   size_t entries = 0;
   for (const FigureSeries& s : figure.series) {
-    entries += s.label.empty() ? 0 : 1;
+    entries += (s.label.empty() ? 0 : 1) + (HasBand(s) && !s.band_label.empty() ? 1 : 0);
     for (size_t i = 0; i < s.x.size() && i < s.y.size(); ++i)
       if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) {
         x.Add(s.x[i]);
@@ -216,10 +240,12 @@ std::string RenderSvg(const Figure& figure) {
     if (s.x.size() != s.y.size())
       throw InputError("figure '" + figure.title + "': series '" + s.label + "' has " + std::to_string(s.x.size()) +
                        " x values and " + std::to_string(s.y.size()) + " y values");
+    const double band = HasBand(s) ? s.band : 0.0;
     for (size_t i = 0; i < s.x.size(); ++i)
       if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) {
         x.Add(s.x[i]);
-        y.Add(s.y[i]);
+        y.Add(s.y[i] - band);
+        y.Add(s.y[i] + band);
       }
   }
   if (!x.Valid()) throw InputError("figure '" + figure.title + "' has no finite point");
@@ -243,8 +269,11 @@ std::string RenderSvg(const Figure& figure) {
   } cleanup{directory};
   const std::string title = PlplotText(figure.title), x_label = PlplotText(figure.x_label),
                     y_label = PlplotText(figure.y_label);
-  std::vector<std::string> legend_texts;
-  for (const FigureSeries& s : figure.series) legend_texts.push_back(PlplotText(s.label));
+  std::vector<std::string> legend_texts, band_texts;
+  for (const FigureSeries& s : figure.series) {
+    legend_texts.push_back(PlplotText(s.label));
+    band_texts.push_back(PlplotText(s.band_label));
+  }
   {
     plstream pls;
     pls.sdev("svg");
@@ -256,6 +285,7 @@ std::string RenderSvg(const Figure& figure) {
     pls.scol0(kOrange, 230, 120, 20);
     pls.scol0(kBlue, 31, 100, 180);
     pls.scol0(kGrey, 150, 150, 150);
+    pls.scol0(kBand, 215, 215, 215);
     pls.init();
     pls.adv(0);
     pls.schr(0, 0.85);
@@ -266,9 +296,43 @@ std::string RenderSvg(const Figure& figure) {
     pls.box("bcnst", 0, 0, "bcnstv", 0, 0);
     pls.lab(x_label.c_str(), y_label.c_str(), title.c_str());
 
-    std::vector<PLINT> opts, colours, styles;
-    std::vector<PLFLT> widths;
-    std::vector<const char*> texts;
+    // The bands first, behind every line: a polygon along y + band and back along y - band
+    // for each finite run.
+    pls.col0(kBand);
+    for (const FigureSeries& s : figure.series) {
+      if (!HasBand(s)) continue;
+      ForEachFiniteRun(s, [&](std::vector<PLFLT>& xs, std::vector<PLFLT>& ys) {
+        const size_t n = xs.size();
+        if (n < 2) return;
+        std::vector<PLFLT> px(xs), py(ys);
+        for (size_t i = 0; i < n; ++i) py[i] += s.band;
+        for (size_t i = n; i-- > 0;) {
+          px.push_back(xs[i]);
+          py.push_back(ys[i] - s.band);
+        }
+        pls.fill(static_cast<PLINT>(px.size()), px.data(), py.data());
+      });
+    }
+
+    // The legend's entries: PLplot takes one array per property, each entry's own.
+    std::vector<PLINT> opts, colours, styles, box_colours, box_patterns, symbol_colours, symbol_numbers;
+    std::vector<PLFLT> widths, box_scales, box_line_widths, symbol_scales;
+    std::vector<const char*> texts, symbols;
+    auto add_entry = [&](PLINT opt, PLINT colour, PLFLT width, const char* text) {
+      opts.push_back(opt);
+      colours.push_back(colour);
+      styles.push_back(1);
+      widths.push_back(width);
+      box_colours.push_back(kBand);
+      box_patterns.push_back(0);
+      box_scales.push_back(0.8);
+      box_line_widths.push_back(1.0);
+      symbol_colours.push_back(colour);
+      symbol_scales.push_back(0.55);
+      symbol_numbers.push_back(1);
+      symbols.push_back("\u25cb");  // a white circle, like the markers
+      texts.push_back(text);
+    };
     for (size_t index = 0; index < figure.series.size(); ++index) {
       const FigureSeries& s = figure.series[index];
       PLINT colour = kBlack, style = 1;
@@ -280,34 +344,34 @@ std::string RenderSvg(const Figure& figure) {
         case SeriesStyle::kFitted: colour = kBlue; width = 1.4; break;
         case SeriesStyle::kZero: colour = kGrey; width = 0.6; break;
       }
+      if (s.markers) width = std::min<PLFLT>(width, 1.0);
       pls.col0(colour);
       pls.lsty(style);
       pls.width(width);
-      // Draw each finite run separately: a NaN breaks the line.
-      std::vector<PLFLT> xs, ys;
-      auto flush = [&] {
+      ForEachFiniteRun(s, [&](std::vector<PLFLT>& xs, std::vector<PLFLT>& ys) {
         ReduceToScreen(&xs, &ys, 2 * kWidthPt);
         SimplifyWithin(&xs, &ys, x, y, 0.2);
         if (xs.size() >= 2) pls.line(static_cast<PLINT>(xs.size()), xs.data(), ys.data());
-        xs.clear();
-        ys.clear();
-      };
-      for (size_t i = 0; i < s.x.size(); ++i) {
-        if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) {
-          xs.push_back(s.x[i]);
-          ys.push_back(s.y[i]);
-        } else {
-          flush();
+      });
+      // Markers as small octagons drawn with lines, not PLplot's symbols: its SVG device
+      // writes each symbol as a <text> element of ~150 bytes, where CompactSvg joins lines
+      // into one path at ~40 bytes a marker.
+      if (s.markers) {
+        const double rx = kMarkerRadiusPt * (x.hi - x.lo) / kPlotWidthPt, ry = kMarkerRadiusPt * (y.hi - y.lo) / kPlotHeightPt;
+        for (size_t i = 0; i < s.x.size(); ++i) {
+          if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
+          PLFLT ox[9], oy[9];
+          for (int k = 0; k <= 8; ++k) {
+            const double angle = std::numbers::pi / 8.0 + k * std::numbers::pi / 4.0;
+            ox[k] = s.x[i] + rx * std::cos(angle);
+            oy[k] = s.y[i] + ry * std::sin(angle);
+          }
+          pls.line(9, ox, oy);
         }
       }
-      flush();
-      if (!s.label.empty()) {
-        opts.push_back(PL_LEGEND_LINE);
-        colours.push_back(colour);
-        styles.push_back(style);
-        widths.push_back(width);
-        texts.push_back(legend_texts[index].c_str());
-      }
+      if (!s.label.empty())
+        add_entry(PL_LEGEND_LINE | (s.markers ? PL_LEGEND_SYMBOL : 0), colour, width, legend_texts[index].c_str());
+      if (HasBand(s) && !s.band_label.empty()) add_entry(PL_LEGEND_COLOR_BOX, kBand, 1.0, band_texts[index].c_str());
     }
     pls.lsty(1);
     if (!texts.empty()) {
@@ -317,8 +381,9 @@ std::string RenderSvg(const Figure& figure) {
                  kCornerFlags[static_cast<int>(BestLegendCorner(figure))] | PL_POSITION_INSIDE, 0.01, 0.01, 0.06,
                  kBackground, kGrey, 1, 0,
                  0, static_cast<PLINT>(texts.size()), opts.data(), 0.8, 0.75, 1.6, 0.0, text_colours.data(),
-                 texts.data(), nullptr, nullptr, nullptr, nullptr, colours.data(), styles.data(), widths.data(),
-                 nullptr, nullptr, nullptr, nullptr);
+                 texts.data(), box_colours.data(), box_patterns.data(), box_scales.data(), box_line_widths.data(),
+                 colours.data(), styles.data(), widths.data(), symbol_colours.data(), symbol_scales.data(),
+                 symbol_numbers.data(), symbols.data());
     }
   }  // ~plstream ends the stream and closes the file
 

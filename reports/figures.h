@@ -4,6 +4,7 @@
 // library (docs/report-format.md).
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,13 @@ struct FigureSeries {
   std::string label;  // legend text
   SeriesStyle style = SeriesStyle::kData;
   std::vector<double> x, y;  // same length; non-finite points break the line
+  // A marker at every point (sparse data: a digitized curve, a slow logger), and the line
+  // drawn thinner so that the markers show.
+  bool markers = false;
+  // A shaded band of +-band around the series, drawn behind every line (the data's noise
+  // sigma, in y's unit); NaN or <= 0: none.
+  double band = std::numeric_limits<double>::quiet_NaN();
+  std::string band_label{};  // the band's legend text (none if empty)
 };
 
 struct Figure {

@@ -207,12 +207,18 @@ std::vector<Extremum> OfKind(const std::vector<Extremum>& extrema, bool maximum)
 // band_fraction of the largest excursion from the final value (a pulse that returns to its
 // start level has a band of 2% of the pulse, not of its zero net change), at least
 // noise_floor. A constant signal is inside its (zero) band throughout: settled at t1.
-double SettlingTime(const UniformSignal& s, double band_fraction, double noise_floor) {
-  const std::vector<double>& x = s.value;
+// The largest |x - final value| (the mean of the last 10%).
+double LargestExcursion(const std::vector<double>& x) {
   const double final_value = TailMean(x);
   double excursion = 0.0;
   for (const double v : x) excursion = std::max(excursion, std::fabs(v - final_value));
-  const double band = std::max(band_fraction * excursion, noise_floor);
+  return excursion;
+}
+
+double SettlingTime(const UniformSignal& s, double band_fraction, double noise_floor) {
+  const std::vector<double>& x = s.value;
+  const double final_value = TailMean(x);
+  const double band = std::max(band_fraction * LargestExcursion(x), noise_floor);
   size_t last_outside = x.size();
   for (size_t i = x.size(); i-- > 0;)
     if (std::fabs(x[i] - final_value) > band) {
@@ -651,6 +657,8 @@ ComparisonMetrics CompareHistories(const UniformSignal& measured, const UniformS
   out.peak_error = *md_max >= -*md_min ? *cd_max - *md_max : *cd_min - *md_min;
   out.steady_state_error = TailMean(difference);
   out.measured_settling_time_s = SettlingTime(measured, options.settling_band, 2.0 * noise_sigma);
+  out.measured_settling_noise_limited = 2.0 * noise_sigma > options.settling_band * LargestExcursion(measured.value);
+  if (noise_sigma > 0) out.signal_to_noise = std::sqrt(Psi(md, md)) / noise_sigma;
   out.computed_settling_time_s = SettlingTime(computed, options.settling_band, 2.0 * noise_sigma);
 
   const PsiValues dynamic = ComputePsi(measured_dynamic, computed_dynamic, where + " (dynamic parts)");

@@ -145,6 +145,8 @@ struct CycleErrors {
   double rms_error = 0.0;     // of c - m over [t_start, t_end] (trapezoid mean)
 };
 
+inline constexpr double kLowSignalToNoise = 3.0;
+
 struct ComparisonMetrics {
   double t1 = 0.0, t2 = 0.0, dt = 0.0;  // the common window and grid
   double measured_steady = 0.0, computed_steady = 0.0, amplitude_reference = 0.0;
@@ -166,6 +168,13 @@ struct ComparisonMetrics {
   // 2% settling times, measured from t1 (the window's start): the last time the signal is
   // outside the settling band. NaN if it is outside at t2.
   double measured_settling_time_s = 0.0, computed_settling_time_s = 0.0;
+  // The data's settling band was set by its noise (2 noise_sigma above the 2% band): its
+  // settling time is then when the noise last crossed it, a statement about the noise.
+  bool measured_settling_noise_limited = false;
+  // RMS of the data's dynamic part over the noise sigma (NaN without a sigma): below
+  // kLowSignalToNoise the signal is near its noise, and its lag, correlations and
+  // settling time say little about the model.
+  double signal_to_noise = std::numeric_limits<double>::quiet_NaN();
   SpragueGeers sprague_geers;      // of the dynamic parts
   Russell russell;                 // of the dynamic parts
   SpragueGeers sprague_geers_raw;  // of the raw signals, labelled as such in reports

@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <sstream>
 
+#include "reports/report_overview.h"
+#include "reports/report_text.h"
 #include "src/atomic_file.h"
 #include "src/error.h"
 
@@ -17,29 +19,13 @@ namespace cablefit {
 
 namespace {
 
+using report_text::Escape;
+using report_text::Num;
+using report_text::UnitSuffix;
+
 using nlohmann::json;
 
-std::string Escape(const std::string& text) {
-  std::string out;
-  out.reserve(text.size());
-  for (char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
-std::string Num(double x, int digits = 4) { return std::isfinite(x) ? FormatNumber(x, digits) : "-"; }
-
 json Number(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
-
-// " (N)" after a name, nothing for a dimensionless quantity (unit "1" or none).
-std::string UnitSuffix(const std::string& unit) { return unit.empty() || unit == "1" ? "" : " (" + unit + ")"; }
 
 // "[low, high]" or "-". Built with a stream: GCC 12 warns falsely (-Wrestrict) on the
 // chain of string additions.
@@ -98,6 +84,17 @@ const MetricLine kMetricLines[] = {
     {"2% settling time, model", "s", &ComparisonMetrics::computed_settling_time_s},
 };
 
+json VerdictJson(const Verdict& v, const VerdictInputs& in) {
+  return {{"verdict", VerdictName(v.kind)},
+          {"tolerance", v.tolerance},
+          {"rms_error_at_samples", Number(in.rms_at_samples)},
+          {"amplitude_reference", Number(in.amplitude_reference)},
+          {"error", Number(v.error)},
+          {"noise", Number(v.noise)},
+          {"beyond_noise", Number(v.beyond_noise)},
+          {"reason", v.reason}};
+}
+
 json MetricsJson(const ComparisonMetrics& m) {
   json extrema = json::array();
   for (const ExtremumPair& p : m.extrema)
@@ -150,6 +147,8 @@ json MetricsJson(const ComparisonMetrics& m) {
           {"steady_state_error", Number(m.steady_state_error)},
           {"measured_settling_time_s", Number(m.measured_settling_time_s)},
           {"computed_settling_time_s", Number(m.computed_settling_time_s)},
+          {"measured_settling_noise_limited", m.measured_settling_noise_limited},
+          {"signal_to_noise", Number(m.signal_to_noise)},
           {"sprague_geers", sg(m.sprague_geers)},
           {"russell", ru(m.russell)},
           {"sprague_geers_raw", sg(m.sprague_geers_raw)},
@@ -185,13 +184,30 @@ void HtmlCycleTable(std::ostringstream& o, const HistoryReport& h) {
   o << "</table>\n";
 }
 
+// The verdicts, and what the data's noise allows the metrics to say.
+void HtmlVerdicts(std::ostringstream& o, const HistoryReport& h, const char* judged) {
+  for (const auto& [name, v] : {std::pair{"case file's coefficients", &h.handbook_verdict}, std::pair{judged, &h.fitted_verdict}})
+    o << "<p>Verdict, " << name << ": <span class=\""
+      << (v->kind == VerdictKind::kWithin ? "ok" : v->kind == VerdictKind::kOutside ? "bad" : "small") << "\">"
+      << VerdictName(v->kind) << "</span> (" << Escape(v->reason) << ").</p>\n";
+  if (h.fitted.signal_to_noise < kLowSignalToNoise)
+    o << "<div class=\"warn\">The data's signal is near its noise: the RMS of its dynamic part is "
+      << Num(h.fitted.signal_to_noise, 3) << " sigma (sigma " << Num(h.sigma, 3) << " " << Escape(h.unit)
+      << (h.sigma_estimated ? ", estimated from the fit's residuals" : "")
+      << "). Its lag, correlations and settling time describe the noise more than the model.</div>\n";
+}
+
 void HtmlMetricsTable(std::ostringstream& o, const HistoryReport& h) {
   o << "<table><tr><th class=\"l\">metric</th><th>case file</th><th>fitted</th></tr>\n";
   for (const MetricLine& line : kMetricLines) {
     const std::string unit = *line.unit ? line.unit : h.unit;
-    o << "<tr><td class=\"l\">" << Escape(line.name + UnitSuffix(unit)) << "</td><td>"
+    const bool noise_band = line.field == &ComparisonMetrics::measured_settling_time_s && h.fitted.measured_settling_noise_limited;
+    o << "<tr><td class=\"l\">" << Escape(line.name + UnitSuffix(unit))
+      << (noise_band ? " (band set by the noise, 2 sigma: when the noise last crossed it)" : "") << "</td><td>"
       << Num(h.handbook.*line.field) << "</td><td>" << Num(h.fitted.*line.field) << "</td></tr>\n";
   }
+  o << "<tr><td class=\"l\">signal-to-noise ratio of the data (RMS of its dynamic part / sigma)</td><td colspan=\"2\">"
+    << Num(h.fitted.signal_to_noise, 3) << "</td></tr>\n";
   auto sg_row = [&](const char* name, double SpragueGeers::*f, const SpragueGeers ComparisonMetrics::*which) {
     o << "<tr><td class=\"l\">" << name << "</td><td>" << Num(h.handbook.*which.*f) << "</td><td>"
       << Num(h.fitted.*which.*f) << "</td></tr>\n";
@@ -292,6 +308,7 @@ std::string ReportHtml(const Report& r) {
     << "&nu; = " << Num(r.kinematic_viscosity_m2_s, 3) << " m&sup2;/s (fresh water at " << Num(r.water_temperature_C, 3)
     << " &deg;C). Metrics: docs/metrics.md; positive lag: the model leads.</p>\n";
   for (const std::string& n : r.notes) o << "<div class=\"warn\">" << Escape(n) << "</div>\n";
+  HtmlOverview(o, r);
   o << "<h2>Contents</h2><ul>\n";
   for (size_t i = 0; i < r.fits.size(); ++i)
     o << "<li><a href=\"#fit" << i << "\">" << Escape(r.fits[i].title) << "</a>"
@@ -342,12 +359,18 @@ std::string ReportHtml(const Report& r) {
         const int comparison = ++figure_number, residual = ++figure_number;
         o << "<figure>" << SvgWithUniqueIds(h.comparison_svg, "figure" + std::to_string(comparison))
           << "<figcaption>Figure " << comparison << ": " << Escape(h.label)
-          << ": data (black), model with the case file's coefficients (orange), with the fitted ones (blue)."
+          << ": data (black" << (h.sparse ? ", a circle at each of its " + std::to_string(h.samples) +
+                                                   " samples, grey band &plusmn;sigma" +
+                                                   (h.sigma_estimated ? " (the fit's estimate)" : "")
+                                             : std::string())
+          << "), model with the case file's coefficients (orange), with the " << (e.prediction ? "predicted" : "fitted")
+          << " ones (blue)."
           << (h.time_shift_s != 0 ? " Model shifted by the fitted time shift " + Num(h.time_shift_s, 4) + " s." : "")
           << "</figcaption></figure>\n";
         o << "<figure>" << SvgWithUniqueIds(h.residual_svg, "figure" + std::to_string(residual))
           << "<figcaption>Figure " << residual << ": " << Escape(h.label)
           << ": model minus data.</figcaption></figure>\n";
+        HtmlVerdicts(o, h, JudgedModel(e));
         HtmlMetricsTable(o, h);
       }
       o << "<p class=\"small\">Files:</p><table class=\"small\"><tr><th class=\"l\">role</th><th class=\"l\">path</th>"
@@ -371,6 +394,7 @@ std::string ReportMarkdown(const Report& r) {
   o << "# " << r.title << "\n\ncablefit " << r.cablefit_version << " (commit " << r.git_commit << "), " << r.created_utc
     << ". Command: `" << r.command_line << "`. Figures are in index.html. Positive lag: the model leads.\n";
   for (const std::string& n : r.notes) o << "\n> " << n << "\n";
+  MarkdownOverview(o, r);
   for (const FitReport& f : r.fits) {
     o << "\n## " << f.title << "\n\nFit `" << f.fit_dir << "`: " << (f.converged ? "converged" : "DID NOT CONVERGE")
       << " in " << f.iterations << " iterations, " << Num(f.wall_time_s, 3) << " s; cost " << Num(f.initial_cost, 6)
@@ -515,8 +539,13 @@ std::string ReportJson(const Report& r) {
                              {"unit", h.unit},
                              {"file", h.file},
                              {"time_shift_s", h.time_shift_s},
+                             {"samples", h.samples},
+                             {"sigma", Number(h.sigma)},
+                             {"sigma_estimated", h.sigma_estimated},
                              {"handbook", MetricsJson(h.handbook)},
-                             {"fitted", MetricsJson(h.fitted)}});
+                             {"fitted", MetricsJson(h.fitted)},
+                             {"handbook_verdict", VerdictJson(h.handbook_verdict, h.handbook_verdict_inputs)},
+                             {"fitted_verdict", VerdictJson(h.fitted_verdict, h.fitted_verdict_inputs)}});
       json reynolds = json::array();
       for (const ReynoldsRange& re : e.reynolds)
         reynolds.push_back({{"what", re.what}, {"p5", Number(re.low)}, {"p50", Number(re.typical)}, {"p95", Number(re.high)}});
@@ -563,6 +592,7 @@ std::string ReportJson(const Report& r) {
               {"command_line", r.command_line},
               {"kinematic_viscosity_m2_s", r.kinematic_viscosity_m2_s},
               {"water_temperature_C", r.water_temperature_C},
+              {"tolerance", r.tolerance},
               {"notes", r.notes},
               {"fits", fits},
               {"files", files_json(r.files)}};

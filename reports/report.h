@@ -11,6 +11,7 @@
 #include "reports/figures.h"
 #include "reports/metrics.h"
 #include "reports/reynolds.h"
+#include "reports/verdict.h"
 
 namespace cablefit {
 
@@ -20,11 +21,21 @@ struct FileProvenance {
   std::string sha256;  // hex
 };
 
-// The model against one measured history, with handbook and with fitted coefficients.
+// The model against one measured history, with the case file's and with the fitted
+// coefficients (the predicted ones in a prediction).
 struct HistoryReport {
   std::string label, quantity, unit, file;
   double time_shift_s = 0.0;
+  size_t samples = 0;  // the data's, in the window
+  bool sparse = false;  // few samples: drawn with a marker at each and a +-sigma band
+  // The data's noise sigma (signal units; NaN: not known) and whether the fit estimated it
+  // from its residuals (else the experiment file gave it).
+  double sigma = std::numeric_limits<double>::quiet_NaN();
+  bool sigma_estimated = false;
   ComparisonMetrics handbook, fitted;
+  // Against Report::tolerance (reports/verdict.h), from these inputs.
+  VerdictInputs handbook_verdict_inputs, fitted_verdict_inputs;
+  Verdict handbook_verdict, fitted_verdict;
   std::string comparison_svg, residual_svg;  // RenderSvg output
 };
 
@@ -98,6 +109,7 @@ struct Report {
   std::string title;
   std::string created_utc, cablefit_version, git_commit, command_line;
   double kinematic_viscosity_m2_s = 0.0, water_temperature_C = 0.0;
+  double tolerance = kDefaultTolerance;  // of the verdicts (a fraction of each history's amplitude reference)
   std::vector<std::string> notes;  // shown first: fits that failed, inputs that changed
   std::vector<FitReport> fits;
   std::vector<FileProvenance> files;  // handbook and other shared inputs

@@ -393,6 +393,13 @@ struct Simplifier {
         out.push_back(std::move(path));
         continue;
       }
+      if (child.name == "polyline" && child.Attribute("points")) {  // filled: a path of its own
+        Node path = PathFor({&child});
+        if (path.Attribute("d")->empty()) continue;
+        Attributes(path);
+        out.push_back(std::move(path));
+        continue;
+      }
       Attributes(child);
       Children(child, in_text || child.name == "text");
       out.push_back(std::move(child));

@@ -4,7 +4,8 @@
 //    <path>, its points rounded to 0.1 user unit (1/7200 of a 720-unit-wide figure, far
 //    below a screen pixel) and written as relative moves, exactly (in integer tenths, so
 //    the rounding does not accumulate); a polyline that starts where the previous one
-//    ended continues its subpath;
+//    ended continues its subpath. A filled polyline becomes a path of its own (joined,
+//    fills would depend on their neighbours' winding);
 //  - attributes that repeat their defaults are dropped (stroke-opacity and fill-opacity 1,
 //    font-style and font-weight normal, text x 0, dominant-baseline no-change), the text's
 //    font family is set once on the root, numbers are written with at most two decimals

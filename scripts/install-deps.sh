@@ -20,6 +20,8 @@ packages=(
   nettle-dev            # SHA-256 of case and data files in report provenance
   chromium              # the report test opens index.html in headless Chromium
   python3-jsonschema    # the report test checks metrics.json against docs/metrics.schema.json
+  python3-html5lib      # the report test parses index.html by the HTML5 algorithm: no parse error
+  tidy                  # and HTML Tidy finds nothing to warn of
   clang                 # the sanitizer tree (scripts/sanitizer-tree.sh): twice as fast as GCC there, and libFuzzer
   libclang-rt-14-dev    # libFuzzer, ASan and UBSan runtimes (libclang_rt.fuzzer-x86_64.a)
   slurm-wlm             # campaigns as job arrays: the test command starts a single-node Slurm

@@ -112,7 +112,7 @@ cablefit_test_group(fit_test FILES fit_test fit_synthetic_test fit_coverage_test
 # The validation metrics one by one, CompareHistories, the handbook, the report, the
 # bundled reference histories.
 cablefit_test_group(reports_test
-  FILES metrics_test record_gaps_test compare_histories_test handbook_test report_test reference_data_test svg_compact_test
+  FILES metrics_test record_gaps_test compare_histories_test handbook_test report_test reference_data_test svg_compact_test verdict_test
   LIBS cablefit_metrics cablefit_handbook cablefit_reports nlohmann_json::nlohmann_json)
 # The cablefit binary: its command line (cli_test), the result files (result_files_test),
 # docs/bad-inputs.md entry by entry (bad_inputs_test), SIGKILL and SIGINT while simulate and

@@ -341,6 +341,7 @@ std::map<std::string, Preparation> Preparations() {
   // ---- reports
   p["B58"] = {[](W w) { fs::create_directory(w / "not_a_fit"); }};
   p["B59"] = {[](W w) { fs::create_directory(w / "broken_fit"); w.Write("broken_fit/fit.json", "{\"format\": \"cablefit-fit\", "); }};
+  p["B84"] = {[](W w) { fs::create_directory(w / "not_a_fit"); }};
   // Campaign files (docs/campaigns.md).
   const std::string campaign = "[campaign]\nname = \"c\"\n\n";
   const std::string sweep = "[[sweep]]\nname = \"s\"\ncase = \"case.toml\"\n";

@@ -7,7 +7,11 @@
    must hold for this experiment: every history has metrics, finite where they are defined,
    with plausible extremum, lag and amplitude values; then the buoy's Reynolds numbers and
    White's Cn at them (the only bundled test with flow normal to the cable).
-3. index.html in headless Chromium (Debian's chromium, --headless --no-sandbox, a fresh
+3. index.html is valid HTML: no parse error of the HTML5 parsing algorithm (python3-html5lib),
+   nothing HTML Tidy warns of (tidy -q -e), every id unique and every #reference (href,
+   url()) resolving; it opens with the overview; the sparse payout record (146 samples) is
+   drawn with its markers and its +-sigma band; the page stays within its size budget.
+4. index.html in headless Chromium (Debian's chromium, --headless --no-sandbox, a fresh
    --user-data-dir): the DOM after loading must hold every figure, each an inline <svg>
    with drawn lines; the page must make no request (no src/href to anything but #anchors),
    and Chromium's log must show no console error. A screenshot is kept as the test's
@@ -17,14 +21,17 @@ Exit status 0 on success; each failure is printed.
 Usage: report_browser_check.py --cablefit BIN --source DIR --out DIR
 """
 import argparse
+import collections
 import html.parser
 import json
+import re
 import os
 import shutil
 import subprocess
 import sys
 import tempfile
 
+import html5lib
 import jsonschema
 
 
@@ -56,6 +63,39 @@ class Dom(html.parser.HTMLParser):
     def handle_endtag(self, tag):
         if tag == "figure":
             self.in_figure = False
+
+
+# The one-experiment page's size budget: 39 kB at the commit that set it (two figures of a
+# 146-sample record with markers and band, the overview and the tables); twice that fails,
+# as the 5.6 MB pages of uncompacted PLplot SVG would.
+PAGE_BUDGET_BYTES = 80_000
+
+
+def html_checks(page, path):
+    """Validity of index.html: the failures, as strings."""
+    failures = []
+    parser = html5lib.HTMLParser(strict=False)
+    parser.parse(page)
+    for position, code, data in parser.errors:
+        failures.append(f"HTML parse error at line {position[0]}, column {position[1]}: {code} {data}")
+    tidy = subprocess.run(["tidy", "-q", "-e", path], capture_output=True, text=True, timeout=120)
+    if tidy.returncode != 0 or tidy.stderr.strip():
+        failures.append(f"tidy -q -e exited with {tidy.returncode}: {tidy.stderr[-2000:]}")
+    ids = collections.Counter(re.findall(r' id="([^"]*)"', page))
+    failures += [f"id {i!r} appears {n} times" for i, n in ids.items() if n > 1]
+    for ref in re.findall(r'href="#([^"]*)"', page) + re.findall(r"url\(#([^)]*)\)", page):
+        if ref not in ids:
+            failures.append(f"#{ref} is referenced but no element has that id")
+    if 'id="overview"' not in page or page.find('id="overview"') > page.find('<h2 id="fit0"'):
+        failures.append("the page does not open with its overview")
+    first_figure = page[page.find("<figure>"):page.find("</figure>")]
+    if 'fill="#D7D7D7"' not in first_figure:
+        failures.append("the sparse record's figure has no +-sigma band")
+    if "circle at each of its 146 samples" not in first_figure:
+        failures.append("the sparse record's figure caption does not name its markers")
+    if len(page.encode()) > PAGE_BUDGET_BYTES:
+        failures.append(f"index.html is {len(page.encode())} bytes, over its budget of {PAGE_BUDGET_BYTES}")
+    return failures
 
 
 def main():
@@ -147,6 +187,11 @@ def main():
     with open(os.path.join(out, "index.html")) as f:
         page = f.read()
     expected_figures = 2 * len(experiment["histories"])
+    failures += html_checks(page, os.path.join(out, "index.html"))
+    for h in experiment["histories"]:
+        if h["fitted_verdict"]["verdict"] != "within":
+            failures.append(f"{h['label']}: the fitted model follows these data to their noise, yet its verdict is "
+                            f"{h['fitted_verdict']}")
 
     # Headless Chromium: DOM after load, console log, screenshot.
     profile = tempfile.mkdtemp(prefix="cablefit-chromium-")

@@ -391,6 +391,46 @@ TEST(ReportTest, HtmlIsSelfContainedAndEscaped) {
   EXPECT_EQ(figures, 2u);
 }
 
+// The overview opens the page (before the first fit's section) in HTML and Markdown, with
+// each history's verdict and reason, and metrics.json carries the verdicts and the
+// tolerance. Reference: the verdicts set here, rendered as given.
+TEST(ReportTest, OverviewOpensThePageWithTheVerdicts) {
+  Report r = SmallReport();
+  r.tolerance = 0.02;
+  HistoryReport& h = r.fits[0].experiments[0].histories[0];
+  h.sigma = 0.1;
+  h.fitted.signal_to_noise = 1.5;  // below kLowSignalToNoise
+  VerdictInputs in;
+  in.rms_at_samples = 0.3;
+  in.amplitude_reference = 10.0;
+  in.reference_name = "steady tension 10 N";
+  in.sigma = 0.1;
+  in.samples = 1000;
+  h.fitted_verdict_inputs = h.handbook_verdict_inputs = in;
+  h.fitted_verdict = JudgeHistory(in, r.tolerance);
+  h.handbook_verdict = JudgeHistory(in, 0.5);
+  ASSERT_EQ(h.fitted_verdict.kind, VerdictKind::kOutside);  // e 3%, b 2.83% +- little: outside 2%
+  const std::string html = ReportHtml(r), md = ReportMarkdown(r);
+  const size_t overview = html.find("<h2 id=\"overview\">Overview</h2>");
+  ASSERT_NE(overview, std::string::npos);
+  EXPECT_LT(overview, html.find("<h2 id=\"fit0\">"));
+  EXPECT_NE(html.find("Of 1 history, the fitted (or, in a prediction, the predicted) model is within the tolerance "
+                      "of 2% on 0 and outside it on 1"),
+            std::string::npos);
+  EXPECT_NE(html.find("<td class=\"l bad\">outside</td><td class=\"l ok\">within</td>"), std::string::npos);
+  EXPECT_NE(html.find("of the steady tension 10 N"), std::string::npos) << "the reason names the reference";
+  EXPECT_NE(html.find("The data's signal is near its noise"), std::string::npos)
+      << "a low signal-to-noise ratio is called out";
+  EXPECT_LT(md.find("## Overview"), md.find("## one"));
+  EXPECT_NE(md.find("| outside | within |"), std::string::npos) << md;
+  const nlohmann::json j = nlohmann::json::parse(ReportJson(r));
+  EXPECT_EQ(j["tolerance"], 0.02);
+  const nlohmann::json& verdict = j["fits"][0]["experiments"][0]["histories"][0]["fitted_verdict"];
+  EXPECT_EQ(verdict["verdict"], "outside");
+  EXPECT_NEAR(verdict["error"].get<double>(), 0.03, 1e-15);
+  EXPECT_EQ(j["fits"][0]["experiments"][0]["histories"][0]["fitted"]["signal_to_noise"], 1.5);
+}
+
 TEST(ReportTest, JsonHasNullsForMissingNumbers) {
   const nlohmann::json j = nlohmann::json::parse(ReportJson(SmallReport()));
   EXPECT_EQ(j["format"], "cablefit-metrics");

@@ -171,8 +171,8 @@ TEST(SvgCompact, KeepsTheGeometryAndDropsOnlyDefaults) {
   // subpath (the second starts where the first ended), its 0.04-unit step rounded away.
   const std::vector<std::string> d = Attributes(svg, "path", "d");
   const std::vector<std::string> stroke = Attributes(svg, "path", "stroke");
-  ASSERT_EQ(d.size(), 3u) << svg;
-  ASSERT_EQ(stroke.size(), 3u);
+  ASSERT_EQ(d.size(), 4u) << svg;  // black, blue, the filled box, the clipped line
+  ASSERT_EQ(stroke.size(), 4u);
   EXPECT_EQ(stroke[0], "#000");
   EXPECT_EQ(stroke[1], "#1F64B4");
   EXPECT_EQ(Attributes(svg, "path", "stroke-width")[1], "1.4");
@@ -193,10 +193,16 @@ TEST(SvgCompact, KeepsTheGeometryAndDropsOnlyDefaults) {
     EXPECT_NEAR(blue[0][i].x, blue_in[i].x, 0.05 + 1e-9);
     EXPECT_NEAR(blue[0][i].y, blue_in[i].y, 0.05 + 1e-9);
   }
-  // A filled polyline is not merged (a fill's winding depends on its neighbours) and
-  // keeps its fill rule.
-  EXPECT_EQ(Attributes(svg, "polyline", "fill"), std::vector<std::string>{"#FFF"});
-  EXPECT_EQ(Attributes(svg, "polyline", "fill-rule"), std::vector<std::string>{"nonzero"});
+  // A filled polyline is a path of its own (a fill's winding depends on its neighbours)
+  // and keeps its fill and fill rule.
+  EXPECT_EQ(Attributes(svg, "path", "fill"), (std::vector<std::string>{"none", "none", "#FFF", "none"}));
+  EXPECT_EQ(Attributes(svg, "path", "fill-rule"), std::vector<std::string>{"nonzero"});
+  const std::vector<std::vector<Point>> box = DecodePath(d[2]);
+  ASSERT_EQ(box.size(), 1u);
+  ASSERT_EQ(box[0].size(), 5u);
+  EXPECT_NEAR(box[0][2].x, 692.12, 0.05 + 1e-9);
+  EXPECT_NEAR(box[0][2].y, 53.57, 0.05 + 1e-9);
+  EXPECT_EQ(svg.find("<polyline"), std::string::npos);
   // The text: ASCII references as characters, < > & still escaped, U+2212 as written.
   EXPECT_NE(svg.find(">a &#x3c;s&#x3e; &#x26; &#x2212;</tspan>"), std::string::npos) << svg;
   EXPECT_EQ(Attributes(svg, "text", "transform"), std::vector<std::string>{"matrix(1 0 0 -1 95.21 37.95)"});
