@@ -187,8 +187,8 @@ CLI::App* AddValidateCommand(CLI::App* app, ValidateOptions* options) {
 CLI::App* AddInitCommand(CLI::App* app, InitOptions* options) {
   CLI::App* command = app->add_subcommand(
       "init", "Write a commented template case file, experiment file and example record for a kind of test "
-              "(payout, reelin, tow, release) that simulate and fit as they stand");
-  command->add_option("KIND", options->kind, "The kind of test: payout, reelin, tow or release")->required();
+              "(payout, reelin, tow, release, mooring) that simulate and fit as they stand");
+  command->add_option("KIND", options->kind, "The kind of test: payout, reelin, tow, release or mooring")->required();
   command->add_option("--out,-o", options->out_dir, "Directory for case.toml, experiment.toml and the CSVs")
       ->required();
   command->footer("Existing files are not overwritten. Exit codes: 0 written, 1 usage (an unknown kind), 4 output I/O.");

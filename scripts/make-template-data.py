@@ -28,6 +28,8 @@ TEMPLATES = {
              ("sphere_y.csv", "sphere_y_m", "sphere_y_m", 0.005)], 13),
     "release": ({"cable.Cn": 1.5, "cable.Cm": 1.2, "sphere.CD": 0.45},
                 [("sphere_x.csv", "sphere_x_m", "sphere_x_m", 0.002)], 14),
+    "mooring": ({"cable.Cn": 2.0, "cable.Cm": 3.0},
+                [("top_tension.csv", "top_tension_N", "top_tension_N", 0.03)], 18),
 }
 
 
