@@ -184,6 +184,16 @@ void HtmlCycleTable(std::ostringstream& o, const HistoryReport& h) {
   o << "</table>\n";
 }
 
+// ", a circle at each of its 146 samples, grey band +-sigma (the fit's estimate)" for a
+// sparse record (the band only where sigma is known), else "".
+std::string SparseDataCaption(const HistoryReport& h) {
+  if (!h.sparse) return "";
+  std::string out = ", a circle at each of its " + std::to_string(h.samples) + " samples";
+  if (std::isfinite(h.sigma) && h.sigma > 0)
+    out += std::string(", grey band &plusmn;sigma") + (h.sigma_estimated ? " (the fit's estimate)" : "");
+  return out;
+}
+
 // The verdicts, and what the data's noise allows the metrics to say.
 void HtmlVerdicts(std::ostringstream& o, const HistoryReport& h, const char* judged) {
   for (const auto& [name, v] : {std::pair{"case file's coefficients", &h.handbook_verdict}, std::pair{judged, &h.fitted_verdict}})
@@ -359,10 +369,7 @@ std::string ReportHtml(const Report& r) {
         const int comparison = ++figure_number, residual = ++figure_number;
         o << "<figure>" << SvgWithUniqueIds(h.comparison_svg, "figure" + std::to_string(comparison))
           << "<figcaption>Figure " << comparison << ": " << Escape(h.label)
-          << ": data (black" << (h.sparse ? ", a circle at each of its " + std::to_string(h.samples) +
-                                                   " samples, grey band &plusmn;sigma" +
-                                                   (h.sigma_estimated ? " (the fit's estimate)" : "")
-                                             : std::string())
+          << ": data (black" << SparseDataCaption(h)
           << "), model with the case file's coefficients (orange), with the " << (e.prediction ? "predicted" : "fitted")
           << " ones (blue)."
           << (h.time_shift_s != 0 ? " Model shifted by the fitted time shift " + Num(h.time_shift_s, 4) + " s." : "")

@@ -99,9 +99,12 @@ TEST(SeabedStatics, TopInAirConverges) {
   EXPECT_NEAR(fine.horizontal, 20.3842, 5e-3);
   EXPECT_NEAR(fine.vertical, 10.0272, 5e-3);
   EXPECT_NEAR(fine.tension, 22.7170, 5e-3);
-  // The 0.3 m in air add their missing buoyancy, rho g A_b per metre, to the tension.
-  const TopForces submerged = StaticTop(LindahlAtRest(48, 4, false));
-  EXPECT_GT(fine.tension - submerged.tension, 0.03);
+  // The 0.3 m in air add their missing buoyancy, rho g A_b per metre, to the tension (at
+  // least the 0.0309 N of that length's own; the catenary's shape changes with it): a
+  // difference of physics, not of the mesh, so compared on a coarser one (a tenth of the
+  // solves' cost under the sanitizers).
+  const TopForces in_air = StaticTop(LindahlAtRest(16, 4, true)), submerged = StaticTop(LindahlAtRest(16, 4, false));
+  EXPECT_GT(in_air.tension - submerged.tension, 0.03);
 }
 
 // The smoothing of delta_+ (default: a tenth of the static penetration, 1e-8 m here) and
