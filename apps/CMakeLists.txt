@@ -13,6 +13,13 @@ target_link_libraries(cablefit-analysis PRIVATE cablefit_cli cablefit_campaign c
 
 add_executable(cablefit analysis_exec.cc)
 target_link_libraries(cablefit PRIVATE cablefit_cli cablefit_sim)
+# The light executable links the C++ runtime statically: with toml++ compiled in
+# (src/toml_implementation.cc) and HDF5 and nettle static, libc and libm are all it loads
+# (docs/performance.md, issue 16). cablefit-analysis keeps the shared runtime Ceres needs;
+# the sanitizer tree too (ASan replaces operator new, which a static libstdc++ also defines).
+if(NOT CABLEFIT_SANITIZE)
+  target_link_options(cablefit PRIVATE -static-libstdc++ -static-libgcc)
+endif()
 add_dependencies(cablefit cablefit-analysis)
 cablefit_cold_sources(cablefit_main.cc command_line.cc campaign_command.cc check_command.cc coefficient_selection.cc init_command.cc
                       fit_command.cc report_command.cc report_builder.cc)

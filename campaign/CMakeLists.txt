@@ -4,5 +4,5 @@
 # reports/'s (PLplot).
 add_library(cablefit_campaign campaign_spec.cc campaign_plan.cc campaign_task.cc campaign_merge.cc)
 target_include_directories(cablefit_campaign PUBLIC ${CABLEFIT_SOURCE_DIR})
-target_link_libraries(cablefit_campaign PUBLIC cablefit_fit cablefit_sim PRIVATE cablefit_figures tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+target_link_libraries(cablefit_campaign PUBLIC cablefit_fit cablefit_sim PRIVATE cablefit_figures cablefit_toml nlohmann_json::nlohmann_json)
 cablefit_cold_sources(campaign_spec.cc campaign_plan.cc campaign_task.cc campaign_merge.cc)

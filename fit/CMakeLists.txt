@@ -3,7 +3,7 @@
 # (fuzz/, CABLEFIT_FUZZ) build and cover only what they fuzz.
 add_library(cablefit_experiment history_csv.cc experiment.cc)
 target_include_directories(cablefit_experiment PUBLIC ${CABLEFIT_SOURCE_DIR})
-target_link_libraries(cablefit_experiment PUBLIC cablefit_case PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(cablefit_experiment PUBLIC cablefit_case PRIVATE cablefit_toml)
 cablefit_fuzz_coverage(cablefit_experiment)
 
 # cablefit_fit_record: fit.json read back, and its coefficients applied to a case (for
@@ -19,5 +19,5 @@ add_library(cablefit_fit active_set.cc chi_square.cc cost_roughness.cc experimen
             numeric_experiment_cost.cc parameter_layout.cc sigma_estimate.cc student_t.cc time_shift_scan.cc uncertainty.cc)
 cablefit_numeric_sources(experiment_cost.cc uncertainty.cc)
 target_include_directories(cablefit_fit PUBLIC ${CABLEFIT_SOURCE_DIR})
-target_link_libraries(cablefit_fit PUBLIC cablefit_fit_record cablefit_experiment cablefit_sim Ceres::ceres PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+target_link_libraries(cablefit_fit PUBLIC cablefit_fit_record cablefit_experiment cablefit_sim Ceres::ceres PRIVATE cablefit_toml nlohmann_json::nlohmann_json)
 cablefit_cold_sources(fit_output.cc fit_json.cc fitted_coefficients.cc)

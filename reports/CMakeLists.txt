@@ -7,7 +7,7 @@ target_link_libraries(cablefit_metrics PUBLIC cablefit_sim)
 # cablefit_handbook: handbook correlations and data/handbook.toml (handbook.h).
 add_library(cablefit_handbook handbook.cc)
 target_include_directories(cablefit_handbook PUBLIC ${CABLEFIT_SOURCE_DIR})
-target_link_libraries(cablefit_handbook PUBLIC cablefit_sim PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(cablefit_handbook PUBLIC cablefit_sim PRIVATE cablefit_toml)
 # cablefit_figures: line figures through PLplot's SVG device (figures.h).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++)

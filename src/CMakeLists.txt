@@ -1,6 +1,21 @@
-# Nettle for SHA-256 (src/sha256.h): provenance digests of every input file.
+# Nettle for SHA-256 (src/sha256.h): provenance digests of every input file. Its static
+# archive where Debian ships it (nettle-dev does), like HDF5's below: one shared library
+# fewer for every process to load.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)
+find_library(CABLEFIT_NETTLE_STATIC NAMES libnettle.a HINTS ${NETTLE_LIBRARY_DIRS})
+if(CABLEFIT_NETTLE_STATIC)
+  set(CABLEFIT_NETTLE ${CABLEFIT_NETTLE_STATIC})
+else()
+  set(CABLEFIT_NETTLE PkgConfig::NETTLE)
+endif()
+
+# cablefit_toml: toml++'s parser compiled in (src/toml_implementation.cc says why), with
+# the package's headers; everything that reads TOML links this, not tomlplusplus::tomlplusplus.
+add_library(cablefit_toml toml_implementation.cc)
+target_compile_definitions(cablefit_toml PUBLIC TOML_HEADER_ONLY=0)
+target_include_directories(cablefit_toml SYSTEM PUBLIC
+  $<TARGET_PROPERTY:tomlplusplus::tomlplusplus,INTERFACE_INCLUDE_DIRECTORIES>)
 
 # cablefit_case: the case-file reader on its own (TOML with line and column in every
 # message, its CSV tables, the inputs' SHA-256), so that the fuzzers (fuzz/,
@@ -8,8 +23,8 @@ pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)
 add_library(cablefit_case case_file.cc toml_section.cc sha256.cc)
 target_include_directories(cablefit_case PUBLIC ${CABLEFIT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(cablefit_case
-  PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus  # toml++: src/toml_section.h includes it
-  PRIVATE PkgConfig::NETTLE)
+  PUBLIC Eigen3::Eigen cablefit_toml  # toml++: src/toml_section.h includes it
+  PRIVATE ${CABLEFIT_NETTLE})
 cablefit_fuzz_coverage(cablefit_case)
 
 # cablefit_sim: the forward simulator. Never links or includes Ceres.
@@ -54,13 +69,16 @@ if(CABLEFIT_STATIC_HDF5)
   endif()
 endif()
 if(_hdf5_static)
-  find_library(CABLEFIT_SZ_LIBRARY NAMES sz)
-  find_package(ZLIB REQUIRED)
+  # Its compression filters' libraries static too where present (libsz needs libaec).
+  find_library(CABLEFIT_SZ_LIBRARY_STATIC NAMES libsz.a sz)
+  find_library(CABLEFIT_AEC_LIBRARY NAMES libaec.a aec)
+  find_library(CABLEFIT_Z_LIBRARY NAMES libz.a z)
   target_include_directories(cablefit_sim PRIVATE ${HDF5_INCLUDE_DIRS})
-  target_link_libraries(cablefit_sim PRIVATE ${_hdf5_static} ${CABLEFIT_SZ_LIBRARY} ZLIB::ZLIB ${CMAKE_DL_LIBS} m)
+  target_link_libraries(cablefit_sim PRIVATE ${_hdf5_static} ${CABLEFIT_SZ_LIBRARY_STATIC} ${CABLEFIT_AEC_LIBRARY}
+    ${CABLEFIT_Z_LIBRARY} ${CMAKE_DL_LIBS} m)
   message(STATUS "cablefit: static HDF5 ${_hdf5_static}")
 else()
   target_link_libraries(cablefit_sim PRIVATE hdf5::hdf5)
   message(STATUS "cablefit: shared HDF5")
 endif()
-cablefit_cold_sources(case_file.cc toml_section.cc)
+cablefit_cold_sources(case_file.cc toml_section.cc toml_implementation.cc)
