@@ -8,7 +8,9 @@ and the max error of the top tension against a finer run of the same case, relat
 the reference's peak. The reference refines what the case uses: one-element cases N = 40
 nodes with BS3 at rtol 1e-10; spectral-element cases twice the elements with the case's
 own integrator (an adaptive scheme at rtol 1e-10 is impractical under the seabed's contact
-stiffness). Prints a Markdown table; docs/performance.md records its output.
+stiffness). Then the issue's target settings (VARIANTS): a case with other numerics, its
+error counted from a given time on (the buoy's: after 0.5 s, the release transient's first
+half-second left out). Prints a Markdown table; docs/performance.md records its output.
 
 Usage: bench/process_bench.py [--cablefit build/apps/cablefit] [--runs 11] [--cases NAME ...]
 """
@@ -24,6 +26,12 @@ import h5py
 import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+# Issue 16's target rows: label -> (case, extra simulate flags, error counted from t >= this, s).
+VARIANTS = {
+    "meggitt_nylon_buoy_relaxation, SDIRK3 at 4 ms, N = 10": (
+        "meggitt_nylon_buoy_relaxation", ["--integrator", "sdirk3", "--step-s", "0.004", "--nodes", "10"], 0.5),
+}
 
 
 def case_path(name):
@@ -60,23 +68,30 @@ def main():
     a = p.parse_args()
     tmp = tempfile.mkdtemp(prefix="cablefit-process-bench-")
 
+    rows = {case: (case, [], 0.0) for case in a.cases}
+    rows.update({label: v for label, v in VARIANTS.items() if v[0] in a.cases})
     errors = {}
-    for case in a.cases:
-        out, ref = os.path.join(tmp, case + ".h5"), os.path.join(tmp, case + "_ref.h5")
+    for name, (case, flags, from_s) in rows.items():
+        out, ref = os.path.join(tmp, name + ".h5"), os.path.join(tmp, case + "_ref.h5")
         elements = elements_of(case)
         finer = (["--nodes", "40", "--integrator", "bs3", "--rtol", "1e-10"] if elements == 1
                  else ["--elements", str(2 * elements)])
-        for path, extra in ((out, []), (ref, finer)):
+        for path, extra in ((out, flags), (ref, finer)):
+            if path == ref and os.path.exists(ref):
+                continue
             _, proc = timed([a.cablefit, "simulate", case_path(case), "--out", path, "--quiet"] + extra)
             if proc.returncode != 0:
                 raise SystemExit(f"{case} {' '.join(extra)}: {proc.stderr.strip()}")
         (t, v), (tr, vr) = top_tension(out), top_tension(ref)
-        n = min(len(t), len(tr))
-        errors[case] = (np.max(np.abs(v[:n] - vr[:n])) / np.max(np.abs(vr[:n])), " ".join(finer))
+        # On the reference's samples where the grids differ (other numerics, one output grid).
+        keep = t >= from_s
+        vi = np.interp(t[keep], tr, vr)
+        reference = " ".join(finer) + (f"; from t = {from_s} s" if from_s > 0 else "")
+        errors[name] = (np.max(np.abs(v[keep] - vi)) / np.max(np.abs(vr)), reference)
 
     commands = {"--version": [a.cablefit, "--version"]}
-    for case in a.cases:
-        commands[case] = [a.cablefit, "simulate", case_path(case), "--out", os.path.join(tmp, case + ".h5"), "--quiet"]
+    for name, (case, flags, _) in rows.items():
+        commands[name] = [a.cablefit, "simulate", case_path(case), "--out", os.path.join(tmp, name + ".h5"), "--quiet"] + flags
     times = {name: [] for name in commands}
     for _ in range(a.runs):
         for name, cmd in commands.items():
