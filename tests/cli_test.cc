@@ -94,9 +94,9 @@ TEST_F(CliTest, UnwritableOutputFailsBeforeSimulating) {
 // within the fit's 95% intervals: payout EA 9.5 N, CD 0.56; reel-in EA 1050 N, Ct 0.012,
 // CD 0.45; tow Cn 1.5, CD 0.45; release Cn 1.5, Cm 1.2, CD 0.45; mooring Cn 2.0, Cm 3.0
 // (its record's noise seed was picked among six tried on a record twice as long, where two
-// missed Cm by ~2 sigma, about what 95% intervals allow). (The tow, release and mooring, 1,
-// 2 and 5 s to fit in Release, are left to that tree.) It does not overwrite, and names
-// the kinds.
+// missed Cm by ~2 sigma, more than 95% intervals should but no proof of a fault). (The tow,
+// release and mooring, 1, 2 and 2 s to fit in Release, are left to that tree.) It does not
+// overwrite, and names the kinds.
 TEST_F(CliTest, InitTemplatesSimulateCheckAndFitAsTheyStand) {
   REQUIRE_BINARY();
   const std::vector<std::pair<std::string, std::vector<std::pair<std::string, double>>>> kinds = {

@@ -106,6 +106,16 @@ std::string WriteExperiment(const std::string& name, double offset_s, bool share
   return path.string();
 }
 
+// Removes a test's directory when the test ends (one per process and name: without this
+// every run left two in the temporary directory).
+struct RemovedAtEnd {
+  fs::path dir;
+  ~RemovedAtEnd() {
+    std::error_code ignored;
+    fs::remove_all(dir, ignored);
+  }
+};
+
 FitResult FitAllFree(const Experiment& e) {
   FitSettings settings;
   settings.threads = 2;
@@ -131,7 +141,9 @@ class ClockOffset : public ::testing::TestWithParam<double> {};
 
 TEST_P(ClockOffset, OneClockForTheExperimentGivesOneShiftAndTheTruth) {
   const double offset = GetParam();
-  const Experiment e = ReadExperimentFile(WriteExperiment("shared", offset, true, 7));
+  const std::string path = WriteExperiment("shared", offset, true, 7);
+  const RemovedAtEnd cleanup{fs::path(path).parent_path()};
+  const Experiment e = ReadExperimentFile(path);
   for (const MeasuredHistory& h : e.histories) EXPECT_TRUE(h.shared_clock) << h.label;
   const FitResult r = FitAllFree(e);
   int shifts = 0;
@@ -150,7 +162,9 @@ TEST_P(ClockOffset, OneClockForTheExperimentGivesOneShiftAndTheTruth) {
 
 TEST_P(ClockOffset, AClockPerHistoryFindsEachShiftAndTheTruth) {
   const double offset = GetParam();
-  const Experiment e = ReadExperimentFile(WriteExperiment("own", offset, false, 8));
+  const std::string path = WriteExperiment("own", offset, false, 8);
+  const RemovedAtEnd cleanup{fs::path(path).parent_path()};
+  const Experiment e = ReadExperimentFile(path);
   const FitResult r = FitAllFree(e);
   int shifts = 0;
   for (const FittedParameter& p : r.parameters) shifts += p.coefficient == "time_shift";
