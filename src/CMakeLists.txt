@@ -81,4 +81,14 @@ else()
   target_link_libraries(cablefit_sim PRIVATE hdf5::hdf5)
   message(STATUS "cablefit: shared HDF5")
 endif()
-cablefit_cold_sources(case_file.cc toml_section.cc toml_implementation.cc)
+cablefit_cold_sources(case_file.cc toml_section.cc)
+# toml++'s own code, not cablefit's, built as Debian built its shared library: optimised
+# (-O1: it parses files of a few kB), without debug information and, in the sanitizer
+# tree, without the sanitizers (it was not instrumented as a .so either; 11.7 -> ~4 s of
+# that tree's build, docs/performance.md). No libstdc++ container annotations are on
+# (_GLIBCXX_SANITIZE_VECTOR is not defined), so instrumented and plain code mix safely.
+if(CABLEFIT_SANITIZE)
+  set_source_files_properties(toml_implementation.cc PROPERTIES COMPILE_OPTIONS "-fno-sanitize=all;-g0")
+else()
+  set_source_files_properties(toml_implementation.cc PROPERTIES COMPILE_OPTIONS "-O1;-g0")
+endif()
