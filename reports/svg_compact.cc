@@ -221,6 +221,8 @@ std::vector<Tenths> ParsePoints(const std::string& points) {
     while (*p == ',' || IsSpace(*p)) ++p;
     const double y = std::strtod(p, &end);
     if (end == p) throw IoError("cannot read the figure's SVG: a polyline's points end in an x without its y");
+    if (!(std::fabs(x) < 1e12 && std::fabs(y) < 1e12))
+      throw IoError("cannot read the figure's SVG: a point is not finite or off any page");
     p = end;
     while (*p == ',' || IsSpace(*p)) ++p;
     out.push_back({std::llround(x * 10.0), std::llround(y * 10.0)});
@@ -249,7 +251,8 @@ void AppendPair(std::string* d, long long x, long long y) {
   *d += ys;
 }
 
-// One <path> for a run of unfilled polylines with the same attributes (the first's).
+// One <path> for a run of polylines with the same attributes (the first's): unfilled ones
+// joined, or one filled one alone.
 Node PathFor(const std::vector<const Node*>& run) {
   Node path;
   path.name = "path";

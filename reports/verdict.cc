@@ -62,8 +62,12 @@ Verdict JudgeHistory(const VerdictInputs& in, double tolerance) {
       v.reason = rms + beyond + ": outside " + Percent(tolerance);
     } else {
       v.kind = VerdictKind::kUndetermined;
-      v.reason = rms + beyond + ": the data's noise, over " + std::to_string(in.samples) +
-                 " samples, cannot tell the model's error from the tolerance of " + Percent(tolerance) +
+      const std::string independent =
+          rho > 0 ? " (about " + FormatNumber(effective, 3) + " independent, the residuals' lag-1 autocorrelation being " +
+                        FormatNumber(rho, 2) + ")"
+                  : "";
+      v.reason = rms + beyond + ": the data's noise, over " + std::to_string(in.samples) + " samples" + independent +
+                 ", cannot tell the model's error from the tolerance of " + Percent(tolerance) +
                  " (more samples, less noise or a larger tolerance can)";
     }
     return v;

@@ -214,7 +214,8 @@ TEST(SvgCompact, KeepsTheGeometryAndDropsOnlyDefaults) {
 
 TEST(SvgCompact, UnreadableMarkupIsAnError) {
   for (const char* bad : {"", "<svg", "<svg a=1></svg>", "<svg><g></svg>", "<g></g>", "<svg><!DOCTYPE x></svg>",
-                          "<svg><polyline fill=\"none\" points=\"1,2 3\"/></svg>"})
+                          "<svg><polyline fill=\"none\" points=\"1,2 3\"/></svg>",
+                          "<svg><polyline fill=\"none\" points=\"1,2 nan,4\"/></svg>"})
     EXPECT_THROW(CompactSvg(bad), IoError) << bad;
 }
 
