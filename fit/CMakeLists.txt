@@ -20,4 +20,10 @@ add_library(cablefit_fit active_set.cc chi_square.cc cost_roughness.cc experimen
 cablefit_numeric_sources(experiment_cost.cc uncertainty.cc)
 target_include_directories(cablefit_fit PUBLIC ${CABLEFIT_SOURCE_DIR})
 target_link_libraries(cablefit_fit PUBLIC cablefit_fit_record cablefit_experiment cablefit_sim Ceres::ceres PRIVATE cablefit_toml nlohmann_json::nlohmann_json)
-cablefit_cold_sources(fit_output.cc fit_json.cc fitted_coefficients.cc)
+# Off the hot path too (the simulations and their Jets are in experiment_cost.cc and src/):
+# reading experiments and their CSVs, and the fit's orchestration (parameter layout,
+# starts, profiles, bootstrap resampling, the identifiability check): 40% less compile
+# time at -O1, and the buoy's fit with 4 starts and 40 replicates took 12.56 s before and
+# after (docs/performance.md).
+cablefit_cold_sources(fit_output.cc fit_json.cc fitted_coefficients.cc experiment.cc history_csv.cc parameter_layout.cc
+                      identifiability_check.cc multi_start.cc profile_likelihood.cc bootstrap.cc)

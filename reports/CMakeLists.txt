@@ -21,4 +21,5 @@ add_library(cablefit_reports report.cc report_overview.cc reynolds.cc handbook_c
 target_include_directories(cablefit_reports PUBLIC ${CABLEFIT_SOURCE_DIR})
 target_link_libraries(cablefit_reports PUBLIC cablefit_metrics cablefit_figures cablefit_handbook cablefit_sim
   PRIVATE nlohmann_json::nlohmann_json)
-cablefit_cold_sources(report.cc report_overview.cc verdict.cc svg_compact.cc handbook.cc handbook_comparison.cc)
+cablefit_cold_sources(report.cc report_overview.cc verdict.cc svg_compact.cc handbook.cc handbook_comparison.cc metrics.cc
+                      record_gaps.cc figures.cc reynolds.cc)

@@ -81,7 +81,7 @@ else()
   target_link_libraries(cablefit_sim PRIVATE hdf5::hdf5)
   message(STATUS "cablefit: shared HDF5")
 endif()
-cablefit_cold_sources(case_file.cc toml_section.cc)
+cablefit_cold_sources(case_file.cc toml_section.cc result_writer.cc atomic_file.cc summary.cc)
 # toml++'s own code, not cablefit's, built as Debian built its shared library: optimised
 # (-O1: it parses files of a few kB), without debug information and, in the sanitizer
 # tree, without the sanitizers (it was not instrumented as a .so either; 11.7 -> ~4 s of

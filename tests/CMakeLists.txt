@@ -22,8 +22,9 @@ endif()
 
 # A test file holds test logic; the numerics it exercises are the libraries', compiled at
 # the tree's level. In Release the test files compile at -O1 (a quarter less build time
-# than -O3); the files that instantiate heavy numerics themselves (the kernel on Jets, the
-# integrators on the cable model) are marked NUMERIC and keep -O3. The sanitizer tree
+# than -O3), the NUMERIC ones too: measured at -O3 and -O1, jet_test compiled in 17.9 and
+# 13.2 s and ran in 1.02 and 1.22 s, dynamics_test 9.4 and 6.9 s and 1.85 s both (its
+# heavy numerics run in the libraries). The sanitizer tree
 # compiles everything at its -O1: test files at -O0 would also provide the -O0 copies of
 # the Eigen and Jet inline functions they share with the kernel, and the linker keeps the
 # first copy it meets, the test's, so the kernel ran partly at -O0 speed (a fit test 13 ->
@@ -66,9 +67,7 @@ function(cablefit_test_group name)
   list(TRANSFORM G_FILES APPEND .cc)
   add_executable(${name} ${G_FILES})
   set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${CABLEFIT_TEST_UNITY_BATCH})
-  if(NOT G_NUMERIC)
-    target_compile_options(${name} PRIVATE ${CABLEFIT_TEST_OPT})
-  endif()
+  target_compile_options(${name} PRIVATE ${CABLEFIT_TEST_OPT})
   target_link_libraries(${name} PRIVATE cablefit_sim cablefit_test_support GTest::gtest_main ${G_LIBS})
   target_compile_definitions(${name} PRIVATE ${CABLEFIT_TEST_DEFINES})
   if(G_DEPENDS)
@@ -89,7 +88,7 @@ cablefit_test_group(integrators_test FILES integrators_test integrator_limits_te
 # The integrators on the cable model: kernel code, with the kernel's sanitizer checks (../CMakeLists.txt).
 target_compile_options(integrators_test PRIVATE ${CABLEFIT_NUMERIC_SANITIZE_OPTIONS})
 # The two that instantiate the kernel and the integrators on their own scalars (NUMERIC:
-# at -O3, and in the Release tree only). They verify numerics, orders of convergence and
+# in the Release tree only). They verify numerics, orders of convergence and
 # derivatives against differences; the same templates run under the sanitizers through
 # the libraries' instantiations in every simulate and fit test, and these two were a
 # tenth of the sanitizer tree's compile time.
