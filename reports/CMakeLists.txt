@@ -17,9 +17,9 @@ target_link_libraries(cablefit_figures PUBLIC cablefit_sim PRIVATE PkgConfig::PL
 # cablefit_reports: the report's data, HTML / Markdown / JSON renderings (report.h), the
 # Reynolds numbers of a run (reynolds.h) and the fitted-vs-handbook comparison with its Ct
 # convention (handbook_comparison.h).
-add_library(cablefit_reports report.cc report_overview.cc reynolds.cc handbook_comparison.cc verdict.cc)
+add_library(cablefit_reports report.cc report_json.cc report_overview.cc reynolds.cc handbook_comparison.cc verdict.cc)
 target_include_directories(cablefit_reports PUBLIC ${CABLEFIT_SOURCE_DIR})
 target_link_libraries(cablefit_reports PUBLIC cablefit_metrics cablefit_figures cablefit_handbook cablefit_sim
   PRIVATE nlohmann_json::nlohmann_json)
-cablefit_cold_sources(report.cc report_overview.cc verdict.cc svg_compact.cc handbook.cc handbook_comparison.cc metrics.cc
+cablefit_cold_sources(report.cc report_json.cc report_overview.cc verdict.cc svg_compact.cc handbook.cc handbook_comparison.cc metrics.cc
                       record_gaps.cc figures.cc reynolds.cc)
