@@ -118,18 +118,23 @@ CLI::App* AddFitCommand(CLI::App* app, FitOptions* options) {
   return command;
 }
 
-// --tolerance as reports/verdict.h reads it: a usage error (exit 1) naming the text.
-CLI::Validator ToleranceValidator() {
-  return CLI::Validator(
-      [](std::string& text) {
-        try {
-          ParseTolerance(text);
-          return std::string();
-        } catch (const InputError& e) {
-          return std::string(e.what());
-        }
-      },
-      "TOLERANCE");
+// --tolerance of report and validate, read as reports/tolerance.h reads it: a bad value is a
+// usage error (exit 1) quoting the text.
+void AddToleranceOption(CLI::App* command, std::string* tolerance) {
+  command
+      ->add_option("--tolerance", *tolerance,
+                   "Each history's verdict: its RMS error within this share of its amplitude reference "
+                   "(steady tension, else the data's range), as 5% or 0.05 (default 5%)")
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            try {
+              ParseTolerance(text);
+              return std::string();
+            } catch (const InputError& e) {
+              return std::string(e.what());
+            }
+          },
+          "TOLERANCE"));
 }
 
 CLI::App* AddReportCommand(CLI::App* app, ReportOptions* options) {
@@ -143,10 +148,7 @@ CLI::App* AddReportCommand(CLI::App* app, ReportOptions* options) {
                       "case's; free clocks scanned, nothing else fitted)");
   command->add_option("--handbook", options->handbook, "Handbook coefficients (default: the bundled data/handbook.toml)")
       ->capture_default_str();
-  command->add_option("--tolerance", options->tolerance,
-                      "Each history's verdict: its RMS error within this share of its amplitude reference "
-                      "(steady tension, else the data's range), as 5% or 0.05 (default 5%)")
-      ->check(ToleranceValidator());
+  AddToleranceOption(command, &options->tolerance);
   command->add_flag("--quiet,-q", options->quiet, "No progress lines");
   command->footer("Exit codes: 0 written, 1 usage, 2 input, 3 numerical, 4 output I/O.");
   return command;
@@ -168,10 +170,7 @@ CLI::App* AddValidateCommand(CLI::App* app, ValidateOptions* options) {
   command->add_option("--out,-o", options->out_dir, "Report directory; fits go to its fits/ (default reports/out)");
   command->add_option("--handbook", options->handbook, "Handbook coefficients (default: the bundled data/handbook.toml)")
       ->capture_default_str();
-  command->add_option("--tolerance", options->tolerance,
-                      "Each history's verdict: its RMS error within this share of its amplitude reference "
-                      "(steady tension, else the data's range), as 5% or 0.05 (default 5%)")
-      ->check(ToleranceValidator());
+  AddToleranceOption(command, &options->tolerance);
   command->add_option("--threads", options->threads, "Threads evaluating the experiments (default 2)")
       ->check(CLI::Range(1, 64));
   command->add_flag("--quiet,-q", options->quiet, "No progress lines");
