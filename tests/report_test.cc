@@ -211,6 +211,42 @@ TEST(FigureTest, HashInALabelIsLiteral) {
   EXPECT_NE(svg.find("load #2"), std::string::npos) << "'#2' drawn as text";
 }
 
+// A sparse series with markers and a +-sigma band (reports/figures.h): the band is a grey
+// filled shape behind the lines, each of the 40 points gets a marker (an octagon, a
+// subpath of its own in the series' black at width 1), and the legend names the band.
+// Reference: the same figure without markers and band has neither.
+TEST(FigureTest, SparseDataGetMarkersAndABand) {
+  auto figure = [](bool sparse) {
+    Figure f;
+    f.x_label = "time (s)";
+    f.y_label = "value (N)";
+    FigureSeries data{"data", SeriesStyle::kData, {}, {}};
+    for (int i = 0; i < 40; ++i) {
+      data.x.push_back(0.1 * i);
+      data.y.push_back(std::sin(0.5 * i));
+    }
+    if (sparse) {
+      data.markers = true;
+      data.band = 0.2;
+      data.band_label = "data ± sigma";
+    }
+    f.series = {data};
+    return RenderSvg(f);
+  };
+  auto black_subpaths = [](const std::string& svg) {
+    size_t n = 0;
+    for (size_t at = svg.find("<path stroke-width=\"1\" stroke=\"#000\""); at != std::string::npos;
+         at = svg.find("<path stroke-width=\"1\" stroke=\"#000\"", at + 1))
+      for (size_t m = svg.find('M', at); m < svg.find("/>", at); m = svg.find('M', m + 1)) ++n;
+    return n;
+  };
+  const std::string plain = figure(false), sparse = figure(true);
+  EXPECT_EQ(plain.find("fill=\"#D7D7D7\""), std::string::npos);
+  EXPECT_NE(sparse.find("fill=\"#D7D7D7\""), std::string::npos) << "the band";
+  EXPECT_GE(black_subpaths(sparse), black_subpaths(plain) + 40) << "a marker at each point";
+  EXPECT_NE(sparse.find("data &#xb1; sigma"), std::string::npos) << "the band's legend entry";
+}
+
 TEST(FigureTest, BadFiguresAreErrors) {
   Figure empty;
   empty.title = "empty";
