@@ -327,11 +327,15 @@ ExperimentReport BuildExperiment(const RecordedExperiment& recorded, const Handb
     double sigma = h.sigma;
     bool sigma_estimated = false;
     double residual_autocorrelation = std::nan("");  // the fit's, where it tested them
+    double residual_dof = std::nan("");              // nu_h, where it tested them
     for (const RecordedHistory& rh : recorded.histories)
       if (rh.label == h.label) {
         sigma = rh.sigma;
         sigma_estimated = rh.sigma_estimated.value_or(false);
-        if (rh.goodness) residual_autocorrelation = rh.goodness->lag1_autocorrelation;
+        if (rh.goodness) {
+          residual_autocorrelation = rh.goodness->lag1_autocorrelation;
+          residual_dof = rh.goodness->dof;
+        }
       }
     hr.sigma = sigma;
     hr.sigma_estimated = sigma_estimated;
@@ -398,6 +402,10 @@ ExperimentReport BuildExperiment(const RecordedExperiment& recorded, const Handb
       in->samples = h.time_s.size();
       in->noise_autocorrelation = residual_autocorrelation;
     }
+    // The fitted model's residuals keep nu_h / N of the noise (not in a prediction: none
+    // of its coefficients were fitted to these data).
+    if (!prediction && residual_dof >= 1 && !h.time_s.empty())
+      hr.fitted_verdict_inputs.noise_share = std::min(1.0, residual_dof / static_cast<double>(h.time_s.size()));
     hr.comparison_svg = RenderSvg(ComparisonFigure(hr, h, model_handbook, model_fitted, h.quantity));
     hr.residual_svg = RenderSvg(ResidualFigure(hr, data, model_handbook, model_fitted, h.quantity));
     er.histories.push_back(std::move(hr));

@@ -41,10 +41,11 @@ Verdict JudgeHistory(const VerdictInputs& in, double tolerance) {
     v.noise = in.sigma / in.amplitude_reference;
     const double rho = std::isfinite(in.noise_autocorrelation) ? std::clamp(in.noise_autocorrelation, 0.0, 0.999) : 0.0;
     const double effective = std::max(1.0, static_cast<double>(in.samples) * (1.0 - rho) / (1.0 + rho));
-    const double excess = v.error * v.error - v.noise * v.noise;
+    const double share = in.noise_share > 0 && in.noise_share <= 1 ? in.noise_share : 1.0;
+    const double n2 = v.noise * v.noise * share;  // the noise's mean square in these residuals
+    const double excess = v.error * v.error - n2;
     // The mean square's spread about b^2 + n^2: the noise's own, 2 n^4 / N_eff, and the
     // cross term 2 <b(t) noise>, 4 b^2 n^2 / N_eff (with b^2 estimated by the excess).
-    const double n2 = v.noise * v.noise;
     const double spread = 1.96 * std::sqrt((2.0 * n2 * n2 + 4.0 * std::fmax(0.0, excess) * n2) / effective);
     v.beyond_noise = std::sqrt(std::fmax(0.0, excess));
     v.beyond_noise_low = std::sqrt(std::fmax(0.0, excess - spread));

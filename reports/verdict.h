@@ -6,7 +6,8 @@
 //   e = RMS(model - data) / A.
 // Where the experiment file gives the data's sigma, n = sigma / A, and the model's error
 // beyond the noise is b^2 = e^2 - n^2 (noise independent of the model adds its variance to
-// the mean square). That difference is itself uncertain: over N_eff independent samples
+// the mean square; n^2 nu_h / N for the fitted model, whose nu_h = N - (its share of the
+// free parameters) degrees of freedom are what the noise has left). That difference is itself uncertain: over N_eff independent samples
 // the mean square's variance about b^2 + n^2 is (2 n^4 + 4 b^2 n^2) / N_eff (the noise's
 // own, and the cross term 2 <b(t) noise>), so with s = 1.96 sqrt((2 n^4 + 4 max(0, e^2 -
 // n^2) n^2) / N_eff)
@@ -50,6 +51,10 @@ struct VerdictInputs {
   double sigma = std::numeric_limits<double>::quiet_NaN();  // NaN or <= 0: not known
   bool sigma_estimated = false;  // the fit estimated it from these residuals
   size_t samples = 0;            // N
+  // The share of the noise's variance left in these residuals: nu_h / N for a fitted model
+  // (its free parameters absorbed the rest: fit.json goodness_of_fit dof), 1 for a model
+  // not fitted to these data (the case file's, a prediction).
+  double noise_share = 1.0;
   double noise_autocorrelation = std::numeric_limits<double>::quiet_NaN();  // rho (NaN: 0)
 };
 

@@ -59,6 +59,17 @@ TEST(Verdict, TheNoiseIsTakenOffWithItsOwnUncertainty) {
   EXPECT_EQ(JudgeHistory(correlated, 0.05).kind, VerdictKind::kUndetermined);
 }
 
+// A fitted model's residuals keep nu_h / N of the noise's variance (its free parameters took
+// the rest). With n = 0.1, b = 0.05 and 20 of 100 degrees of freedom taken, e^2 = b^2 + 0.8
+// n^2 = 0.0105: taking n^2 off whole would leave b = sqrt(0.0005) = 0.0224, less than half
+// the model's error; taking off 0.8 n^2 gives b back exactly.
+TEST(Verdict, AFittedModelsResidualsKeepOnlyTheirDegreesOfFreedomOfTheNoise) {
+  VerdictInputs in = Inputs(std::sqrt(0.0105), 0.1, 100);
+  EXPECT_NEAR(JudgeHistory(in, 0.05).beyond_noise, std::sqrt(0.0005), 1e-12);
+  in.noise_share = 0.8;
+  EXPECT_NEAR(JudgeHistory(in, 0.05).beyond_noise, 0.05, 1e-12);
+}
+
 TEST(Verdict, WithoutAGivenSigmaTheErrorIsJudgedAsItIs) {
   EXPECT_EQ(JudgeHistory(Inputs(0.04, NAN, 100), 0.05).kind, VerdictKind::kWithin);
   const Verdict none = JudgeHistory(Inputs(0.06, NAN, 100), 0.05);
