@@ -109,5 +109,24 @@ TEST(FuzzRegression, CaseSphereWeightOverflows) {
                            "(at g = 9.81 m/s^2): out of the range of a double");
 }
 
+// Found by fuzz_case_file and fuzz_experiment_file in CI (F6): toml++ 3.3 asserted that a
+// table header's key starts with a key character before checking it, and aborted in the
+// sanitizer tree instead of reporting the syntax error (src/toml_implementation.cc). The
+// other inputs are the ones of the upstream report (marzer/tomlplusplus#301). Without the
+// fix this test aborts in the sanitizer tree (no NDEBUG); the Release tree checks the
+// messages.
+TEST(FuzzRegression, MalformedTableHeaderIsASyntaxError) {
+  const std::string path = kRegressions + "case_malformed_table_header.toml";
+  const std::string message = InputErrorOf([&] { ReadCaseFile(path); });
+  EXPECT_CONTAINS(message, "case_malformed_table_header.toml:4:2: TOML syntax error");
+  EXPECT_CONTAINS(message, "saw '%'");
+  for (const std::string header : {"[[[1]]]", "[[[a]]]", "[[[]]", "[[=", "[ %x ]"}) {
+    const std::string text = "[case]\nname = \"x\"\n" + header + "\n";
+    const std::string error = InputErrorOf([&] { ParseCaseText(text, "header.toml"); });
+    EXPECT_CONTAINS(error, "header.toml:3:");
+    EXPECT_CONTAINS(error, "TOML syntax error");
+  }
+}
+
 }  // namespace fuzz_regression_test
 }  // namespace cablefit
