@@ -10,13 +10,17 @@ nodes with BS3 at rtol 1e-10; spectral-element cases twice the elements with the
 own integrator (an adaptive scheme at rtol 1e-10 is impractical under the seabed's contact
 stiffness). Then the issue's target settings (VARIANTS): a case with other numerics, its
 error counted from a given time on (the buoy's: after 0.5 s, the release transient's first
-half-second left out). Prints a Markdown table; docs/performance.md records its output.
+half-second left out). The output row (OUTPUT_ON_TMPFS): the nylon reel-in writing its
+HDF5 file to a tmpfs (/dev/shm), where fsync returns at once and no block is written;
+its difference from the plain row is what the durable write to disk costs (issue 16).
+Prints a Markdown table; docs/performance.md records its output.
 
 Usage: bench/process_bench.py [--cablefit build/apps/cablefit] [--runs 11] [--cases NAME ...]
 """
 import argparse
 import glob
 import os
+import shutil
 import statistics
 import subprocess
 import tempfile
@@ -32,6 +36,19 @@ VARIANTS = {
     "meggitt_nylon_buoy_relaxation, SDIRK3 at 4 ms, N = 10": (
         "meggitt_nylon_buoy_relaxation", ["--integrator", "sdirk3", "--step-s", "0.004", "--nodes", "10"], 0.5),
 }
+# The case whose output is also written to a tmpfs, and the row's label.
+OUTPUT_ON_TMPFS = ("ward_nylon_reelin", "ward_nylon_reelin, output on tmpfs (/dev/shm: no disk write, fsync free)")
+
+
+def tmpfs_directory():
+    """/dev/shm if it is a tmpfs on this machine, else None (the row is then left out)."""
+    try:
+        with open("/proc/mounts") as f:
+            if any(line.split()[1:3] == ["/dev/shm", "tmpfs"] for line in f):
+                return "/dev/shm"
+    except OSError:
+        pass
+    return None
 
 
 def case_path(name):
@@ -92,6 +109,11 @@ def main():
     commands = {"--version": [a.cablefit, "--version"]}
     for name, (case, flags, _) in rows.items():
         commands[name] = [a.cablefit, "simulate", case_path(case), "--out", os.path.join(tmp, name + ".h5"), "--quiet"] + flags
+    shm = tmpfs_directory()
+    shm_tmp = tempfile.mkdtemp(prefix="cablefit-process-bench-", dir=shm) if shm else None
+    if shm_tmp and OUTPUT_ON_TMPFS[0] in a.cases:
+        case, label = OUTPUT_ON_TMPFS
+        commands[label] = [a.cablefit, "simulate", case_path(case), "--out", os.path.join(shm_tmp, case + ".h5"), "--quiet"]
     times = {name: [] for name in commands}
     for _ in range(a.runs):
         for name, cmd in commands.items():
@@ -107,6 +129,9 @@ def main():
         error, reference = errors.get(name, (None, ""))
         shown = f"{error:.2e}" if error is not None else "-"
         print(f"| {name} | {median:.1f} | {fastest:.1f} | {shown} | {reference} |")
+    if shm_tmp:
+        shutil.rmtree(shm_tmp, ignore_errors=True)
+    shutil.rmtree(tmp, ignore_errors=True)
 
 
 if __name__ == "__main__":
