@@ -35,6 +35,9 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 VARIANTS = {
     "meggitt_nylon_buoy_relaxation, SDIRK3 at 4 ms, N = 10": (
         "meggitt_nylon_buoy_relaxation", ["--integrator", "sdirk3", "--step-s", "0.004", "--nodes", "10"], 0.5),
+    # The reel-in at fewer nodes: what a coarser mesh buys against the 12 ms target, with
+    # its error still far below MoorDyn's ~1e-3.
+    "ward_nylon_reelin, N = 6": ("ward_nylon_reelin", ["--nodes", "6"], 0.0),
 }
 # The case whose output is also written to a tmpfs, and the row's label.
 OUTPUT_ON_TMPFS = ("ward_nylon_reelin", "ward_nylon_reelin, output on tmpfs (/dev/shm: no disk write, fsync free)")

@@ -243,11 +243,6 @@ std::vector<std::vector<InputFile>> InputFiles(const std::vector<Experiment>& ex
 
 }  // namespace
 
-std::string FitResultJson(const FitResult& r, const std::vector<Experiment>& experiments,
-                          const std::string& command_line) {
-  return FitJson(r, experiments, command_line, InputFiles(experiments));
-}
-
 void WriteFitOutputs(const std::string& dir, const FitResult& result, const std::vector<Experiment>& experiments,
                      const std::string& command_line) {
   std::error_code ec;

@@ -13,10 +13,6 @@
 
 namespace cablefit {
 
-// The fit.json document (pretty-printed).
-std::string FitResultJson(const FitResult& result, const std::vector<Experiment>& experiments,
-                          const std::string& command_line);
-
 // Creates dir if needed and writes dir/fit.json and dir/fit.h5 (the latter by simulating
 // each experiment with its fitted coefficients). Throws IoError or NumericalError.
 void WriteFitOutputs(const std::string& dir, const FitResult& result, const std::vector<Experiment>& experiments,

@@ -47,14 +47,6 @@ S CompressionHandled(const S& eps, Compression compression, double delta) {
   return delta * Softplus<S>(S(eps / delta));
 }
 
-// Te(e) of the law with compression handling. Kelvin–Voigt damping, when present, is
-// added to eps before the handling (src/cable_model.h), so a slack cable never pushes.
-template <typename S, typename T>
-S EffectiveTension(const S& e, const T& EA, ConstitutiveLaw law, Compression compression,
-                   double delta) {
-  return EA * CompressionHandled<S>(LawStrain<S>(e, law), compression, delta);
-}
-
 // dTe/de, the axial stiffness that sets the axial wave speed sqrt(K/m) (double only).
 inline double AxialStiffness(double e, double EA, ConstitutiveLaw law) {
   return law == ConstitutiveLaw::kPaper ? EA / (e * e) : EA;
