@@ -1,6 +1,7 @@
 // cablefit simulate: read a case, run it, print the summary, write HDF5 (and CSV).
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -9,6 +10,7 @@
 #include "fit/fit_json.h"
 #include "fit/fitted_coefficients.h"
 #include "src/atomic_file.h"
+#include "src/case_checks.h"
 #include "src/case_file.h"
 #include "src/enum_names.h"
 #include "src/error.h"
@@ -46,6 +48,21 @@ void ApplyNumericsOverrides(const SimulateOptions& options, CaseSpec* spec) {
     spec->numerics.integrator = ParseName(kIntegratorNames, options.integrator).value();
   if (options.step_s > 0) spec->numerics.step_s = options.step_s;
   if (options.rtol > 0) spec->numerics.rtol = options.rtol;
+  // The case file's limits (src/case_checks.h) on the changed numerics, named by the option
+  // that changed them.
+  const std::optional<SpecProblem> problem = FindNumericsProblem(*spec);
+  if (!problem) return;
+  for (const std::string& key : problem->keys) {
+    const char* option = key == "numerics.step_s" && options.step_s > 0       ? "--step-s"
+                         : key == "numerics.nodes" && options.nodes > 0       ? "--nodes"
+                         : key == "numerics.elements" && options.elements > 0 ? "--elements"
+                         : key == "numerics.degree" && options.degree > 0     ? "--degree"
+                                                                              : nullptr;
+    if (option != nullptr)
+      throw UsageError(std::string(option) + " " + problem->value + ": " + problem->message + " (the case file is " +
+                       options.case_path + ")");
+  }
+  throw InputError(options.case_path + ": " + Describe(*problem));
 }
 
 }  // namespace

@@ -27,6 +27,7 @@
 
 #include "fit/coefficient_table.h"
 #include "fit/history_csv.h"
+#include "src/case_checks.h"
 #include "src/case_file.h"
 #include "src/enum_names.h"
 #include "src/error.h"
@@ -451,11 +452,12 @@ Experiment ParseExperimentText(const std::string& text, const std::string& path)
     if (n.Has("integrator")) {
       numerics.integrator = n.Enum("integrator", kIntegratorNames, "rk4");
     }
-    numerics.step_s = n.OptionalNumber("step_s", TomlSection::Range::kPositive, numerics.step_s);
-    // As in the case file (docs/case-format.md): a step longer than the run is a mistake.
-    if (n.Has("step_s") && numerics.step_s > numerics.duration_s) {
-      n.Fail("step_s", "must not exceed the case's numerics.duration_s = " +
-                           FormatDouble(numerics.duration_s) + " s (" + experiment.case_path + ")");
+    numerics.step_s = n.OptionalNumber("step_s", CaseNumberRange("numerics.step_s"), numerics.step_s);
+    // The case file's limits (src/case_checks.h) on the changed numerics: the other values
+    // come from the case.
+    if (const std::optional<SpecProblem> problem = FindNumericsProblem(experiment.spec)) {
+      FailAtKey(*problem, {&n}, " (the case file is " + experiment.case_path + ")");
+      throw InputError(path + ": " + Describe(*problem) + " (the case file is " + experiment.case_path + ")");
     }
     experiment.derivatives.method = n.Enum<DerivativeMethod>(
         "derivatives", {{"dual", DerivativeMethod::kDual}, {"central_differences", DerivativeMethod::kCentralDifferences}},

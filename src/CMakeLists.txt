@@ -20,7 +20,7 @@ target_include_directories(cablefit_toml SYSTEM PUBLIC
 # cablefit_case: the case-file reader on its own (TOML with line and column in every
 # message, its CSV tables, the inputs' SHA-256), so that the fuzzers (fuzz/,
 # CABLEFIT_FUZZ) build and cover only what they fuzz.
-add_library(cablefit_case case_file.cc toml_section.cc sha256.cc)
+add_library(cablefit_case case_file.cc case_checks.cc toml_section.cc value_range.cc sha256.cc)
 target_include_directories(cablefit_case PUBLIC ${CABLEFIT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(cablefit_case
   PUBLIC Eigen3::Eigen cablefit_toml  # toml++: src/toml_section.h includes it
@@ -81,7 +81,7 @@ else()
   target_link_libraries(cablefit_sim PRIVATE hdf5::hdf5)
   message(STATUS "cablefit: shared HDF5")
 endif()
-cablefit_cold_sources(case_file.cc toml_section.cc result_writer.cc atomic_file.cc summary.cc)
+cablefit_cold_sources(case_file.cc case_checks.cc toml_section.cc value_range.cc result_writer.cc atomic_file.cc summary.cc)
 # toml++'s own code, not cablefit's, built as Debian built its shared library: optimised
 # (-O1: it parses files of a few kB), without debug information and, in the sanitizer
 # tree, without the sanitizers (it was not instrumented as a .so either; 11.7 -> ~4 s of

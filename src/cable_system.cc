@@ -3,33 +3,27 @@
 
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
+#include "src/case_checks.h"
 #include "src/error.h"
 
 namespace cablefit {
-namespace {
-
-void RequirePositive(double x, const std::string& key) {
-  if (!(x > 0.0) || !std::isfinite(x))
-    throw InputError(key + " = " + FormatNumber(x) + ": must be a positive finite number");
-}
-
-}  // namespace
 
 CableSystem MakeCableSystem(const CaseSpec& spec) {
   const std::string where = spec.source_path.empty() ? "" : spec.source_path + ": ";
+  // Every number in its range (src/case_checks.h): a spec may have been edited or built in
+  // code since it was read. What follows checks what is derived from the numbers.
+  if (const std::optional<SpecProblem> problem = FindValueProblem(spec)) throw InputError(where + Describe(*problem));
   CableSystem s;
   s.rho = spec.water.density_kg_m3;
   s.g = spec.water.gravity_m_s2;
   s.current = spec.water.current_m_s;
   s.d0 = spec.cable.diameter_m;
-  RequirePositive(s.d0, where + "cable.diameter_m");
   s.a = std::numbers::pi * s.d0 * s.d0 / 4;
   s.m = spec.cable.mass_per_length_kg_m;
-  RequirePositive(s.m, where + "cable.mass_per_length_kg_m");
   if (IsGiven(spec.cable.saturated_fibre_density_kg_m3)) {
-    RequirePositive(spec.cable.saturated_fibre_density_kg_m3, where + "cable.saturated_fibre_density_kg_m3");
     const double fibre_area = s.m / spec.cable.saturated_fibre_density_kg_m3;
     if (fibre_area > s.a)
       throw InputError(where + "cable.saturated_fibre_density_kg_m3 = " +
@@ -39,24 +33,12 @@ CableSystem MakeCableSystem(const CaseSpec& spec) {
   }
   // The cross-section's areas (mooring.md §3): both the disc's unless the case says otherwise.
   s.a_displaced = IsGiven(spec.cable.displaced_area_m2) ? spec.cable.displaced_area_m2 : s.a;
-  RequirePositive(s.a_displaced, where + "cable.displaced_area_m2");
   s.a_added_mass = spec.cable.added_mass_area == AddedMassArea::kDiameterDisc ? s.a : s.a_displaced;
   s.thinning = spec.cable.thinning;
   s.has_surface = IsGiven(spec.water.surface_y_m);
-  if (s.has_surface) {
-    if (!std::isfinite(spec.water.surface_y_m))
-      throw InputError(where + "water.surface_y_m: must be a finite number");
-    s.surface_y = spec.water.surface_y_m;
-  }
+  if (s.has_surface) s.surface_y = spec.water.surface_y_m;
   if (spec.seabed.present) {
     const SeabedSpec& bed = spec.seabed;
-    if (!std::isfinite(bed.y_m)) throw InputError(where + "seabed.y_m: must be a finite number");
-    RequirePositive(bed.stiffness_Pa_per_m, where + "seabed.stiffness_Pa_per_m");
-    RequirePositive(bed.friction_velocity_m_s, where + "seabed.friction_velocity_m_s");
-    if (!(bed.damping_ratio >= 0.0) || !std::isfinite(bed.damping_ratio))
-      throw InputError(where + "seabed.damping_ratio = " + FormatNumber(bed.damping_ratio) + ": must be >= 0");
-    if (!(bed.friction >= 0.0) || !std::isfinite(bed.friction))
-      throw InputError(where + "seabed.friction = " + FormatNumber(bed.friction) + ": must be >= 0");
     if (s.has_surface && !(s.surface_y > bed.y_m))
       throw InputError(where + "water.surface_y_m = " + FormatNumber(s.surface_y) +
                        " is not above seabed.y_m = " + FormatNumber(bed.y_m));
@@ -73,7 +55,6 @@ CableSystem MakeCableSystem(const CaseSpec& spec) {
     // the smoothing moves no static tension measurably (tests/seabed_test.cc).
     const double weight = std::max(std::fabs((s.m - s.rho * s.a_displaced) * s.g), 1e-3 * s.m * s.g);
     b.smoothing = IsGiven(bed.smoothing_m) ? bed.smoothing_m : 0.1 * weight / b.stiffness;
-    RequirePositive(b.smoothing, where + "seabed.smoothing_m");
     // The line starts above the floor: an end held inside it would be pushed on for ever.
     if (spec.end0 == EndKind::kAnchor && spec.anchor.position_m[1] < bed.y_m - s.d0)
       throw InputError(where + "anchor.position_m = [" + FormatNumber(spec.anchor.position_m[0]) + ", " +
@@ -86,24 +67,17 @@ CableSystem MakeCableSystem(const CaseSpec& spec) {
   s.end0 = spec.end0;
   if (spec.end0 == EndKind::kSphere) {
     s.radius = spec.sphere.diameter_m / 2;
-    RequirePositive(s.radius, where + "sphere.diameter_m");
     s.volume = 4.0 / 3.0 * std::numbers::pi * s.radius * s.radius * s.radius;
     s.mass = spec.sphere.mass_kg;
-    RequirePositive(s.mass, where + "sphere.mass_kg");
   } else {
     s.anchor = spec.anchor.position_m;
-    if (!std::isfinite(s.anchor[0]) || !std::isfinite(s.anchor[1]))
-      throw InputError(where + "anchor.position_m: must be two finite numbers");
   }
   s.options = spec.model;
   s.speed_reference = spec.winch.speed_reference;
   s.coefficients = CaseCoefficients(spec);
-  RequirePositive(s.coefficients.EA, where + "cable.EA_N");
   const double lambda0 = spec.winch.initial_length_m;
-  RequirePositive(lambda0, where + "winch.initial_length_m");
 
   if (IsGiven(spec.model.smooth_strain_scale)) {
-    RequirePositive(spec.model.smooth_strain_scale, where + "model.smooth_strain_scale");
     s.smooth_delta = spec.model.smooth_strain_scale;
   } else {
     const double strain = (std::fabs(s.SphereWetWeight()) + std::fabs(s.CableWetWeight()) * lambda0) /
@@ -123,7 +97,6 @@ CableSystem MakeCableSystem(const CaseSpec& spec) {
   // The schedule must leave some cable: check lambda(t) > 0 on a fine grid (and at the
   // breakpoints), for unstretched speeds (stretched ones are checked during the run).
   const double duration = spec.numerics.duration_s;
-  RequirePositive(duration, where + "numerics.duration_s");
   if (spec.winch.speed_reference == LengthReference::kUnstretched) {
     const int samples = 2000;
     for (int k = 0; k <= samples; ++k) {

@@ -5,7 +5,9 @@
 // an InputError, never a warning or a silent default. Every message has the form
 //   <file>:<line>:<column>: <table>.<key> = <value>: <what is wrong>
 // so that an editor can jump to it. Tabulated schedules may come from a CSV file
-// (fast-cpp-csv-parser); its errors name the CSV file and line as well.
+// (fast-cpp-csv-parser); its errors name the CSV file and line as well. Each number's
+// range and the numerics' limits are src/case_checks.h's, the rules every producer of a
+// spec applies; this file applies them at the key's line.
 #include "src/case_file.h"
 
 #include <array>
@@ -13,6 +15,7 @@
 #include <cmath>
 #include <filesystem>
 #include <initializer_list>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <tuple>
@@ -28,6 +31,7 @@
 #pragma GCC diagnostic pop
 #include <toml++/toml.h>
 
+#include "src/case_checks.h"
 #include "src/collocation.h"
 #include "src/enum_names.h"
 #include "src/error.h"
@@ -42,6 +46,14 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 using Range = TomlSection::Range;
+
+// A number of the case file, in the range src/case_checks.h gives its key.
+double Required(const TomlSection& s, std::string_view key, const std::string& condition = "") {
+  return s.RequiredNumber(key, CaseNumberRange(s.Label(key)), condition);
+}
+double Optional(const TomlSection& s, std::string_view key, double fallback) {
+  return s.OptionalNumber(key, CaseNumberRange(s.Label(key)), fallback);
+}
 
 // Where the case file is: its name for messages, its directory for CSV paths.
 struct Context {
@@ -189,10 +201,10 @@ void ReadCase(const Context& context, const toml::table& root, CaseSpec* spec) {
 void ReadWater(const Context& context, const toml::table& root, WaterSpec* water) {
   const TomlSection s = OpenSection(context.file, root, "water", false,
                    {"density_kg_m3", "gravity_m_s2", "current_m_s", "surface_y_m"});
-  water->density_kg_m3 = s.OptionalNumber("density_kg_m3", Range::kPositive, 1000.0);
-  water->gravity_m_s2 = s.OptionalNumber("gravity_m_s2", Range::kPositive, 9.81);
+  water->density_kg_m3 = Optional(s, "density_kg_m3", 1000.0);
+  water->gravity_m_s2 = Optional(s, "gravity_m_s2", 9.81);
   water->current_m_s = s.Pair("current_m_s", {0.0, 0.0});
-  water->surface_y_m = s.OptionalNumber("surface_y_m", Range::kFinite, kNotGiven);
+  water->surface_y_m = Optional(s, "surface_y_m", kNotGiven);
 }
 
 void ReadSeabed(const Context& context, const toml::table& root, SeabedSpec* seabed) {
@@ -201,12 +213,12 @@ void ReadSeabed(const Context& context, const toml::table& root, SeabedSpec* sea
                                     {"y_m", "stiffness_Pa_per_m", "damping_ratio", "friction",
                                      "friction_velocity_m_s", "smoothing_m"});
   seabed->present = true;
-  seabed->y_m = s.RequiredNumber("y_m", Range::kFinite);
-  seabed->stiffness_Pa_per_m = s.OptionalNumber("stiffness_Pa_per_m", Range::kPositive, 3e9);
-  seabed->damping_ratio = s.OptionalNumber("damping_ratio", Range::kNonNegative, 1.0);
-  seabed->friction = s.OptionalNumber("friction", Range::kNonNegative, 0.0);
-  seabed->friction_velocity_m_s = s.OptionalNumber("friction_velocity_m_s", Range::kPositive, 0.01);
-  seabed->smoothing_m = s.OptionalNumber("smoothing_m", Range::kPositive, kNotGiven);
+  seabed->y_m = Required(s, "y_m");
+  seabed->stiffness_Pa_per_m = Optional(s, "stiffness_Pa_per_m", 3e9);
+  seabed->damping_ratio = Optional(s, "damping_ratio", 1.0);
+  seabed->friction = Optional(s, "friction", 0.0);
+  seabed->friction_velocity_m_s = Optional(s, "friction_velocity_m_s", 0.01);
+  seabed->smoothing_m = Optional(s, "smoothing_m", kNotGiven);
 }
 
 void ReadCable(const Context& context, const toml::table& root, const WaterSpec& water, CableSpec* cable) {
@@ -214,10 +226,10 @@ void ReadCable(const Context& context, const toml::table& root, const WaterSpec&
                    {"diameter_m", "mass_per_length_kg_m", "saturated_fibre_density_kg_m3", "EA_N",
                     "Cn", "Ct", "Ct_convention", "Cm", "displaced_area_m2", "weight_in_water_N_m",
                     "added_mass_area", "thinning", "construction"});
-  cable->diameter_m = s.RequiredNumber("diameter_m", Range::kPositive);
-  cable->mass_per_length_kg_m = s.RequiredNumber("mass_per_length_kg_m", Range::kPositive);
+  cable->diameter_m = Required(s, "diameter_m");
+  cable->mass_per_length_kg_m = Required(s, "mass_per_length_kg_m");
   cable->saturated_fibre_density_kg_m3 =
-      s.OptionalNumber("saturated_fibre_density_kg_m3", Range::kPositive, kNotGiven);
+      Optional(s, "saturated_fibre_density_kg_m3", kNotGiven);
   if (IsGiven(cable->saturated_fibre_density_kg_m3)) {
     // The fibres must fit in the cable's envelope for the saturated mass to make sense.
     const double area = kPi * cable->diameter_m * cable->diameter_m / 4.0;
@@ -228,13 +240,13 @@ void ReadCable(const Context& context, const toml::table& root, const WaterSpec&
                  "cable's cross-section (" + FormatDouble(area) + " m^2)");
     }
   }
-  cable->EA_N = s.RequiredNumber("EA_N", Range::kPositive);
-  cable->Cn = s.RequiredNumber("Cn", Range::kNonNegative);
-  const double ct = s.RequiredNumber("Ct", Range::kNonNegative);
+  cable->EA_N = Required(s, "EA_N");
+  cable->Cn = Required(s, "Cn");
+  const double ct = Required(s, "Ct");
   cable->ct_convention_in_file = s.Enum("Ct_convention", kCtConventionNames, "surface_area");
   // CaseSpec keeps the surface-area convention, 1/2 rho Ct pi d |u_t| u_t.
   cable->Ct = cable->ct_convention_in_file == CtConvention::kDiameter ? ct / kPi : ct;
-  cable->Cm = s.RequiredNumber("Cm", Range::kNonNegative);
+  cable->Cm = Required(s, "Cm");
   // A cross-section whose displaced area is not the disc of its diameter (a chain,
   // mooring.md §3): the area itself, or the weight in water it gives.
   if (s.Has("displaced_area_m2") && s.Has("weight_in_water_N_m"))
@@ -243,11 +255,11 @@ void ReadCable(const Context& context, const toml::table& root, const WaterSpec&
     s.Fail("displaced_area_m2", "a saturated braid displaces its envelope, the disc of diameter_m: "
                                 "give cable.displaced_area_m2 or cable.saturated_fibre_density_kg_m3, not both");
   if (s.Has("displaced_area_m2")) {
-    cable->displaced_area_m2 = s.RequiredNumber("displaced_area_m2", Range::kPositive);
+    cable->displaced_area_m2 = Required(s, "displaced_area_m2");
   } else if (s.Has("weight_in_water_N_m")) {
     if (IsGiven(cable->saturated_fibre_density_kg_m3))
       s.Fail("weight_in_water_N_m", "give cable.weight_in_water_N_m or cable.saturated_fibre_density_kg_m3, not both");
-    const double w = s.RequiredNumber("weight_in_water_N_m", Range::kFinite);
+    const double w = Required(s, "weight_in_water_N_m");
     // (m - rho A_b) g = w; the water's density and g are read before the cable.
     const double area = (cable->mass_per_length_kg_m - w / water.gravity_m_s2) / water.density_kg_m3;
     if (!(area > 0))
@@ -266,7 +278,7 @@ void ReadSphere(const Context& context, const toml::table& root, const WaterSpec
                 SphereSpec* sphere) {
   const TomlSection s = OpenSection(context.file, root, "sphere", true,
                    {"diameter_m", "mass_kg", "weight_in_water_N", "CD", "CLm"});
-  sphere->diameter_m = s.RequiredNumber("diameter_m", Range::kPositive);
+  sphere->diameter_m = Required(s, "diameter_m");
   const double radius = sphere->diameter_m / 2.0;
   const double displaced_kg = water.density_kg_m3 * 4.0 / 3.0 * kPi * radius * radius * radius;
   if (!std::isfinite(displaced_kg)) {  // finite inputs whose product overflows: 1e200 m
@@ -279,10 +291,10 @@ void ReadSphere(const Context& context, const toml::table& root, const WaterSpec
     s.Fail("weight_in_water_N", "give either sphere.mass_kg or sphere.weight_in_water_N, not both");
   }
   if (s.Has("mass_kg")) {
-    sphere->mass_kg = s.RequiredNumber("mass_kg", Range::kPositive);
+    sphere->mass_kg = Required(s, "mass_kg");
     sphere->weight_in_water_N = (sphere->mass_kg - displaced_kg) * g;
   } else if (s.Has("weight_in_water_N")) {
-    sphere->weight_in_water_N = s.RequiredNumber("weight_in_water_N", Range::kFinite);
+    sphere->weight_in_water_N = Required(s, "weight_in_water_N");
     sphere->mass_kg = sphere->weight_in_water_N / g + displaced_kg;
     if (!(sphere->mass_kg > 0)) {
       s.Fail("weight_in_water_N", "gives a mass in air of " + FormatDouble(sphere->mass_kg) +
@@ -298,8 +310,8 @@ void ReadSphere(const Context& context, const toml::table& root, const WaterSpec
                " kg and a weight in water of " + FormatDouble(sphere->weight_in_water_N) +
                " N (at g = " + FormatDouble(g) + " m/s^2): out of the range of a double");
   }
-  sphere->CD = s.RequiredNumber("CD", Range::kNonNegative);
-  sphere->CLm = s.RequiredNumber("CLm", Range::kNonNegative);
+  sphere->CD = Required(s, "CD");
+  sphere->CLm = Required(s, "CLm");
 }
 
 // The s = 0 end: [sphere] (a body) or [anchor] (a fixed point), exactly one of them.
@@ -326,7 +338,7 @@ void ReadWinch(const Context& context, const toml::table& root, WinchSpec* winch
                    {"initial_length_m", "length_reference", "speed_reference", "kind", "speed_m_s",
                     "start_s", "rise_time_s", "shape", "table_time_s", "table_speed_m_s",
                     "table_csv"});
-  winch->initial_length_m = s.RequiredNumber("initial_length_m", Range::kPositive);
+  winch->initial_length_m = Required(s, "initial_length_m");
   const std::initializer_list<std::pair<std::string_view, LengthReference>> references = {
       {"unstretched", LengthReference::kUnstretched}, {"stretched", LengthReference::kStretched}};
   winch->length_reference = s.Enum<LengthReference>("length_reference", references, "unstretched");
@@ -338,9 +350,9 @@ void ReadWinch(const Context& context, const toml::table& root, WinchSpec* winch
   // Accepted for every kind: it states a convention of the winch, like length_reference.
   winch->speed_reference = s.Enum<LengthReference>("speed_reference", references, "unstretched");
   if (winch->kind == WinchKind::kRamp) {
-    winch->speed_m_s = s.RequiredNumber("speed_m_s", Range::kFinite, condition);
-    winch->start_s = s.OptionalNumber("start_s", Range::kNonNegative, 0.0);
-    winch->rise_time_s = s.RequiredNumber("rise_time_s", Range::kPositive, condition);
+    winch->speed_m_s = Required(s, "speed_m_s", condition);
+    winch->start_s = Optional(s, "start_s", 0.0);
+    winch->rise_time_s = Required(s, "rise_time_s", condition);
     winch->shape = s.Enum("shape", kRampShapeNames, "cosine");
   } else if (winch->kind == WinchKind::kTable) {
     Table table = ReadScheduleTable<2>(s, context, condition, {"table_speed_m_s"}, "time_s",
@@ -374,15 +386,15 @@ void ReadTop(const Context& context, const toml::table& root, TopMotionSpec* top
   if (top->kind == TopMotionKind::kHarmonic) {
     if (!s.Has("amplitude_m")) s.FailMissing("amplitude_m", condition);
     top->amplitude_m = s.Pair("amplitude_m", {0.0, 0.0});
-    top->period_s = s.RequiredNumber("period_s", Range::kPositive, condition);
-    top->ramp_s = s.OptionalNumber("ramp_s", Range::kPositive, 0.0);
+    top->period_s = Required(s, "period_s", condition);
+    top->ramp_s = Optional(s, "ramp_s", 0.0);
     // One phase for both axes, or [x, y] (a circle: [90, 180] is x = cos, y = -sin).
     const toml::node* phase = s.Node("phase_deg");
     Vec2 phase_deg = {0.0, 0.0};
     if (phase != nullptr && phase->is_array()) {
       phase_deg = s.Pair("phase_deg", {0.0, 0.0});
     } else {
-      const double both = s.OptionalNumber("phase_deg", Range::kFinite, 0.0);
+      const double both = Optional(s, "phase_deg", 0.0);
       phase_deg = {both, both};
     }
     // Without a ramp U(t) must be continuous at start_s, where the motion takes over from rest.
@@ -391,13 +403,13 @@ void ReadTop(const Context& context, const toml::table& root, TopMotionSpec* top
         s.Fail("phase_deg", "must be 0 or 180 so that the motion starts from its mean position (or give "
                             "top.ramp_s, which starts any phase smoothly)");
     top->phase_rad = {phase_deg[0] * kPi / 180.0, phase_deg[1] * kPi / 180.0};
-    top->start_s = s.OptionalNumber("start_s", Range::kNonNegative, 0.0);
+    top->start_s = Optional(s, "start_s", 0.0);
   } else if (top->kind == TopMotionKind::kRamp) {
     // A tow from rest at position_m: the velocity rises to velocity_m_s as the winch's does.
     if (!s.Has("velocity_m_s")) s.FailMissing("velocity_m_s", condition);
     top->velocity_m_s = s.Pair("velocity_m_s", {0.0, 0.0});
-    top->rise_time_s = s.RequiredNumber("rise_time_s", Range::kPositive, condition);
-    top->start_s = s.OptionalNumber("start_s", Range::kNonNegative, 0.0);
+    top->rise_time_s = Required(s, "rise_time_s", condition);
+    top->start_s = Optional(s, "start_s", 0.0);
     top->shape = s.Enum("shape", kRampShapeNames, "cosine");
   } else if (top->kind == TopMotionKind::kTable) {
     Table table = ReadScheduleTable<3>(s, context, condition, {"table_x_m", "table_y_m"},
@@ -434,10 +446,10 @@ void ReadInitial(const Context& context, const toml::table& root, const Vec2& to
     }
   }
   if (initial->kind == InitialKind::kHeldStatic) {
-    initial->sphere_x_m = s.RequiredNumber("sphere_x_m", Range::kFinite, condition);
+    initial->sphere_x_m = Required(s, "sphere_x_m", condition);
   }
   if (initial->kind == InitialKind::kStraight) {
-    initial->tension_N = s.OptionalNumber("tension_N", Range::kPositive, kNotGiven);
+    initial->tension_N = Optional(s, "tension_N", kNotGiven);
   }
   s.RejectUnused("when initial.kind = \"" + kind + "\"");
 }
@@ -456,9 +468,9 @@ void ReadModel(const Context& context, const toml::table& root, ModelOptions* mo
                                            "smooth", {.chosen = &compression});
   if (model->compression == Compression::kSmooth) {
     model->smooth_strain_scale =
-        s.OptionalNumber("smooth_strain_scale", Range::kPositive, model->smooth_strain_scale);
+        Optional(s, "smooth_strain_scale", model->smooth_strain_scale);
   }
-  model->axial_damping_Ns = s.OptionalNumber("axial_damping_Ns", Range::kNonNegative, 0.0);
+  model->axial_damping_Ns = Optional(s, "axial_damping_Ns", 0.0);
   model->axial_damping_when_slack = s.Bool("axial_damping_when_slack", false);
   model->rotation_term = s.Bool("rotation_term", true);
   model->sphere_node = s.Enum<SphereNode>(
@@ -482,42 +494,34 @@ void ReadMesh(const TomlSection& s, NumericsSpec* numerics) {
   if (s.Has("elements") || s.Has("degree")) {
     numerics->elements = s.Integer("elements", 1, kMaxMeshNodes - 1, numerics->elements);
     numerics->degree = s.Integer("degree", kMinNodes - 1, kMaxNodes - 1, numerics->Degree());
-    const long total = static_cast<long>(numerics->elements) * numerics->degree + 1;
-    if (total > kMaxMeshNodes)
-      s.Fail(s.Has("elements") ? "elements" : "degree",
-             "gives " + std::to_string(total) + " nodes (elements x degree + 1): at most " +
-                 std::to_string(kMaxMeshNodes) + " are supported");
-    numerics->nodes = numerics->elements * numerics->degree + 1;
+    numerics->nodes = numerics->elements * numerics->degree + 1;  // the total: FindNumericsProblem
   }
 }
 
 namespace {
 
-void ReadNumericsAndOutput(const Context& context, const toml::table& root, NumericsSpec* numerics,
-                           OutputSpec* output) {
+void ReadNumericsAndOutput(const Context& context, const toml::table& root, CaseSpec* spec) {
+  NumericsSpec* numerics = &spec->numerics;
+  OutputSpec* output = &spec->output;
   const TomlSection s = OpenSection(context.file, root, "numerics", true,
                    {"nodes", "elements", "degree", "integrator", "duration_s", "step_s", "safety", "rtol", "atol"});
   ReadMesh(s, numerics);
   numerics->integrator = s.Enum("integrator", kIntegratorNames, "rk4");
-  numerics->duration_s = s.RequiredNumber("duration_s", Range::kPositive);
-  numerics->step_s = s.OptionalNumber("step_s", Range::kPositive, kNotGiven);
-  if (IsGiven(numerics->step_s) && numerics->step_s > numerics->duration_s) {
-    s.Fail("step_s", "must not exceed numerics.duration_s = " + FormatDouble(numerics->duration_s));
-  }
-  numerics->safety = s.OptionalNumber("safety", Range::kFraction, numerics->safety);
-  numerics->rtol = s.OptionalNumber("rtol", Range::kOpenUnit, numerics->rtol);
-  numerics->atol = s.OptionalNumber("atol", Range::kPositive, numerics->atol);
+  numerics->duration_s = Required(s, "duration_s");
+  numerics->step_s = Optional(s, "step_s", kNotGiven);
+  numerics->safety = Optional(s, "safety", numerics->safety);
+  numerics->rtol = Optional(s, "rtol", numerics->rtol);
+  numerics->atol = Optional(s, "atol", numerics->atol);
 
   const TomlSection o = OpenSection(context.file, root, "output", false, {"sample_interval_s"});
   output->sample_interval_s =
-      o.OptionalNumber("sample_interval_s", Range::kPositive, output->sample_interval_s);
-  if (output->sample_interval_s > numerics->duration_s) {
-    if (o.Has("sample_interval_s")) {
-      o.Fail("sample_interval_s", "must not exceed numerics.duration_s = " +
-                                      FormatDouble(numerics->duration_s));
-    }
-    s.Fail("duration_s", "is shorter than the default output.sample_interval_s = " +
-                             FormatDouble(output->sample_interval_s));
+      Optional(o, "sample_interval_s", output->sample_interval_s);
+  if (const std::optional<SpecProblem> problem = FindNumericsProblem(*spec)) {
+    // The default sampling interval is not in the file: the duration is what to change.
+    if (problem->keys.front() == "output.sample_interval_s" && !o.Has("sample_interval_s"))
+      s.Fail("duration_s", "is shorter than the default output.sample_interval_s = " + problem->value + " s");
+    FailAtKey(*problem, {&s, &o});
+    throw InputError(context.file + ": " + Describe(*problem));
   }
 }
 
@@ -545,8 +549,19 @@ CaseSpec ParseCaseText(const std::string& text, const std::string& source_name) 
   ReadTop(context, root, &spec.top);
   ReadInitial(context, root, spec.top.position_m, spec, &spec.initial);
   ReadModel(context, root, &spec.model);
-  ReadNumericsAndOutput(context, root, &spec.numerics, &spec.output);
+  ReadNumericsAndOutput(context, root, &spec);
   return spec;
+}
+
+void FailAtKey(const SpecProblem& problem, std::initializer_list<const TomlSection*> sections,
+               const std::string& note) {
+  for (const std::string& key : problem.keys) {
+    for (const TomlSection* section : sections) {
+      const std::string prefix = section->Label("");
+      if (key.starts_with(prefix) && section->Has(key.substr(prefix.size())))
+        section->Fail(key.substr(prefix.size()), problem.message + note);
+    }
+  }
 }
 
 CaseSpec ReadCaseFile(const std::string& path) {

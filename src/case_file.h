@@ -9,6 +9,7 @@
 // made where the simulation runs, not here.
 #pragma once
 
+#include <initializer_list>
 #include <string>
 
 #include "src/case_spec.h"
@@ -24,6 +25,14 @@ CaseSpec ReadCaseFile(const std::string& path);
 CaseSpec ParseCaseText(const std::string& text, const std::string& source_name);
 
 class TomlSection;
+struct SpecProblem;
+
+// Throws `problem` (src/case_checks.h) as an InputError at the first of its keys that one of
+// `sections` holds, `note` after its message; returns if none holds any of them. A
+// section's keys are "<its name>.<key>".
+void FailAtKey(const SpecProblem& problem, std::initializer_list<const TomlSection*> sections,
+               const std::string& note = "");
+
 // The mesh keys of a [numerics] table (case or experiment file): nodes = N (one element of
 // degree N - 1), or elements = K and degree = p; not both. Throws InputError at the key.
 void ReadMesh(const TomlSection& numerics_section, NumericsSpec* numerics);

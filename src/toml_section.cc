@@ -20,23 +20,6 @@
 namespace cablefit {
 namespace {
 
-// The unit a key's suffix names, for "must be a positive number of newtons".
-std::string UnitOf(std::string_view key) {
-  // Longest first where one suffix ends another ("_N_m" before "_m").
-  static const std::pair<std::string_view, std::string_view> kSuffixes[] = {
-      {"_Pa_per_m", "pascals per metre"},      {"_N_m", "newtons per metre"},
-      {"_m2", "square metres"},
-      {"_kg_m3", "kilograms per cubic metre"}, {"_kg_m", "kilograms per metre"},
-      {"_m_s2", "metres per second squared"},  {"_m_s", "metres per second"},
-      {"_Ns", "newton-seconds"},                {"_kg", "kilograms"},
-      {"_N", "newtons"},                        {"_deg", "degrees"},
-      {"_s", "seconds"},                        {"_m", "metres"}};
-  for (const auto& [suffix, unit] : kSuffixes) {
-    if (key.size() > suffix.size() && key.ends_with(suffix)) return std::string(unit);
-  }
-  return "";
-}
-
 // Optimal-string-alignment distance (Levenshtein plus adjacent transpositions, so that
 // "cabel" is closer to "cable" than to "case"), case-insensitive, for "did you mean".
 std::size_t EditDistance(std::string_view a, std::string_view b) {
@@ -57,23 +40,6 @@ std::size_t EditDistance(std::string_view a, std::string_view b) {
     }
   }
   return d[a.size()][b.size()];
-}
-
-// What is wrong with `x` for `range`, or "" if nothing.
-std::string RangeProblem(std::string_view key, double x, TomlSection::Range range) {
-  using Range = TomlSection::Range;
-  if (!std::isfinite(x)) return "must be a finite number";
-  const std::string unit = UnitOf(key);
-  switch (range) {
-    case Range::kFinite: return "";
-    case Range::kPositive:
-      if (x > 0) return "";
-      return unit.empty() ? "must be positive" : "must be a positive number of " + unit;
-    case Range::kNonNegative: return x >= 0 ? "" : "must not be negative";
-    case Range::kFraction: return (x > 0 && x <= 1) ? "" : "must be in (0, 1]";
-    case Range::kOpenUnit: return (x > 0 && x < 1) ? "" : "must be in (0, 1)";
-  }
-  return "";
 }
 
 }  // namespace

@@ -18,6 +18,8 @@
 
 #include <toml++/toml.h>
 
+#include "src/value_range.h"
+
 namespace cablefit {
 
 // ---------------------------------------------------------------------------------------
@@ -76,14 +78,8 @@ struct EnumOptions {
 
 class TomlSection {
  public:
-  // The checks a number must pass besides being finite.
-  enum class Range {
-    kFinite,       // any finite number
-    kPositive,     // > 0
-    kNonNegative,  // >= 0
-    kFraction,     // (0, 1]
-    kOpenUnit,     // (0, 1)
-  };
+  // The checks a number must pass besides being finite (src/value_range.h).
+  using Range = ValueRange;
 
   // `file` names the file in messages; `name` is the table as messages show it ("cable",
   // "history[2]"); `table` may be null (the table is absent), and messages then point at

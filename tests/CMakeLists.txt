@@ -97,7 +97,7 @@ cablefit_test_group(jet_test FILES jet_test LIBS Ceres::ceres NUMERIC)
 # The case-file, experiment-file and CSV readers: bundled files, CSV forms, bad inputs,
 # and the reader bugs found while fuzzing (fuzz/, docs/reliability.md) on their inputs.
 cablefit_test_group(readers_test
-  FILES case_file_test case_file_errors_test experiment_test history_csv_test experiment_errors_test fuzz_regression_test
+  FILES case_file_test case_file_errors_test case_checks_test experiment_test history_csv_test experiment_errors_test fuzz_regression_test
   LIBS cablefit_fit)
 # The fit's active set and time-shift bounds, Student's t and the intervals, the numeric
 # Jacobian, one model path (fit.h5 holds the fitted model's numbers), fit.json round trips,

@@ -282,6 +282,7 @@ std::map<std::string, Preparation> Preparations() {
   p["B64"] = {[](W w) { w.Edit("case.toml", "bad.toml", "nodes = 10", "nodes = 10\nelements = 4"); }};
   p["B65"] = {[](W w) { w.Edit("case.toml", "bad.toml", "nodes = 10", "elements = 100\ndegree = 6"); }};
   p["B66"] = {[](W) {}};
+  p["B85"] = {[](W) {}};
   p["B67"] = {[](W w) { w.Edit("case.toml", "bad.toml", "[winch]", "[seabed]\nfriction = 0.3\n\n[winch]"); }};
   p["B68"] = {[](W w) { w.Edit("case.toml", "bad.toml", "\nCm = 1.0", "\nCm = 1.0\nweight_in_water_N_m = 0.2"); }};
   p["B70"] = {[](W) {}};

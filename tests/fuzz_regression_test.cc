@@ -58,7 +58,7 @@ TEST(FuzzRegression, ExperimentStepLongerThanCase) {
       InputErrorOf([] { ParseAsBundledExperiment("experiment_step_longer_than_case.toml"); });
   EXPECT_CONTAINS(message,
                   "data/experiments/experiment_step_longer_than_case.toml:7:1: numerics.step_s = "
-                  "5.004: must not exceed the case's numerics.duration_s = 3 s (");
+                  "5.004: must not exceed numerics.duration_s = 3 s (the case file is ");
   EXPECT_CONTAINS(message, "data/cases/meggitt_rubber_anchor_last_moordyn.toml)");
 }
 
