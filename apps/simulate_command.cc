@@ -53,14 +53,13 @@ void ApplyNumericsOverrides(const SimulateOptions& options, CaseSpec* spec) {
   const std::optional<SpecProblem> problem = FindNumericsProblem(*spec);
   if (!problem) return;
   for (const std::string& key : problem->keys) {
-    const char* option = key == "numerics.step_s" && options.step_s > 0       ? "--step-s"
-                         : key == "numerics.nodes" && options.nodes > 0       ? "--nodes"
-                         : key == "numerics.elements" && options.elements > 0 ? "--elements"
-                         : key == "numerics.degree" && options.degree > 0     ? "--degree"
-                                                                              : nullptr;
-    if (option != nullptr)
-      throw UsageError(std::string(option) + " " + problem->value + ": " + problem->message + " (the case file is " +
-                       options.case_path + ")");
+    std::string given;  // the option that set this key, with its value
+    if (key == "numerics.step_s" && options.step_s > 0) given = "--step-s " + problem->value;  // keys.front()
+    if (key == "numerics.nodes" && options.nodes > 0) given = "--nodes " + std::to_string(options.nodes);
+    if (key == "numerics.elements" && options.elements > 0) given = "--elements " + std::to_string(options.elements);
+    if (key == "numerics.degree" && options.degree > 0) given = "--degree " + std::to_string(options.degree);
+    if (!given.empty())
+      throw UsageError(given + ": " + problem->message + " (the case file is " + options.case_path + ")");
   }
   throw InputError(options.case_path + ": " + Describe(*problem));
 }

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <utility>
 
+#include "src/case_checks.h"
 #include "src/collocation.h"
 #include "src/enum_names.h"
 #include "src/error.h"
@@ -178,6 +179,18 @@ RecordedNumerics ReadNumerics(const json& n, const std::string& at) {
   numerics.rtol = FiniteNumber(n, "rtol", at);
   numerics.atol = FiniteNumber(n, "atol", at);
   numerics.smooth_strain_scale = OptionalNumber(n, "smooth_strain_scale", at);
+  // In the ranges a case file's numerics take (src/case_checks.h): a report builds its
+  // model case from these, and a damaged value must be named here, not as the case's.
+  const std::pair<const char*, double> ranged[] = {
+      {"step_s", numerics.step_s}, {"duration_s", numerics.duration_s}, {"safety", numerics.safety},
+      {"rtol", numerics.rtol},     {"atol", numerics.atol}};
+  for (const auto& [key, value] : ranged) {
+    if (!IsGiven(value)) continue;  // step_s, duration_s: null when not recorded
+    const std::string problem = RangeProblem(key, value, CaseNumberRange(std::string("numerics.") + key));
+    if (!problem.empty()) throw InputError(at + "." + key + " = " + FormatNumber(value) + ": " + problem);
+  }
+  if (IsGiven(numerics.smooth_strain_scale) && !(numerics.smooth_strain_scale > 0))
+    throw InputError(at + ".smooth_strain_scale = " + FormatNumber(numerics.smooth_strain_scale) + ": must be positive");
   return numerics;
 }
 

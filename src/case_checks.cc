@@ -8,6 +8,7 @@
 #include "src/collocation.h"
 #include "src/error.h"
 #include "src/spectral_mesh.h"
+#include "src/toml_section.h"  // FormatDouble
 
 namespace cablefit {
 namespace {
@@ -129,7 +130,7 @@ std::string Interval(int low, int high) {
 }
 
 SpecProblem Problem(std::vector<std::string> keys, double value, std::string message) {
-  return {std::move(keys), FormatNumber(value), std::move(message)};
+  return {std::move(keys), FormatDouble(value), std::move(message)};
 }
 
 }  // namespace
@@ -143,17 +144,18 @@ ValueRange CaseNumberRange(std::string_view key) {
 std::optional<SpecProblem> FindValueProblem(const CaseSpec& spec) {
   for (const NumberRule& rule : kNumberRules) {
     if (rule.get == nullptr || (rule.applies != nullptr && !rule.applies(spec))) continue;
-    if (rule.flags & kFileOnly) continue;
     const double x = rule.get(spec);
     if (((rule.flags & kOptional) && !IsGiven(x)) || ((rule.flags & kZeroIsAbsent) && x == 0.0)) continue;
-    if (std::string problem = RangeProblem(rule.key, x, rule.range); !problem.empty())
+    // Code may go beyond a file's range, never beyond the finite numbers.
+    const ValueRange range = (rule.flags & kFileOnly) ? ValueRange::kFinite : rule.range;
+    if (std::string problem = RangeProblem(rule.key, x, range); !problem.empty())
       return Problem({std::string(rule.key)}, x, std::move(problem));
   }
   for (const PairRule& rule : kPairRules) {
     if (rule.applies != nullptr && !rule.applies(spec)) continue;
     const Vec2 v = rule.get(spec);
     if (!std::isfinite(v[0]) || !std::isfinite(v[1]))
-      return SpecProblem{{std::string(rule.key)}, "[" + FormatNumber(v[0]) + ", " + FormatNumber(v[1]) + "]",
+      return SpecProblem{{std::string(rule.key)}, "[" + FormatDouble(v[0]) + ", " + FormatDouble(v[1]) + "]",
                          "must be two finite numbers"};
   }
   return std::nullopt;
@@ -178,10 +180,10 @@ std::optional<SpecProblem> FindNumericsProblem(const CaseSpec& spec) {
   // A step or a sampling interval longer than the run is a mistake, not a choice.
   if (IsGiven(n.step_s) && n.step_s > n.duration_s)
     return Problem({"numerics.step_s", "numerics.duration_s"}, n.step_s,
-                   "must not exceed numerics.duration_s = " + FormatNumber(n.duration_s) + " s");
+                   "must not exceed numerics.duration_s = " + FormatDouble(n.duration_s) + " s");
   if (spec.output.sample_interval_s > n.duration_s)
     return Problem({"output.sample_interval_s", "numerics.duration_s"}, spec.output.sample_interval_s,
-                   "must not exceed numerics.duration_s = " + FormatNumber(n.duration_s) + " s");
+                   "must not exceed numerics.duration_s = " + FormatDouble(n.duration_s) + " s");
   return std::nullopt;
 }
 

@@ -27,7 +27,7 @@ struct SpecProblem {
   // The keys the problem involves, as in a case file ("numerics.step_s"), the one at fault
   // first; a reader points at the first of them that its file gave.
   std::vector<std::string> keys;
-  std::string value;    // the first key's value, as FormatNumber writes it
+  std::string value;    // the first key's value, as FormatDouble writes it (exactly)
   std::string message;  // what is wrong: "must be a positive number of metres"
 };
 

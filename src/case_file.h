@@ -34,7 +34,9 @@ void FailAtKey(const SpecProblem& problem, std::initializer_list<const TomlSecti
                const std::string& note = "");
 
 // The mesh keys of a [numerics] table (case or experiment file): nodes = N (one element of
-// degree N - 1), or elements = K and degree = p; not both. Throws InputError at the key.
+// degree N - 1), or elements = K and degree = p; not both. Throws InputError at the key for
+// a value that is not an integer in its range; the mesh's total size is
+// FindNumericsProblem's (src/case_checks.h), which the callers run once the numerics are read.
 void ReadMesh(const TomlSection& numerics_section, NumericsSpec* numerics);
 
 }  // namespace cablefit

@@ -5,6 +5,7 @@
 // messages (tests/case_file_errors_test.cc pins them against the file) and the rule table.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -72,6 +73,11 @@ TEST(CaseChecks, CodeMayGoBeyondWhatAFileMaySay) {
   spec.winch.rise_time_s = 0.0;
   spec.cable.Ct = -1e-10;  // a fit's central difference across Ct's lower bound
   EXPECT_FALSE(FindValueProblem(spec));
+  // Beyond a file's range, never beyond the finite numbers.
+  spec.cable.Ct = std::numeric_limits<double>::quiet_NaN();
+  const std::optional<SpecProblem> problem = FindValueProblem(spec);
+  ASSERT_TRUE(problem);
+  EXPECT_EQ(Describe(*problem), "cable.Ct = nan: must be a finite number");
   EXPECT_NE(ReaderSays(Replace(kBase, "rise_time_s = 0.7", "rise_time_s = 0"), "winch.rise_time_s"), "no error");
   EXPECT_NE(ReaderSays(Replace(kBase, "Ct = 0.0", "Ct = -1e-10"), "cable.Ct"), "no error");
 }
