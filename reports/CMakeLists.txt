@@ -1,7 +1,7 @@
 # Validation reports (issue 4). Depends on the simulator library only (src <- reports);
 # apps/ joins fit outputs and reports.
 # cablefit_metrics: phase, amplitude, Sprague-Geers and Russell metrics (metrics.h).
-add_library(cablefit_metrics metrics.cc record_gaps.cc)
+add_library(cablefit_metrics metrics.cc extrema.cc uniform_signal.cc record_gaps.cc)
 target_include_directories(cablefit_metrics PUBLIC ${CABLEFIT_SOURCE_DIR})
 target_link_libraries(cablefit_metrics PUBLIC cablefit_sim)
 # cablefit_handbook: handbook correlations and data/handbook.toml (handbook.h).
@@ -22,4 +22,4 @@ target_include_directories(cablefit_reports PUBLIC ${CABLEFIT_SOURCE_DIR})
 target_link_libraries(cablefit_reports PUBLIC cablefit_metrics cablefit_figures cablefit_handbook cablefit_sim
   PRIVATE nlohmann_json::nlohmann_json)
 cablefit_cold_sources(report.cc report_json.cc report_overview.cc verdict.cc svg_compact.cc handbook.cc handbook_comparison.cc metrics.cc
-                      record_gaps.cc figures.cc reynolds.cc)
+                      extrema.cc uniform_signal.cc record_gaps.cc figures.cc reynolds.cc)

@@ -11,6 +11,7 @@
 //                  at t_m - tau* instead of c_k
 //   peak           (c_j - c_s) - (m_k - m_s), k = argmax |m - m_s|, j = argmax |c - c_s| of the same sign
 //   settling       last time |x - x_final| > max(band max|x - x_final|, 2 noise_sigma), from t1
+// The extrema themselves and their prominence: reports/extrema.h.
 #include "reports/metrics.h"
 
 #include <algorithm>
@@ -39,21 +40,10 @@ constexpr double kLagTieTolerance = 1e-9;
 
 std::string Num(double x) { return FormatNumber(x, 10); }
 
-void CheckSignal(const UniformSignal& s, const std::string& what) {
-  if (s.value.empty()) throw InputError(what + ": the signal is empty");
-  if (!std::isfinite(s.t0)) throw InputError(what + ": start time t0 = " + Num(s.t0) + " is not finite");
-  if (!(s.dt > 0) || !std::isfinite(s.dt))
-    throw InputError(what + ": sample interval dt = " + Num(s.dt) + " must be positive and finite");
-  for (size_t i = 0; i < s.value.size(); ++i)
-    if (!std::isfinite(s.value[i]))
-      throw InputError(what + ": value[" + std::to_string(i) + "] at t = " + Num(s.Time(i)) + " is " +
-                       Num(s.value[i]) + " (not finite)");
-}
-
 // Both signals valid, on one grid, with at least two samples (a window of positive length).
 void CheckPair(const UniformSignal& measured, const UniformSignal& computed, const std::string& where) {
-  CheckSignal(measured, where + ": measured");
-  CheckSignal(computed, where + ": computed");
+  CheckUniformSignal(measured, where + ": measured");
+  CheckUniformSignal(computed, where + ": computed");
   if (measured.value.size() != computed.value.size())
     throw InputError(where + ": measured and computed signals have different lengths (" +
                      std::to_string(measured.value.size()) + " vs " + std::to_string(computed.value.size()) +
@@ -158,43 +148,6 @@ Russell RussellFrom(const PsiValues& p) {
   return r;
 }
 
-// For each element of x, the minimum of x strictly between it and the nearest earlier element
-// that is strictly larger (or the start): the left base of a peak in the topographic sense.
-// Monotonic stack, O(n); equal peaks do not stop the search.
-std::vector<double> LeftBases(const std::vector<double>& x) {
-  struct Entry {
-    double value;
-    double min_after;  // min of the elements after this entry, up to the next entry above it
-  };
-  std::vector<Entry> stack;
-  double min_before_bottom = kInf;
-  std::vector<double> base(x.size(), kInf);
-  for (size_t j = 0; j < x.size(); ++j) {
-    double merged = kInf;
-    while (!stack.empty() && stack.back().value <= x[j]) {
-      merged = std::min({merged, stack.back().value, stack.back().min_after});
-      stack.pop_back();
-    }
-    double& below = stack.empty() ? min_before_bottom : stack.back().min_after;
-    below = std::min(below, merged);
-    base[j] = below;
-    stack.push_back({x[j], kInf});
-  }
-  return base;
-}
-
-// Topographic prominence of each element as a peak of x: its height above the higher of its
-// left and right bases.
-std::vector<double> PeakProminence(const std::vector<double>& x) {
-  const std::vector<double> left = LeftBases(x);
-  std::vector<double> reversed(x.rbegin(), x.rend());
-  std::vector<double> right = LeftBases(reversed);
-  std::reverse(right.begin(), right.end());
-  std::vector<double> prominence(x.size());
-  for (size_t j = 0; j < x.size(); ++j) prominence[j] = x[j] - std::max(left[j], right[j]);
-  return prominence;
-}
-
 std::vector<Extremum> OfKind(const std::vector<Extremum>& extrema, bool maximum) {
   std::vector<Extremum> out;
   for (const Extremum& e : extrema)
@@ -289,19 +242,6 @@ std::vector<long> PairInOrder(const std::vector<Extremum>& measured, const std::
   return match;
 }
 
-// The parabola through sample i and its neighbours: its vertex (offset in samples clamped
-// to [-1/2, 1/2]); the sample itself at an end of the signal.
-Extremum ParabolaVertex(const UniformSignal& s, size_t i, bool maximum) {
-  Extremum e{s.Time(i), s.value[i], maximum};
-  if (i == 0 || i + 1 >= s.value.size()) return e;
-  const double before = s.value[i - 1], at = s.value[i], after = s.value[i + 1];
-  const double curvature = before - 2.0 * at + after;  // nonzero for a strict extremum; guarded anyway
-  const double offset = curvature != 0 ? std::clamp(0.5 * (before - after) / curvature, -0.5, 0.5) : 0.0;
-  e.time_s += offset * s.dt;
-  e.value = at - 0.25 * (before - after) * offset;
-  return e;
-}
-
 // The largest (maximum) or smallest sample of s on [first, last], refined where it lies
 // inside (at an end the window cuts a slope: no vertex there to refine to).
 Extremum ExtremeOn(const UniformSignal& s, size_t first, size_t last, bool maximum) {
@@ -309,7 +249,7 @@ Extremum ExtremeOn(const UniformSignal& s, size_t first, size_t last, bool maxim
   for (size_t i = first + 1; i <= last; ++i)
     if (maximum ? s.value[i] > s.value[best] : s.value[i] < s.value[best]) best = i;
   if (best == first || best == last) return Extremum{s.Time(best), s.value[best], maximum};
-  return ParabolaVertex(s, best, maximum);
+  return RefinedExtremum(s, best, maximum);
 }
 
 // Per-cycle errors of a periodic response (MetricOptions::period_s): periods centred on the
@@ -476,65 +416,6 @@ double CrossCorrelationLag(const UniformSignal& measured, const UniformSignal& c
   if (peak_correlation)
     *peak_correlation = std::min(1.0, curvature < 0 ? r(best) - 0.5 * slope * slope / curvature : r(best));
   return (static_cast<double>(best) + offset) * measured.dt;
-}
-
-// Extrema: runs of equal samples are one point (a flat top's middle); a turning point is a run
-// higher (lower) than both neighbouring runs. Prominence is topographic (as scipy's
-// peak_prominences): the height above the higher of the two bases, a base being the lowest point
-// between the peak and the nearest higher one on that side (or the window's edge). A ripple on a
-// large swing has small prominence; the swing's top sample has the swing's. Extrema that survive
-// are made to alternate by keeping the more extreme of two consecutive ones of the same kind
-// (possible only with exactly equal bases).
-std::vector<Extremum> FindExtrema(const UniformSignal& signal, double min_prominence) {
-  CheckSignal(signal, "FindExtrema");
-  if (!(min_prominence >= 0) || !std::isfinite(min_prominence))
-    throw InputError("FindExtrema: min_prominence = " + Num(min_prominence) + " must be >= 0 and finite");
-  const std::vector<double>& x = signal.value;
-  struct Run {
-    size_t first, last;
-    double value;
-  };
-  std::vector<Run> runs;
-  for (size_t i = 0; i < x.size(); ++i) {
-    if (!runs.empty() && x[i] == runs.back().value)
-      runs.back().last = i;
-    else
-      runs.push_back({i, i, x[i]});
-  }
-  // The turning sequence: the two edges (bases can end there) and the interior turning runs.
-  std::vector<size_t> turning;  // indices into runs
-  for (size_t r = 0; r < runs.size(); ++r) {
-    const bool edge = r == 0 || r + 1 == runs.size();
-    if (edge || (runs[r - 1].value < runs[r].value) == (runs[r + 1].value < runs[r].value)) turning.push_back(r);
-  }
-  std::vector<double> height(turning.size()), depth(turning.size());
-  for (size_t j = 0; j < turning.size(); ++j) {
-    height[j] = runs[turning[j]].value;
-    depth[j] = -height[j];
-  }
-  const std::vector<double> prominence_as_maximum = PeakProminence(height);
-  const std::vector<double> prominence_as_minimum = PeakProminence(depth);
-
-  std::vector<Extremum> out;
-  for (size_t j = 1; j + 1 < turning.size(); ++j) {
-    const Run& run = runs[turning[j]];
-    const bool maximum = runs[turning[j] - 1].value < run.value;
-    if (!((maximum ? prominence_as_maximum[j] : prominence_as_minimum[j]) > min_prominence)) continue;
-    Extremum e;
-    e.maximum = maximum;
-    if (run.first == run.last) {
-      e = ParabolaVertex(signal, run.first, maximum);
-    } else {
-      e.time_s = 0.5 * (signal.Time(run.first) + signal.Time(run.last));
-      e.value = run.value;
-    }
-    if (!out.empty() && out.back().maximum == maximum) {
-      if (maximum ? e.value > out.back().value : e.value < out.back().value) out.back() = e;
-      continue;
-    }
-    out.push_back(e);
-  }
-  return out;
 }
 
 ComparisonMetrics CompareHistories(const UniformSignal& measured, const UniformSignal& computed,

@@ -27,16 +27,10 @@
 #include <string>
 #include <vector>
 
-namespace cablefit {
+#include "reports/extrema.h"
+#include "reports/uniform_signal.h"
 
-// A history sampled uniformly: value[i] at t0 + i dt.
-struct UniformSignal {
-  double t0 = 0.0;
-  double dt = 0.0;
-  std::vector<double> value;
-  double Time(size_t i) const { return t0 + static_cast<double>(i) * dt; }
-  double End() const { return value.empty() ? t0 : Time(value.size() - 1); }
-};
+namespace cablefit {
 
 // Linear interpolation of scattered (strictly increasing) samples onto [t1, t2] at step
 // dt (t2 included when it falls on the grid to 1e-9 dt). Throws InputError if the
@@ -72,18 +66,6 @@ Russell RussellMetrics(const UniformSignal& measured, const UniformSignal& compu
 // (measured 3e-3 to 7e-3 dt): there the 1e-3 dt guarantee does not hold.
 double CrossCorrelationLag(const UniformSignal& measured, const UniformSignal& computed, double max_lag_s,
                            double* peak_correlation = nullptr);
-
-struct Extremum {
-  double time_s = 0.0;
-  double value = 0.0;
-  bool maximum = false;  // else a minimum
-};
-
-// Local extrema of a signal, refined by a parabola through the sample and its neighbours,
-// keeping only those whose prominence (topographic: the height above the higher of the two
-// lowest points between it and the nearest higher extremum, or the edge, on each side)
-// exceeds min_prominence: noise and digitizing ripple do not count.
-std::vector<Extremum> FindExtrema(const UniformSignal& signal, double min_prominence);
 
 struct ExtremumPair {
   Extremum measured, computed;
