@@ -191,5 +191,4 @@ std::string Describe(const SpecProblem& problem) {
   return problem.keys.front() + " = " + problem.value + ": " + problem.message;
 }
 
-
 }  // namespace cablefit
