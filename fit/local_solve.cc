@@ -5,6 +5,8 @@
 #include <cmath>
 #include <memory>
 
+#include <glog/logging.h>  // FLAGS_minloglevel: Ceres logs through glog
+
 #include "fit/cost_roughness.h"
 #include "fit/solver_callbacks.h"
 #include "fit/time_shift_scan.h"
@@ -31,6 +33,18 @@ ceres::Solver::Options SolverOptions(const FitSettings& settings) {
   options.max_num_line_search_step_size_iterations = 0;
   // The bound-touch watcher reads the parameter values in its callback.
   options.update_state_every_iteration = true;
+  // A solve's end is the fit's to report: its message goes to fit.json and, for a start
+  // that failed or did not converge, to the warnings. Ceres also logs a failed evaluation
+  // at glog's ERROR level, whatever logging_type says ("E... Terminating: Residual and
+  // Jacobian evaluation failed.", after "WARNING: Logging before InitGoogleLogging()"):
+  // only FATAL reaches stderr. Set once, before this thread's first solve; every thread
+  // that solves passes through here first.
+  static const bool glog_quiet = [] {
+    FLAGS_minloglevel = google::GLOG_FATAL;
+    return true;
+  }();
+  (void)glog_quiet;
+  options.logging_type = ceres::SILENT;
   return options;
 }
 

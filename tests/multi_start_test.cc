@@ -104,7 +104,12 @@ TEST(MultiStart, SameResultOnOneAndTwoThreads) {
   settings.free = {true, false, false, false, true, false};
   settings.starts = 4;
   settings.threads = 1;
+  ::testing::internal::CaptureStderr();
   const FitResult one = Fit({e}, settings);
+  // A failed start is the fit's to report (its warning, below), not Ceres's: no glog
+  // "Terminating: Residual and Jacobian evaluation failed." on stderr.
+  const std::string ceres_said = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(ceres_said.find("Terminating"), std::string::npos) << ceres_said;
   settings.threads = 2;
   const FitResult two = Fit({e}, settings);
   ASSERT_EQ(one.parameters.size(), two.parameters.size());
