@@ -18,6 +18,7 @@
 #include "reports/tolerance.h"
 #include "src/enum_names.h"
 #include "src/error.h"
+#include "src/spectral_mesh.h"  // the mesh limits of the numerics overrides
 
 namespace cablefit::app {
 namespace {
@@ -35,13 +36,13 @@ CLI::App* AddSimulateCommand(CLI::App* app, SimulateOptions* options) {
                     "Print nothing but errors and warnings (no summary)");
   CLI::Option* nodes =
       command->add_option("--nodes", options->nodes, "Override numerics.nodes (one element of LGL nodes, ends included)")
-          ->check(CLI::Range(3, 64));
+          ->check(CLI::Range(kMinNodes, kMaxNodes));
   command->add_option("--elements", options->elements,
                       "Override numerics.elements (spectral elements; with --degree, or the case's degree)")
-      ->check(CLI::Range(1, 320))
+      ->check(CLI::Range(1, kMaxMeshNodes - 1))
       ->excludes(nodes);
   command->add_option("--degree", options->degree, "Override numerics.degree (polynomial degree per element)")
-      ->check(CLI::Range(2, 63))
+      ->check(CLI::Range(kMinNodes - 1, kMaxNodes - 1))
       ->excludes(nodes);
   command->add_option("--integrator", options->integrator, "Override numerics.integrator")
       ->check(CLI::IsMember(Spellings(kIntegratorNames)));
