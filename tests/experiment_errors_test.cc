@@ -186,6 +186,14 @@ std::vector<BadCase> BadCases() {
        csv,
        {exp + ":13:1: numerics.difference_step = 0.01: is the step of central differences: it needs "
               "derivatives = \"central_differences\""}},
+      // The case file's mesh limit (src/case_checks.h), at the experiment's own key; the
+      // case file (one element of 10 nodes) gives the degree.
+      {"MeshTooLarge",
+       {},
+       "\n[numerics]\nelements = 40\n",
+       csv,
+       {exp + ":13:1: numerics.elements = 40: gives 361 nodes (elements x degree + 1): at most 321 are "
+              "supported (the case file is "}},
       {"DifferenceStepTooLarge",
        {},
        "\n[numerics]\nderivatives = \"central_differences\"\ndifference_step = 0.5\n",
