@@ -54,7 +54,7 @@ void ApplyNumericsOverrides(const SimulateOptions& options, CaseSpec* spec) {
   if (!problem) return;
   for (const std::string& key : problem->keys) {
     std::string given;  // the option that set this key, with its value
-    if (key == "numerics.step_s" && options.step_s > 0) given = "--step-s " + problem->value;  // keys.front()
+    if (key == "numerics.step_s" && options.step_s > 0) given = "--step-s " + problem->value;  // step_s is the problem's first key
     if (key == "numerics.nodes" && options.nodes > 0) given = "--nodes " + std::to_string(options.nodes);
     if (key == "numerics.elements" && options.elements > 0) given = "--elements " + std::to_string(options.elements);
     if (key == "numerics.degree" && options.degree > 0) given = "--degree " + std::to_string(options.degree);

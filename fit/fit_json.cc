@@ -8,6 +8,7 @@
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <tuple>
 #include <utility>
 
 #include "src/case_checks.h"
@@ -181,16 +182,19 @@ RecordedNumerics ReadNumerics(const json& n, const std::string& at) {
   numerics.smooth_strain_scale = OptionalNumber(n, "smooth_strain_scale", at);
   // In the ranges a case file's numerics take (src/case_checks.h): a report builds its
   // model case from these, and a damaged value must be named here, not as the case's.
-  const std::pair<const char*, double> ranged[] = {
-      {"step_s", numerics.step_s}, {"duration_s", numerics.duration_s}, {"safety", numerics.safety},
-      {"rtol", numerics.rtol},     {"atol", numerics.atol}};
-  for (const auto& [key, value] : ranged) {
-    if (!IsGiven(value)) continue;  // step_s, duration_s: null when not recorded
-    const std::string problem = RangeProblem(key, value, CaseNumberRange(std::string("numerics.") + key));
+  // (fit.json's key, the case file's rule, the value)
+  const std::tuple<const char*, const char*, double> ranged[] = {
+      {"step_s", "numerics.step_s", numerics.step_s},
+      {"duration_s", "numerics.duration_s", numerics.duration_s},
+      {"safety", "numerics.safety", numerics.safety},
+      {"rtol", "numerics.rtol", numerics.rtol},
+      {"atol", "numerics.atol", numerics.atol},
+      {"smooth_strain_scale", "model.smooth_strain_scale", numerics.smooth_strain_scale}};
+  for (const auto& [key, rule, value] : ranged) {
+    if (!IsGiven(value)) continue;  // step_s, duration_s, smooth_strain_scale: null when not recorded
+    const std::string problem = RangeProblem(key, value, CaseNumberRange(rule));
     if (!problem.empty()) throw InputError(at + "." + key + " = " + FormatNumber(value) + ": " + problem);
   }
-  if (IsGiven(numerics.smooth_strain_scale) && !(numerics.smooth_strain_scale > 0))
-    throw InputError(at + ".smooth_strain_scale = " + FormatNumber(numerics.smooth_strain_scale) + ": must be positive");
   return numerics;
 }
 

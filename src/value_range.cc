@@ -24,12 +24,13 @@ std::string UnitWords(std::string_view key) {
 
 std::string RangeProblem(std::string_view key, double x, ValueRange range) {
   if (!std::isfinite(x)) return "must be a finite number";
-  const std::string unit = UnitWords(key);
   switch (range) {
     case ValueRange::kFinite: return "";
-    case ValueRange::kPositive:
-      if (x > 0) return "";
+    case ValueRange::kPositive: {
+      if (x > 0) return "";  // the common case allocates nothing: the model checks every spec
+      const std::string unit = UnitWords(key);
       return unit.empty() ? "must be positive" : "must be a positive number of " + unit;
+    }
     case ValueRange::kNonNegative: return x >= 0 ? "" : "must not be negative";
     case ValueRange::kFraction: return (x > 0 && x <= 1) ? "" : "must be in (0, 1]";
     case ValueRange::kOpenUnit: return (x > 0 && x < 1) ? "" : "must be in (0, 1)";

@@ -325,6 +325,8 @@ TEST(FitJson, AMalformedFieldIsAnErrorNamingTheFileAndTheField) {
       {[](json& j) { j["experiments"][0]["numerics"]["elements"] = 0; }, "is not a mesh cablefit makes"},
       // In a case file's ranges (src/case_checks.h), named here rather than as the case's.
       {[](json& j) { j["experiments"][0]["numerics"]["safety"] = 0; }, at + "numerics.safety = 0: must be in (0, 1]"},
+      {[](json& j) { j["experiments"][0]["numerics"]["smooth_strain_scale"] = -1; },
+       at + "numerics.smooth_strain_scale = -1: must be positive"},
       {[](json& j) { j["experiments"][0]["files"][0].erase("sha256"); }, at + "files: missing 'sha256'"},
       {[](json& j) { j["experiments"][0]["histories"][0]["label"] = 3; },
        at + "histories: 'label' must be a string"},
