@@ -176,7 +176,7 @@ CLI::App* AddValidateCommand(CLI::App* app, ValidateOptions* options) {
       ->check(CLI::Range(1, 64));
   command->add_flag("--quiet,-q", options->quiet, "No progress lines");
   command->footer(
-      "Reads the experiment files of the folder (case files there are skipped). Each experiment\n"
+      "Reads the experiment files of the folder (other TOML files there are skipped). Each experiment\n"
       "is fitted alone, and jointly with the others that name the same [fit] joint, or, where it\n"
       "names none, with those on the same cable (cable group). Exit codes: 0 all fits converged,\n"
       "3 some did not (the report is still written and says so), 1/2/4 as for fit, 130\n"

@@ -74,8 +74,9 @@ int RunValidate(const ValidateOptions& options, const std::string& command_line)
   CheckOutputDirectory(options.out_dir);
   std::vector<Experiment> experiments;
   for (const std::string& path : paths) {
-    if (IsCaseFileNotExperiment(path)) {  // a case file kept beside its experiments
-      std::cerr << "cablefit: note: validate: skipping " << path << ": a case file, not an experiment file\n";
+    // A case file kept beside its experiments, a campaign file, another TOML file.
+    if (const std::string what = NotAnExperimentFile(path); !what.empty()) {
+      std::cerr << "cablefit: note: validate: skipping " << path << ": " << what << ", not an experiment file\n";
       continue;
     }
     Experiment e = ReadExperimentFile(path);

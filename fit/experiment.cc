@@ -397,12 +397,15 @@ void ReadFitTable(const std::string& path, const toml::table& root, const std::f
 
 }  // namespace
 
-bool IsCaseFileNotExperiment(const std::string& path) {
+std::string NotAnExperimentFile(const std::string& path) {
   try {
     const toml::table root = ParseToml(ReadInputFile(path, "experiment file"), path);
-    return root.contains("case") && !root.contains("experiment");
+    if (root.contains("experiment")) return "";
+    if (root.contains("case")) return "a case file";
+    if (root.contains("campaign")) return "a campaign file";
+    return "a TOML file without an [experiment] table";
   } catch (const std::runtime_error&) {  // InputError, IoError: reading it as an experiment says so
-    return false;
+    return "";
   }
 }
 

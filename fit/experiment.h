@@ -103,10 +103,11 @@ struct Experiment {
   std::vector<std::string> joint;
 };
 
-// Whether the TOML file at `path` is a case file ([case], no [experiment]) rather than an
-// experiment file: `validate` skips those in its folder. False for anything else, an
-// unreadable or malformed file included (reading it as an experiment says what is wrong).
-bool IsCaseFileNotExperiment(const std::string& path);
+// What the TOML file at `path` is if it is not an experiment file (it has no [experiment]
+// table): "a case file" ([case]), "a campaign file" ([campaign]) or "a TOML file without an
+// [experiment] table"; "" for an experiment file, and for an unreadable or malformed file
+// (reading it as an experiment says what is wrong). `validate` skips the others in its folder.
+std::string NotAnExperimentFile(const std::string& path);
 
 // Reads and validates an experiment file and everything it names. Throws InputError
 // naming the file, line (and column) and key or CSV line and column.

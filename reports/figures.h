@@ -12,7 +12,7 @@ namespace cablefit {
 
 enum class SeriesStyle {
   kData,      // measured history: thick black
-  kHandbook,  // model with handbook coefficients: orange
+  kHandbook,  // model with the case file's coefficients: orange (named for metrics.json's key)
   kFitted,    // model with fitted coefficients: blue
   kZero,      // a reference line (zero residual): thin grey
 };

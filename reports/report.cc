@@ -130,13 +130,17 @@ void HtmlVerdicts(std::ostringstream& o, const HistoryReport& h, const char* jud
       << "). Its lag, correlations and settling time describe the noise more than the model.</div>\n";
 }
 
+// After the data's settling time where its band was its noise's, not the 2% one.
+const char* NoiseBandNote(const HistoryReport& h, const MetricLine& line) {
+  const bool noise_band = line.field == &ComparisonMetrics::measured_settling_time_s && h.fitted.measured_settling_noise_limited;
+  return noise_band ? " (band set by the noise, 2 sigma: when the noise last crossed it)" : "";
+}
+
 void HtmlMetricsTable(std::ostringstream& o, const HistoryReport& h) {
   o << "<table><tr><th class=\"l\">metric</th><th>case file</th><th>fitted</th></tr>\n";
   for (const MetricLine& line : kMetricLines) {
     const std::string unit = *line.unit ? line.unit : h.unit;
-    const bool noise_band = line.field == &ComparisonMetrics::measured_settling_time_s && h.fitted.measured_settling_noise_limited;
-    o << "<tr><td class=\"l\">" << Escape(line.name + UnitSuffix(unit))
-      << (noise_band ? " (band set by the noise, 2 sigma: when the noise last crossed it)" : "") << "</td><td>"
+    o << "<tr><td class=\"l\">" << Escape(line.name + UnitSuffix(unit)) << NoiseBandNote(h, line) << "</td><td>"
       << Num(h.handbook.*line.field) << "</td><td>" << Num(h.fitted.*line.field) << "</td></tr>\n";
   }
   o << "<tr><td class=\"l\">signal-to-noise ratio of the data (RMS of its dynamic part / sigma)</td><td colspan=\"2\">"
@@ -180,8 +184,15 @@ void HtmlMetricsTable(std::ostringstream& o, const HistoryReport& h) {
       << " in the model.</p>\n";
 }
 
+// What the coefficient table's columns hold: "start" is the case file's value for a
+// coefficient, which a user may have guessed; "handbook" is only ever the handbook file's.
+constexpr const char* kCoefficientColumns =
+    "start: the case file's value (a free time shift: the best point of its scan); handbook: the entries of the "
+    "handbook file (report --handbook) for this cable or sphere.";
+
 void HtmlCoefficients(std::ostringstream& o, const FitReport& f) {
-  o << "<h3>Fitted and handbook coefficients</h3>\n<table><tr><th class=\"l\">parameter</th><th>start</th>"
+  o << "<h3>Coefficients: start, fitted, handbook</h3>\n<p>" << kCoefficientColumns << "</p>\n"
+       "<table><tr><th class=\"l\">parameter</th><th>start</th>"
        "<th>fitted</th><th>std error</th><th>95% interval</th><th class=\"l\">handbook (at the experiment's Re)</th></tr>\n";
   for (const CoefficientRow& c : f.coefficients) {
     if (c.coefficient == "time_shift" && !c.free) continue;
@@ -330,7 +341,7 @@ std::string ReportMarkdown(const Report& r) {
       << " in " << f.iterations << " iterations, " << Num(f.wall_time_s, 3) << " s; cost " << Num(f.initial_cost, 6)
       << " -> " << Num(f.final_cost, 6) << " (" << f.termination << ").\n\n";
     for (const std::string& w : f.warnings) o << "- warning: " << w << "\n";
-    o << "\n| parameter | start | fitted | std error | 95% interval | handbook |\n|---|---|---|---|---|---|\n";
+    o << "\n" << kCoefficientColumns << "\n\n| parameter | start | fitted | std error | 95% interval | handbook |\n|---|---|---|---|---|---|\n";
     for (const CoefficientRow& c : f.coefficients) {
       if (c.coefficient == "time_shift" && !c.free) continue;
       if (c.coefficient == "friction" && !c.free && c.value == 0) continue;
@@ -371,7 +382,8 @@ std::string ReportMarkdown(const Report& r) {
       for (const HistoryReport& h : e.histories) {
         o << "#### " << h.label << " (" << h.quantity << ", " << h.unit << ")\n\n| metric | case file | fitted |\n|---|---|---|\n";
         for (const MetricLine& line : kMetricLines)
-          o << "| " << line.name << UnitSuffix(*line.unit ? line.unit : h.unit) << " | " << Num(h.handbook.*line.field)
+          o << "| " << line.name << UnitSuffix(*line.unit ? line.unit : h.unit) << NoiseBandNote(h, line) << " | "
+            << Num(h.handbook.*line.field)
             << " | " << Num(h.fitted.*line.field) << " |\n";
         o << "| Sprague-Geers M / P / C (dynamic part) | " << Num(h.handbook.sprague_geers.magnitude, 3) << " / "
           << Num(h.handbook.sprague_geers.phase, 3) << " / " << Num(h.handbook.sprague_geers.comprehensive, 3) << " | "

@@ -333,6 +333,14 @@ void ReadEnd0(const Context& context, const toml::table& root, CaseSpec* spec) {
   spec->anchor.position_m = s.Pair("position_m", {kNotGiven, kNotGiven});
 }
 
+// "<file>:<line>:<col>: <table>.<key>" of the key that sets a winch's or top's motion: its
+// table, else its kind, else the table's header.
+std::string MotionSourceKey(const TomlSection& s) {
+  for (std::string_view key : {"table_csv", "table_time_s", "kind"})
+    if (s.Has(key)) return s.At(key) + ": " + s.Label(key);
+  return s.Here() + ": " + s.Label("kind");
+}
+
 void ReadWinch(const Context& context, const toml::table& root, WinchSpec* winch) {
   const TomlSection s = OpenSection(context.file, root, "winch", true,
                    {"initial_length_m", "length_reference", "speed_reference", "kind", "speed_m_s",
@@ -367,6 +375,7 @@ void ReadWinch(const Context& context, const toml::table& root, WinchSpec* winch
     winch->table_time_s = std::move(table.time_s);
     winch->table_speed_m_s = std::move(table.columns[0]);
   }
+  winch->source_key = MotionSourceKey(s);
   s.RejectUnused("when winch.kind = \"" + kind + "\"");
 }
 
@@ -419,6 +428,7 @@ void ReadTop(const Context& context, const toml::table& root, TopMotionSpec* top
     top->table_y_m = std::move(table.columns[1]);
     top->position_m = {top->table_x_m[0], top->table_y_m[0]};  // at rest before the table
   }
+  top->source_key = MotionSourceKey(s);
   s.RejectUnused("when top.kind = \"" + kind + "\"");
 }
 

@@ -118,6 +118,9 @@ struct WinchSpec {
   // sample's time only if the first sample is 0 (otherwise an error).
   std::vector<double> table_time_s;
   std::vector<double> table_speed_m_s;
+  // "<file>:<line>:<col>: winch.<key>" of the key that sets the motion (the table, else
+  // kind), for the checks made after reading (src/initial_state.cc); "" for a spec built in code.
+  std::string source_key;
 };
 
 struct TopMotionSpec {
@@ -142,6 +145,8 @@ struct TopMotionSpec {
   std::vector<double> table_time_s;
   std::vector<double> table_x_m;
   std::vector<double> table_y_m;
+  // As WinchSpec::source_key, for [top].
+  std::string source_key;
 };
 
 struct InitialSpec {

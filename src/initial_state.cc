@@ -133,18 +133,28 @@ InitialState MakeInitialState(const CaseSpec& spec, const CableSystem& sys, cons
   if (kind != InitialKind::kStraight) {
     const double v = sys.winch.Speed(0.0);
     const Vec2 u = sys.top.Velocity(0.0);
+    // At the key that sets the motion where the spec came from a file, else at the file.
+    const auto where = [&spec](const std::string& source_key) {
+      if (!source_key.empty()) return source_key + ": ";
+      return spec.source_path.empty() ? std::string() : spec.source_path + ": ";
+    };
     if (v != 0.0)
-      throw InputError("initial.kind needs the cable at rest at t = 0, but the winch speed is " + FormatNumber(v) +
-                       " m/s then (start the schedule later, or use initial.kind = \"straight\")");
+      throw InputError(where(spec.winch.source_key) + "initial.kind = \"" +
+                       std::string(NameOf(kInitialKindNames, kind)) +
+                       "\" needs the cable at rest at t = 0, but the winch speed is " + FormatNumber(v) +
+                       " m/s then" +
+                       (spec.winch.kind == WinchKind::kTable
+                            ? ": start the table later, from a speed of 0 (the winch rests until then), or use "
+                              "initial.kind = \"straight\""
+                            : " (start the schedule later, or use initial.kind = \"straight\")"));
     if (u[0] != 0.0 || u[1] != 0.0) {
-      const std::string where = spec.source_path.empty() ? "" : spec.source_path + ": ";
       const std::string fix =
           spec.top.kind == TopMotionKind::kTable
               ? ": the [top] table's spline moves at its first point; start the table later (the top rests "
                 "at its first point until then), use top.kind = \"ramp\" for a tow from rest, or use "
                 "initial.kind = \"straight\""
               : " (start the motion later, or use initial.kind = \"straight\")";
-      throw InputError(where + "initial.kind = \"" + std::string(NameOf(kInitialKindNames, kind)) +
+      throw InputError(where(spec.top.source_key) + "initial.kind = \"" + std::string(NameOf(kInitialKindNames, kind)) +
                        "\" needs the top at rest at t = 0, but its velocity is (" + FormatNumber(u[0]) + ", " +
                        FormatNumber(u[1]) + ") m/s then" + fix);
     }

@@ -128,6 +128,14 @@ if(CABLEFIT_SLOW_TESTS)
       --cablefit $<TARGET_FILE:cablefit> --source ${CABLEFIT_SOURCE_DIR} --out ${PROJECT_BINARY_DIR}/report_browser_out)
   set_tests_properties(report_browser PROPERTIES LABELS report_browser_slow TIMEOUT 600)
 endif()
+# docs/tutorial.md as written: every command in order, and the lines it says they print
+# (tests/tutorial_check.py). Release only: it fits twice and writes three reports.
+if(CABLEFIT_SLOW_TESTS)
+  add_test(NAME tutorial
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tutorial_check.py
+      --cablefit $<TARGET_FILE:cablefit> --source ${CABLEFIT_SOURCE_DIR})
+  set_tests_properties(tutorial PROPERTIES TIMEOUT 300)
+endif()
 # Campaigns on a real scheduler: the bundled campaign as a loop, with GNU parallel and as a
 # Slurm job array on a single-node Slurm the script starts (munged, slurmctld, slurmd as
 # root), the three merges byte for byte, and a SIGKILLed task resubmitted

@@ -291,6 +291,11 @@ std::map<std::string, Preparation> Preparations() {
     w.Edit("case.toml", "bad.toml", "kind = \"fixed\"\nposition_m = [0.0, 0.0]",
            "kind = \"table\"\ntable_time_s = [0.0, 1.0]\ntable_x_m = [0.0, 0.5]\ntable_y_m = [0.0, 0.0]");
   }};
+  p["B86"] = {[](W w) {
+    w.Edit("case.toml", "bad.toml",
+           "kind = \"ramp\"\nspeed_m_s = 0.61\nstart_s = 0.0\nrise_time_s = 0.7\nshape = \"cosine\"",
+           "kind = \"table\"\ntable_time_s = [0.0, 1.0]\ntable_speed_m_s = [0.61, 0.61]");
+  }};
   p["B74"] = {[](W w) { w.Edit("case.toml", "bad.toml", "\nCm = 1.0", "\nCm = 1.0\nconstruction = \"chain\""); }};
   p["B71"] = {[](W w) {
     w.Edit("exp.toml", "bad_exp.toml", "sigma = 0.0438", "sigma = 0.0438\nvalue_window = [500.0, 600.0]");

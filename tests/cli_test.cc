@@ -573,6 +573,18 @@ TEST_F(CliTest, ReportTellsTwoFitsOfOneExperimentApart) {
   ASSERT_EQ(r.exit_code, kExitOk) << r.err;
   EXPECT_EQ(json::parse(std::ifstream(dir_ / "one" / "metrics.json"))["fits"][0]["title"],
             "ward_rubber_payout_synthetic");
+  // The case file's coefficients are called that, in the legend, the tables and the
+  // verdicts; "handbook" names only the handbook file's entries (issue 15).
+  const std::string html = testing_support::ReadFile(dir_ / "one" / "index.html"),
+                    md = testing_support::ReadFile(dir_ / "one" / "report.md");
+  for (const std::string& page : {html, md}) {
+    EXPECT_EQ(page.find("andbook coefficients"), std::string::npos);
+    EXPECT_NE(page.find("start: the case file's value"), std::string::npos);
+    EXPECT_NE(page.find("start (case file)"), std::string::npos);
+  }
+  EXPECT_NE(html.find("model, case file's coefficients"), std::string::npos) << "the figures' legend";
+  EXPECT_NE(html.find("Verdict, case file's coefficients"), std::string::npos);
+  EXPECT_NE(md.find("| metric | case file | fitted |"), std::string::npos);
 }
 
 // validate predicts what an experiment's [fit] predict names, with the coefficients of that
@@ -608,12 +620,13 @@ TEST_F(CliTest, ValidatePredictsWhatAnExperimentsFitPredictNames) {
   EXPECT_FALSE(fs::exists(dir_ / "vbadrep"));
 }
 
-// validate's folder and its fits (docs/experiment-format.md [fit] joint): a case file there
-// is skipped with a note; records naming one [fit] joint are fitted together as
+// validate's folder and its fits (docs/experiment-format.md [fit] joint): a case file, a
+// campaign file or any other TOML file without [experiment] there is skipped with a note
+// saying which; records naming one [fit] joint are fitted together as
 // joint_<name>, and records naming none together with the others on their cable; --free
 // and --fix choose every fit's free set as for fit, an unknown name is a usage error
 // before anything is fitted. Three copies of the synthetic payout (0.1 s a fit).
-TEST_F(CliTest, ValidateSkipsCaseFilesGroupsByJointOrCableAndTakesFreeAndFix) {
+TEST_F(CliTest, ValidateSkipsOtherFilesGroupsByJointOrCableAndTakesFreeAndFix) {
   REQUIRE_BINARY();
   fs::create_directories(dir_ / "vjoint");
   WriteText(dir_ / "vjoint" / "a.toml", BundledPayoutExperiment("", "payout_a"));  // joint = ["synthetic"]
@@ -626,10 +639,18 @@ TEST_F(CliTest, ValidateSkipsCaseFilesGroupsByJointOrCableAndTakesFreeAndFix) {
   WriteText(dir_ / "vjoint" / "d.toml", d);
   WriteText(dir_ / "vjoint" / "case.toml",
             testing_support::ReadFile(CABLEFIT_SOURCE_DIR "/data/cases/ward_rubber_payout.toml"));
+  WriteText(dir_ / "vjoint" / "campaign.toml", "[campaign]\nname = \"c\"\n");
+  WriteText(dir_ / "vjoint" / "pyproject.toml", "[tool.black]\nline-length = 100\n");
   const std::string handbook = " --handbook " + ShellQuote(CABLEFIT_SOURCE_DIR "/data/handbook.toml");
   CommandResult r = RunCablefit("validate --experiments vjoint --quiet --free EA --fix CD" + handbook + " --out vj");
   ASSERT_EQ(r.exit_code, kExitOk) << r.err;
   EXPECT_NE(r.err.find("skipping vjoint/case.toml: a case file, not an experiment file"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("skipping vjoint/campaign.toml: a campaign file, not an experiment file"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("skipping vjoint/pyproject.toml: a TOML file without an [experiment] table, not an experiment "
+                       "file"),
+            std::string::npos)
+      << r.err;
   std::vector<std::string> fits;
   for (const auto& entry : fs::directory_iterator(dir_ / "vj" / "fits")) fits.push_back(entry.path().filename().string());
   std::sort(fits.begin(), fits.end());

@@ -299,6 +299,34 @@ TEST(Settling, PulseReturningToItsStartSettlesAtTheAnalyticTime) {
               1.5 + 0.2 * std::sqrt(std::log(50.0)), 5e-6);
 }
 
+// The data's signal-to-noise ratio and its noise-set settling band, for the pulse above
+// with its steady value given (500 N: the dynamic part is the 200 N pulse). Reference: the
+// Gaussian's energy integral, int (200 Bump)^2 dt = 200^2 w sqrt(pi/2) (the window holds
+// +-7.5 widths: the tails are e^-56), so the dynamic part's RMS over the 5.5 s window is
+// sqrt(200^2 0.2 sqrt(pi/2) / 5.5); the trapezoid rule is exact to round-off for this
+// smooth, decaying integrand, hence 1e-9 relative. The band is noise-set where 2 sigma
+// exceeds 2% of the 200 N excursion, 4 N: at sigma = 5 N, not at 0.5 N. Without a sigma
+// the ratio is NaN (nothing to compare with) and the band is the 2% one.
+TEST(Settling, SignalToNoiseAndTheNoiseSetBand) {
+  const double dt = 1e-3;
+  const UniformSignal measured = Sample([](double t) { return 500.0 + 200.0 * Bump(t, 2.0, 0.2); }, 0.5, 6.0, dt);
+  const UniformSignal computed = Sample([](double t) { return 500.0 + 190.0 * Bump(t, 2.05, 0.2); }, 0.5, 6.0, dt);
+  const double rms = std::sqrt(200.0 * 200.0 * 0.2 * std::sqrt(kPi / 2.0) / 5.5);
+  MetricOptions options;
+  options.measured_steady = options.computed_steady = 500.0;
+  const ComparisonMetrics plain = CompareHistories(measured, computed, options);
+  EXPECT_TRUE(std::isnan(plain.signal_to_noise));
+  EXPECT_FALSE(plain.measured_settling_noise_limited);
+  options.noise_sigma = 5.0;
+  const ComparisonMetrics noisy = CompareHistories(measured, computed, options);
+  EXPECT_NEAR(noisy.signal_to_noise, rms / 5.0, 1e-9 * rms / 5.0);
+  EXPECT_TRUE(noisy.measured_settling_noise_limited);
+  options.noise_sigma = 0.5;
+  const ComparisonMetrics quiet = CompareHistories(measured, computed, options);
+  EXPECT_NEAR(quiet.signal_to_noise, rms / 0.5, 1e-9 * rms / 0.5);
+  EXPECT_FALSE(quiet.measured_settling_noise_limited);
+}
+
 // m = sin(2 pi t) + 0.2, c = m + A sin(10 pi t) + B on [0, 4] at dt = 0.01. The trapezoid rule
 // is exact (to round-off) for these trigonometric polynomials over whole periods sampled
 // above their Nyquist rate, so RMS = sqrt(B^2 + A^2/2) to 1e-12. Grid max/min of m: 1.2 and

@@ -436,6 +436,7 @@ TEST(ReportTest, OverviewOpensThePageWithTheVerdicts) {
   HistoryReport& h = r.fits[0].experiments[0].histories[0];
   h.sigma = 0.1;
   h.fitted.signal_to_noise = 1.5;  // below kLowSignalToNoise
+  h.fitted.measured_settling_noise_limited = true;
   VerdictInputs in;
   in.rms_at_samples = 0.3;
   in.amplitude_reference = 10.0;
@@ -457,6 +458,9 @@ TEST(ReportTest, OverviewOpensThePageWithTheVerdicts) {
   EXPECT_NE(html.find("of the steady tension 10 N"), std::string::npos) << "the reason names the reference";
   EXPECT_NE(html.find("The data's signal is near its noise"), std::string::npos)
       << "a low signal-to-noise ratio is called out";
+  EXPECT_NE(html.find("(band set by the noise, 2 sigma: when the noise last crossed it)"), std::string::npos)
+      << "a settling time that the noise set says so";
+  EXPECT_NE(md.find("(band set by the noise, 2 sigma: when the noise last crossed it) |"), std::string::npos);
   EXPECT_LT(md.find("## Overview"), md.find("## one"));
   EXPECT_NE(md.find("| outside | within |"), std::string::npos) << md;
   const nlohmann::json j = nlohmann::json::parse(ReportJson(r));
