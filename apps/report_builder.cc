@@ -295,10 +295,11 @@ ExperimentReport BuildExperiment(const RecordedExperiment& recorded, const Handb
     grids.push_back(GridFor(h));
     const double shift = shifts.count(h.label) ? shifts[h.label] : h.time_shift_s;
     for (size_t i = 0; i < grids.back().count; ++i)
-      requests.push_back({h.quantity, grids.back().t1 + static_cast<double>(i) * grids.back().dt - shift});
+      requests.push_back({h.quantity, ModelTime(experiment.steady_state,
+                                                grids.back().t1 + static_cast<double>(i) * grids.back().dt, shift)});
   }
-  const ModelSamples<double> with_handbook = SampleModel(experiment.spec, start, requests);
-  const ModelSamples<double> with_fitted = SampleModel(experiment.spec, fitted, requests);
+  const ModelSamples<double> with_handbook = SampleModel(experiment.spec, start, requests, TimeDerivatives::kWithout);
+  const ModelSamples<double> with_fitted = SampleModel(experiment.spec, fitted, requests, TimeDerivatives::kWithout);
 
   double last = 0.0;
   for (const SampleRequest& q : requests) last = std::max(last, q.time_s);

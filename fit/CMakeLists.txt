@@ -16,7 +16,8 @@ target_link_libraries(cablefit_fit_record PUBLIC cablefit_experiment cablefit_si
 # cablefit_fit: parameter identification; depends on the readers, the simulator library
 # and Ceres.
 add_library(cablefit_fit active_set.cc chi_square.cc cost_roughness.cc experiment_cost.cc fit.cc fit_output.cc fit_problem.cc goodness_of_fit.cc bootstrap.cc identifiability_check.cc local_solve.cc multi_start.cc profile_likelihood.cc
-            numeric_experiment_cost.cc parameter_layout.cc sigma_estimate.cc student_t.cc time_shift_scan.cc uncertainty.cc)
+            numeric_experiment_cost.cc parameter_layout.cc sigma_estimate.cc steady_state_check.cc student_t.cc time_shift_scan.cc
+            uncertainty.cc)
 cablefit_numeric_sources(experiment_cost.cc uncertainty.cc)
 target_include_directories(cablefit_fit PUBLIC ${CABLEFIT_SOURCE_DIR})
 target_link_libraries(cablefit_fit PUBLIC cablefit_fit_record cablefit_experiment cablefit_sim Ceres::ceres PRIVATE cablefit_toml nlohmann_json::nlohmann_json)
@@ -26,4 +27,4 @@ target_link_libraries(cablefit_fit PUBLIC cablefit_fit_record cablefit_experimen
 # time at -O1, and the buoy's fit with 4 starts and 40 replicates took 12.56 s before and
 # after (docs/performance.md).
 cablefit_cold_sources(fit_output.cc fit_json.cc fitted_coefficients.cc experiment.cc history_csv.cc parameter_layout.cc
-                      identifiability_check.cc multi_start.cc profile_likelihood.cc bootstrap.cc)
+                      identifiability_check.cc multi_start.cc profile_likelihood.cc bootstrap.cc steady_state_check.cc)

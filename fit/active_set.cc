@@ -92,6 +92,10 @@ class ActiveSet {
 
 }  // namespace
 
+std::string RoughnessStopMessage(double roughness) {
+  return "a step's predicted gain fell below the cost's roughness (" + FormatNumber(roughness, 3) + ")";
+}
+
 ActiveSetSolve SolveWithActiveSet(FitProblem& fit, const ceres::Solver::Options& options,
                                   const StopRequestWatcher& stop, bool release_at_end, std::ostream* progress,
                                   std::vector<std::string>* warnings, CostRoughnessWatcher* roughness) {
@@ -109,6 +113,11 @@ ActiveSetSolve SolveWithActiveSet(FitProblem& fit, const ceres::Solver::Options&
   // cycle of the two (never seen).
   const int max_rounds = 2 * static_cast<int>(set.size()) + 2;
   bool settled = false;
+  // A round after one that a bound stopped goes on where that one was: from its trust
+  // region, not the solver's first (which took Lindahl's five rejected steps, each a
+  // simulation, to shrink again). A round after convergence starts afresh: its last
+  // region may have shrunk to nothing over the rejected steps that ended it.
+  double radius = options.initial_trust_region_radius;
   for (int round = 0; round < max_rounds; ++round) {
     std::vector<double*> watched;
     std::vector<ParameterBounds> watched_bounds;
@@ -122,6 +131,7 @@ ActiveSetSolve SolveWithActiveSet(FitProblem& fit, const ceres::Solver::Options&
     BoundTouchWatcher touch(watched, watched_bounds,
                             [&](std::size_t w) { return set.GradientInSolve(watched_ids[w]); });
     ceres::Solver::Options round_options = options;
+    round_options.initial_trust_region_radius = radius;
     round_options.callbacks.push_back(&touch);
     if (roughness != nullptr) {
       roughness->Reset();
@@ -132,8 +142,7 @@ ActiveSetSolve SolveWithActiveSet(FitProblem& fit, const ceres::Solver::Options&
                                  solve.summary.termination_type == ceres::USER_SUCCESS;
     if (solve.stopped_on_roughness) {  // an optimum to within the noise: converged, as far as it can
       solve.summary.termination_type = ceres::CONVERGENCE;
-      solve.summary.message = "a step's predicted gain fell below the cost's roughness (" +
-                              FormatNumber(roughness->roughness(), 3) + ")";
+      solve.summary.message = RoughnessStopMessage(roughness->roughness());
     }
     if (round == 0) solve.first_cost = solve.summary.initial_cost;
     solve.iterations += static_cast<int>(solve.summary.iterations.size()) - 1;
@@ -142,7 +151,10 @@ ActiveSetSolve SolveWithActiveSet(FitProblem& fit, const ceres::Solver::Options&
       settled = true;
       break;
     }
+    radius = options.initial_trust_region_radius;
     if (touch.stalled()) {
+      if (!solve.summary.iterations.empty())
+        radius = std::min(options.initial_trust_region_radius, solve.summary.iterations.back().trust_region_radius);
       for (std::size_t w = 0; w < watched.size(); ++w)
         if (touch.PushedOut(w)) set.Hold(watched_ids[w]);
       if (progress != nullptr) *progress << kHolding;

@@ -27,6 +27,10 @@ struct ActiveSetSolve {
   bool stopped_on_roughness = false;  // the last solve ended by the roughness watcher
 };
 
+// The termination message of a solve that stopped where a step's predicted gain fell
+// below the cost's roughness (fit/cost_roughness.h), in the cost's units.
+std::string RoughnessStopMessage(double roughness);
+
 // Solves fit's problem (built) from its current values with options (plus the watcher).
 // release_at_end: the final pass, which releases parameters the data pull inward.
 // Progress lines go to progress (if not null); a set that did not settle adds a warning.

@@ -94,6 +94,7 @@ struct Context {
   std::filesystem::path directory;
   const CaseSpec* spec;
   ShiftKeys experiment_clock;  // [experiment]'s time_shift keys
+  SteadyState steady_state;    // [experiment]'s
 };
 
 const std::vector<std::string_view> kHistoryKeys = {
@@ -149,6 +150,31 @@ std::string MillisecondsHint(const MeasuredHistory& history, double covered_s) {
   if (!(last - history.time_shift_s <= covered_s && first - history.time_shift_s >= -covered_s)) return "";
   return "; its times look like milliseconds (divided by 1000 they run from " + FormatDouble(first) + " to " +
          FormatDouble(last) + " s, inside the run): the time column must be in seconds";
+}
+
+// [experiment] steady_state_period_s and steady_state_from_s, both or neither. The period
+// must be whole periods of a harmonic top and begin after its ramp: any other window of
+// such a run is not one period of a steady state.
+SteadyState ReadSteadyState(const TomlSection& s, const CaseSpec& spec) {
+  SteadyState steady;
+  const bool period = s.Has("steady_state_period_s"), from = s.Has("steady_state_from_s");
+  if (!period && !from) return steady;
+  if (!from) s.FailMissing("steady_state_from_s", "with steady_state_period_s (where the model's period begins, s)");
+  if (!period) s.Fail("steady_state_from_s", "needs steady_state_period_s (the period of the record's steady state)");
+  steady.period_s = s.RequiredNumber("steady_state_period_s", TomlSection::Range::kPositive);
+  steady.from_s = s.RequiredNumber("steady_state_from_s", TomlSection::Range::kNonNegative);
+  if (spec.top.kind == TopMotionKind::kHarmonic) {
+    const double periods = steady.period_s / spec.top.period_s;
+    if (periods < 0.5 || std::fabs(periods - std::round(periods)) > 1e-9 * periods)
+      s.Fail("steady_state_period_s", "must be a whole number of the top's periods (top.period_s = " +
+                                          FormatDouble(spec.top.period_s) + " s in " + spec.source_path + ")");
+    const double full = spec.top.start_s + spec.top.ramp_s;
+    if (steady.from_s < full)
+      s.Fail("steady_state_from_s", "must not be before the top's motion is at its full amplitude, at t = " +
+                                        FormatDouble(full) + " s (top.start_s + top.ramp_s in " +
+                                        spec.source_path + "), and the transient after it must have died out");
+  }
+  return steady;
 }
 
 MeasuredHistory ReadHistory(const Context& context, const toml::table& table, std::size_t index) {
@@ -270,6 +296,8 @@ MeasuredHistory ReadHistory(const Context& context, const toml::table& table, st
   // them back (upper - start; 0.5 s by default). Before t = 0 every case is at rest in its
   // initial state (docs/case-format.md), which is the model there: data that a fixed or
   // free shift puts before t = 0 are compared with that state, and said to be (issue 13).
+  // A steady state's data all fold into its period, which the fit simulates to.
+  if (context.steady_state.given()) return history;
   const double duration = context.spec->numerics.duration_s;
   // (Without a range, exactly the default margin: start - (start - 0.5) need not round
   // back to 0.5, and the message shows it.)
@@ -310,6 +338,15 @@ MeasuredHistory ReadHistory(const Context& context, const toml::table& table, st
 }
 
 }  // namespace
+
+double ModelTime(const SteadyState& steady, double data_time_s, double shift_s) {
+  const double t = data_time_s - shift_s;
+  if (!steady.given()) return t;
+  double phase = std::fmod(t - steady.from_s, steady.period_s);
+  if (phase < 0.0) phase += steady.period_s;
+  if (phase >= steady.period_s) phase = 0.0;  // -tiny + period rounds to the period
+  return steady.from_s + phase;
+}
 
 std::vector<int> HistoryClocks(const std::vector<MeasuredHistory>& histories) {
   std::vector<int> clocks;
@@ -425,7 +462,7 @@ Experiment ParseExperimentText(const std::string& text, const std::string& path)
   const TomlSection s =
       OpenSection(path, root, "experiment", /*required=*/true,
                   {"name", "case", "description", "provenance", "cable_group", "sphere_group", "time_shift",
-                   "time_shift_s", "time_shift_range_s"});
+                   "time_shift_s", "time_shift_range_s", "steady_state_period_s", "steady_state_from_s"});
   const std::filesystem::path directory = std::filesystem::path(path).parent_path();
   const std::string stem = std::filesystem::path(path).stem().string();
   experiment.name = s.String("name", stem.empty() ? path : stem);
@@ -442,6 +479,16 @@ Experiment ParseExperimentText(const std::string& text, const std::string& path)
     experiment.spec = ReadCaseFile(experiment.case_path);
   } catch (const InputError& error) {
     throw InputError(std::string(error.what()) + " (the case of " + s.At("case") + ")");
+  }
+
+  experiment.steady_state = ReadSteadyState(s, experiment.spec);
+  if (experiment.steady_state.given()) {
+    // The fit's model runs to the period's end and no further: every datum folds into it.
+    experiment.spec.numerics.duration_s = experiment.steady_state.from_s + experiment.steady_state.period_s;
+    if (const std::optional<SpecProblem> problem = FindNumericsProblem(experiment.spec))
+      s.Fail("steady_state_period_s", "ends the fit's simulation at steady_state_from_s + steady_state_period_s = " +
+                                          FormatDouble(experiment.spec.numerics.duration_s) + " s, and then " +
+                                          Describe(*problem) + " (the case file is " + experiment.case_path + ")");
   }
 
   // [numerics]: the fit's own discretisation, overriding the case's (a fit evaluates the
@@ -488,7 +535,7 @@ Experiment ParseExperimentText(const std::string& text, const std::string& path)
     throw InputError(Position(path, histories->source().begin) + ": history = " +
                      Render(*histories) + ": must be an array of tables, [[history]]");
   }
-  const Context context{path, directory, &experiment.spec, ReadShiftKeys(s)};
+  const Context context{path, directory, &experiment.spec, ReadShiftKeys(s), experiment.steady_state};
   std::map<std::string, std::string> labels;  // label -> where it was given
   for (std::size_t i = 0; i < array->size(); ++i) {
     const toml::table& table = *(*array)[i].as_table();

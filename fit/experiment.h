@@ -72,6 +72,20 @@ struct MeasuredHistory {
   std::size_t value_window_dropped = 0;
 };
 
+// A record of a periodic steady state ([experiment] steady_state_period_s and
+// steady_state_from_s, docs/experiment-format.md): every datum is compared with the one
+// period of the model's steady state [from_s, from_s + period_s), whatever its time, so the
+// simulation runs only to from_s + period_s and a free clock is a phase.
+struct SteadyState {
+  double period_s = kNotGiven;  // not given: the data are compared with the model as it runs
+  double from_s = 0.0;
+  bool given() const { return IsGiven(period_s); }
+};
+
+// The model time that data time t is compared with under the time shift: t - shift, and
+// for a steady state that folded into its period, from_s + ((t - shift - from_s) mod period_s).
+double ModelTime(const SteadyState& steady, double data_time_s, double shift_s);
+
 // The clock of each history of `e` as an index: the histories on the experiment's clock
 // share one, every other history has its own, numbered in the order of first use. Their
 // count is the largest index + 1.
@@ -85,6 +99,7 @@ struct Experiment {
   std::string case_path;    // resolved path of its case file
   CaseSpec spec;            // the case it runs
   std::vector<MeasuredHistory> histories;
+  SteadyState steady_state;  // shared by all its histories
   std::string provenance;
   // Sharing in joint fits (fit/fit.h): experiments with the same group share those
   // coefficients. Empty: the cable group follows the cable's diameter and mass per

@@ -7,6 +7,7 @@
 #include <exception>
 #include <functional>
 #include <future>
+#include <optional>
 #include <system_error>
 
 #include "src/model_sampler_impl.h"
@@ -22,6 +23,8 @@ ExperimentCost::ExperimentCost(const Experiment& experiment, std::vector<double>
       parallel_directions_(parallel_directions),
       spare_threads_(spare_threads) {
   for (int c : clocks_) num_clocks_ = std::max(num_clocks_, c + 1);
+  for (const MeasuredHistory& h : experiment_.histories)
+    if (h.fit_time_shift) trial_rates_ = TimeDerivatives::kWith;
   if (scales_.empty()) scales_.assign(kNumCoefficients + num_clocks_, 1.0);
   int total = 0;
   for (const MeasuredHistory& h : experiment_.histories) {
@@ -45,7 +48,7 @@ std::vector<SampleRequest> ExperimentCost::Requests(double const* const* paramet
     const MeasuredHistory& history = experiment_.histories[h];
     const int block = shift_block(static_cast<int>(h));
     const double shift = scales_[block] * parameters[block][0];
-    for (double t : history.time_s) requests.push_back({history.quantity, t - shift});
+    for (double t : history.time_s) requests.push_back({history.quantity, ModelTime(experiment_.steady_state, t, shift)});
   }
   return requests;
 }
@@ -57,7 +60,8 @@ namespace {
 // if asked (values != nullptr) and the derivatives of those coefficients.
 template <int K>
 void DualPass(const CaseSpec& spec, const double coefficients[kNumCoefficients], const std::vector<int>& directions,
-              const std::vector<SampleRequest>& requests, std::vector<double>* values, std::vector<double>* rates,
+              const std::vector<SampleRequest>& requests, TimeDerivatives time_derivatives,
+              std::vector<double>* values, std::vector<double>* rates,
               std::vector<std::array<double, kNumCoefficients>>* derivatives) {
   using Jet = ceres::Jet<double, K>;
   Jet c[kNumCoefficients];
@@ -65,7 +69,8 @@ void DualPass(const CaseSpec& spec, const double coefficients[kNumCoefficients],
   for (size_t d = 0; d < directions.size(); ++d) c[directions[d]].v[static_cast<int>(d)] = 1.0;
   Coefficients<Jet> seeded;
   for (int k = 0; k < kNumCoefficients; ++k) seeded[k] = c[k];
-  const ModelSamples<Jet> samples = SampleModel(spec, seeded, requests);
+  const ModelSamples<Jet> samples =
+      SampleModel(spec, seeded, requests, values != nullptr ? time_derivatives : TimeDerivatives::kWithout);
   if (values != nullptr) {
     for (size_t i = 0; i < requests.size(); ++i) (*values)[i] = samples.value[i].a;
     *rates = samples.time_derivative;
@@ -79,6 +84,7 @@ void DualPass(const CaseSpec& spec, const double coefficients[kNumCoefficients],
 
 void ExperimentCost::EvaluateWithDerivatives(double const* const* parameters, const std::vector<SampleRequest>& requests,
                                              const std::array<bool, kNumCoefficients>& wanted,
+                                             TimeDerivatives rates_wanted, const ModelSamples<double>* centre,
                                              std::vector<double>* values, std::vector<double>* rates,
                                              std::vector<std::array<double, kNumCoefficients>>* derivatives) const {
   double c[kNumCoefficients];
@@ -91,7 +97,7 @@ void ExperimentCost::EvaluateWithDerivatives(double const* const* parameters, co
   derivatives->assign(requests.size(), {});
   const CaseSpec& spec = experiment_.spec;
   if (experiment_.derivatives.method == DerivativeMethod::kCentralDifferences) {
-    DifferenceDerivatives(c, directions, requests, values, rates, derivatives);
+    DifferenceDerivatives(c, directions, requests, rates_wanted, centre, values, rates, derivatives);
     return;
   }
   // The cost of a pass grows with its Jet size K (each operation carries 1 + K numbers),
@@ -103,11 +109,11 @@ void ExperimentCost::EvaluateWithDerivatives(double const* const* parameters, co
   std::function<void(const std::vector<int>&, std::vector<double>*, std::vector<double>*)> pass =
       [&](const std::vector<int>& chunk, std::vector<double>* v, std::vector<double>* r) {
         if (chunk.size() <= 2) {
-          DualPass<2>(spec, c, chunk, requests, v, r, derivatives);
+          DualPass<2>(spec, c, chunk, requests, rates_wanted, v, r, derivatives);
         } else if (chunk.size() == 3) {
-          DualPass<3>(spec, c, chunk, requests, v, r, derivatives);
+          DualPass<3>(spec, c, chunk, requests, rates_wanted, v, r, derivatives);
         } else if (chunk.size() <= 6) {
-          DualPass<6>(spec, c, chunk, requests, v, r, derivatives);
+          DualPass<6>(spec, c, chunk, requests, rates_wanted, v, r, derivatives);
         } else {
           pass(std::vector<int>(chunk.begin(), chunk.begin() + 6), v, r);
           pass(std::vector<int>(chunk.begin() + 6, chunk.end()), nullptr, nullptr);
@@ -142,7 +148,8 @@ void ExperimentCost::EvaluateWithDerivatives(double const* const* parameters, co
 
 void ExperimentCost::DifferenceDerivatives(const double coefficients[kNumCoefficients],
                                            const std::vector<int>& directions,
-                                           const std::vector<SampleRequest>& requests, std::vector<double>* values,
+                                           const std::vector<SampleRequest>& requests, TimeDerivatives rates_wanted,
+                                           const ModelSamples<double>* centre, std::vector<double>* values,
                                            std::vector<double>* rates,
                                            std::vector<std::array<double, kNumCoefficients>>* derivatives) const {
   // The points: the centre, then c_k + h and c_k - h for each direction k, h relative to
@@ -166,29 +173,35 @@ void ExperimentCost::DifferenceDerivatives(const double coefficients[kNumCoeffic
     if (central.back()) points.push_back(down);
   }
   std::vector<ModelSamples<double>> samples(points.size());
+  // The centre's values (and its time derivatives, where a shift needs them) are its own;
+  // the other points give only values.
+  if (centre != nullptr) samples[0] = *centre;
   auto run = [&](std::size_t i) {
     const auto& c = points[i].c;
     Coefficients<double> at;
     for (int k = 0; k < kNumCoefficients; ++k) at[k] = c[k];
-    samples[i] = SampleModel(experiment_.spec, at, requests);
+    samples[i] = SampleModel(experiment_.spec, at, requests, i == 0 ? rates_wanted : TimeDerivatives::kWithout);
   };
+  // The points still to simulate, split over the threads in turn.
+  std::vector<std::size_t> pending;
+  for (std::size_t i = centre != nullptr ? 1 : 0; i < points.size(); ++i) pending.push_back(i);
   // On two threads (a fit with a thread to spare): the odd points on the other one. Each
   // point is its own simulation, so the split does not change a bit.
   std::future<void> other;
   SpareThreads::Loan loan;
-  if (!parallel_directions_ && points.size() > 1 && spare_threads_ != nullptr) loan = spare_threads_->Borrow();
-  if ((parallel_directions_ || loan) && points.size() > 1) {
+  if (!parallel_directions_ && pending.size() > 1 && spare_threads_ != nullptr) loan = spare_threads_->Borrow();
+  if ((parallel_directions_ || loan) && pending.size() > 1) {
     try {
       other = std::async(std::launch::async, [&] {
-        for (std::size_t i = 1; i < points.size(); i += 2) run(i);
+        for (std::size_t j = 1; j < pending.size(); j += 2) run(pending[j]);
       });
     } catch (const std::system_error&) {  // no thread to be had: all of them here
     }
   }
   std::exception_ptr failure;
   try {
-    for (std::size_t i = 0; i < points.size(); ++i)
-      if (!other.valid() || i % 2 == 0) run(i);
+    for (std::size_t j = 0; j < pending.size(); ++j)
+      if (!other.valid() || j % 2 == 0) run(pending[j]);
   } catch (...) {
     failure = std::current_exception();
   }
@@ -209,44 +222,54 @@ void ExperimentCost::DifferenceDerivatives(const double coefficients[kNumCoeffic
 
 void ExperimentCost::Values(double const* const* parameters, const std::vector<SampleRequest>& requests,
                             const std::array<bool, kNumCoefficients>& wanted, bool any_jacobian,
-                            std::vector<double>* values_out, std::vector<double>* rates_out,
+                            TimeDerivatives rates_wanted, std::vector<double>* values_out, std::vector<double>* rates_out,
                             std::vector<std::array<double, kNumCoefficients>>* derivatives_out) const {
   std::vector<double>& values = *values_out;
   std::vector<double>& rates = *rates_out;
   std::vector<std::array<double, kNumCoefficients>>& derivatives = *derivatives_out;
   bool want_coefficients = false;
   for (int k = 0; k < kNumCoefficients; ++k) want_coefficients = want_coefficients || wanted[k];
+  const bool want_rates = rates_wanted == TimeDerivatives::kWith;
   values.assign(requests.size(), 0.0);
   std::vector<double> key;
   for (int b = 0; b < static_cast<int>(parameter_block_sizes().size()); ++b) key.push_back(parameters[b][0]);
-  // At the cached point the values and time derivatives are at hand whatever is asked
-  // (the shifts' columns and the residuals need no more), the coefficient derivatives
-  // only if they were computed then.
-  bool hit = false;
+  // At a cached point the values are at hand whatever is asked, the time derivatives if
+  // they were computed then, the coefficient derivatives only if they were computed then.
+  std::optional<ModelSamples<double>> centre;
   {
     std::lock_guard<std::mutex> lock(cache_mutex_);
-    if (cache_.valid && cache_.parameters == key) {
-      hit = true;
+    if (cache_.valid && cache_.parameters == key && (!want_rates || cache_.rates == TimeDerivatives::kWith)) {
+      bool hit = true;
       for (int k = 0; k < kNumCoefficients; ++k) hit = hit && (!wanted[k] || cache_.wanted[k]);
       if (hit) {
         values = cache_.values;
-        rates = cache_.rates;
+        rates = cache_.rates_values;
         derivatives = cache_.derivatives;
+        return;
       }
     }
+    if (value_cache_.valid && value_cache_.parameters == key &&
+        (!want_rates || value_cache_.rates == TimeDerivatives::kWith))
+      centre = value_cache_.samples;
   }
-  if (!hit && want_coefficients) {
-    EvaluateWithDerivatives(parameters, requests, wanted, &values, &rates, &derivatives);
+  if (want_coefficients) {
+    EvaluateWithDerivatives(parameters, requests, wanted, rates_wanted, centre ? &*centre : nullptr, &values, &rates,
+                            &derivatives);
     std::lock_guard<std::mutex> lock(cache_mutex_);
-    cache_ = {true, key, wanted, values, rates, derivatives};
-  } else if (!hit) {
+    cache_ = {true, key, wanted, rates_wanted, values, rates, derivatives};
+    return;
+  }
+  if (!centre) {
     Coefficients<double> c;
     for (int k = 0; k < kNumCoefficients; ++k) c[k] = scales_[k] * parameters[k][0];
-    const ModelSamples<double> samples = SampleModel(experiment_.spec, c, requests);
-    values = samples.value;
-    rates = samples.time_derivative;
-    if (any_jacobian) derivatives.assign(requests.size(), {});
+    const TimeDerivatives computed = want_rates ? TimeDerivatives::kWith : trial_rates_;
+    centre = SampleModel(experiment_.spec, c, requests, computed);
+    std::lock_guard<std::mutex> lock(cache_mutex_);
+    value_cache_ = {true, key, computed, *centre};
   }
+  values = centre->value;
+  rates = centre->time_derivative;
+  if (any_jacobian) derivatives.assign(requests.size(), {});
 }
 
 bool ExperimentCost::ModelValues(double const* const* parameters, std::vector<SampleRequest>* requests,
@@ -255,7 +278,7 @@ bool ExperimentCost::ModelValues(double const* const* parameters, std::vector<Sa
     *requests = Requests(parameters);
     std::vector<double> rates;
     std::vector<std::array<double, kNumCoefficients>> derivatives;
-    Values(parameters, *requests, {}, false, values, &rates, &derivatives);
+    Values(parameters, *requests, {}, false, TimeDerivatives::kWithout, values, &rates, &derivatives);
     return true;
   } catch (const std::exception& e) {
     std::lock_guard<std::mutex> lock(error_mutex_);
@@ -271,7 +294,11 @@ bool ExperimentCost::Evaluate(double const* const* parameters, double* residuals
     for (int k = 0; k < kNumCoefficients; ++k) wanted[k] = jacobians != nullptr && jacobians[k] != nullptr;
     std::vector<double> values, rates;
     std::vector<std::array<double, kNumCoefficients>> derivatives;
-    Values(parameters, requests, wanted, jacobians != nullptr, &values, &rates, &derivatives);
+    bool shift_columns = false;
+    for (int c = 0; c < num_clocks_; ++c)
+      shift_columns = shift_columns || (jacobians != nullptr && jacobians[kNumCoefficients + c] != nullptr);
+    Values(parameters, requests, wanted, jacobians != nullptr,
+           shift_columns ? TimeDerivatives::kWith : TimeDerivatives::kWithout, &values, &rates, &derivatives);
     for (size_t h = 0; h < experiment_.histories.size(); ++h) {
       const MeasuredHistory& history = experiment_.histories[h];
       const double inv_sigma = 1.0 / sigma_[h];

@@ -67,21 +67,32 @@ class ExperimentCost final : public ceres::CostFunction {
   // The model values and time derivatives at the requests, and d value / d coefficient k
   // for the coefficients wanted (derivatives sized only if any_jacobian): from the cache
   // at its point, else by a simulation with or without duals.
+  // `rates`: whether the time derivatives are wanted (a shift's column); without them
+  // `rates` holds zeros.
   void Values(double const* const* parameters, const std::vector<SampleRequest>& requests,
-              const std::array<bool, kNumCoefficients>& wanted, bool any_jacobian, std::vector<double>* values,
-              std::vector<double>* rates, std::vector<std::array<double, kNumCoefficients>>* derivatives) const;
+              const std::array<bool, kNumCoefficients>& wanted, bool any_jacobian, TimeDerivatives rates_wanted,
+              std::vector<double>* values, std::vector<double>* rates,
+              std::vector<std::array<double, kNumCoefficients>>* derivatives) const;
   // Model values, their time derivatives and d value / d coefficient k for the requested
   // coefficients (wanted[k]; derivatives[i][k] stays 0 for the others).
+  // `centre`: the values and rates at these parameters if they are at hand (the solver's
+  // accepted trial point), or null.
   void EvaluateWithDerivatives(double const* const* parameters, const std::vector<SampleRequest>& requests,
-                               const std::array<bool, kNumCoefficients>& wanted, std::vector<double>* values,
+                               const std::array<bool, kNumCoefficients>& wanted, TimeDerivatives rates_wanted,
+                               const ModelSamples<double>* centre, std::vector<double>* values,
                                std::vector<double>* rates,
                                std::vector<std::array<double, kNumCoefficients>>* derivatives) const;
   // The same by central differences of simulations in double (Derivatives, fit/experiment.h),
-  // the values and time derivatives from the centre's.
+  // the values and time derivatives from the centre's, which is simulated only if not given.
   void DifferenceDerivatives(const double coefficients[kNumCoefficients], const std::vector<int>& directions,
-                             const std::vector<SampleRequest>& requests, std::vector<double>* values,
+                             const std::vector<SampleRequest>& requests, TimeDerivatives rates_wanted,
+                             const ModelSamples<double>* centre, std::vector<double>* values,
                              std::vector<double>* rates,
                              std::vector<std::array<double, kNumCoefficients>>* derivatives) const;
+  // Whether an evaluation without derivatives computes the time derivatives anyway: where
+  // a history's shift is free, the solver's Jacobian at an accepted trial point wants them,
+  // and then takes the trial's simulation as its centre.
+  TimeDerivatives trial_rates_ = TimeDerivatives::kWithout;
   int HistoryOf(int residual) const {
     return static_cast<int>(std::upper_bound(offsets_.begin(), offsets_.end(), residual) - offsets_.begin()) - 1;
   }
@@ -103,11 +114,23 @@ class ExperimentCost final : public ceres::CostFunction {
     bool valid = false;
     std::vector<double> parameters;
     std::array<bool, kNumCoefficients> wanted{};
-    std::vector<double> values, rates;
+    TimeDerivatives rates = TimeDerivatives::kWithout;
+    std::vector<double> values, rates_values;
     std::vector<std::array<double, kNumCoefficients>> derivatives;
   };
   mutable std::mutex cache_mutex_;
   mutable DerivativeCache cache_;
+  // The last evaluation without coefficient derivatives: the solver evaluates a trial point
+  // so, then, if it accepts it, the Jacobian there, whose central differences take it as
+  // their centre (one simulation fewer per iteration). Separate from cache_, which a
+  // rejected trial must not displace: the covariance asks for the optimum's Jacobian again.
+  struct ValueCache {
+    bool valid = false;
+    std::vector<double> parameters;
+    TimeDerivatives rates = TimeDerivatives::kWithout;
+    ModelSamples<double> samples;
+  };
+  mutable ValueCache value_cache_;
   mutable std::mutex error_mutex_;
   mutable std::string last_error_;
 };

@@ -26,6 +26,7 @@
 #include "fit/parameter_layout.h"
 #include "fit/profile_likelihood.h"
 #include "fit/sigma_estimate.h"
+#include "fit/steady_state_check.h"
 #include "fit/cost_roughness.h"
 #include "fit/solver_callbacks.h"
 #include "fit/time_shift_scan.h"
@@ -130,6 +131,10 @@ void AddExperimentResults(FitProblem& fit, const HistorySigmas& sigmas, FitResul
     double last = 0.0;
     for (const SampleRequest& q : requests) last = std::max(last, q.time_s);
     result->model_cases.push_back(ModelCase(experiments[e].spec, c, last));
+    if (ok) {
+      for (const std::string& w : SteadyStateWarnings(experiments[e], CheckSteadyState(experiments[e], c, requests, model)))
+        result->warnings.push_back(w);
+    }
     for (size_t h = 0; h < experiments[e].histories.size(); ++h) {
       const MeasuredHistory& history = experiments[e].histories[h];
       HistoryFit hf;

@@ -48,6 +48,28 @@ ceres::Solver::Options SolverOptions(const FitSettings& settings) {
   return options;
 }
 
+namespace {
+
+// The one-history fit's sigma estimated from its residuals at the optimum, the problem
+// rebuilt with it, and the costs (x sigma_before^2 / sigma_after^2) and the roughness stop's
+// message in its units, as a second pass would have stated them.
+void RestateInEstimatedSigma(LocalSolve& local) {
+  std::size_t e = 0;
+  while (local.sigmas.sigma[e].empty()) ++e;
+  const double before = local.sigmas.sigma[e][0];
+  EstimateSigmasFromResiduals(*local.fit, &local.sigmas, &local.warnings);
+  const double factor = std::pow(before / local.sigmas.sigma[e][0], 2);
+  local.fit->Build(local.sigmas.sigma);
+  local.initial_cost *= factor;
+  local.solve.first_cost *= factor;
+  local.solve.summary.initial_cost *= factor;
+  local.solve.summary.final_cost *= factor;
+  if (IsGiven(local.cost_roughness)) local.cost_roughness *= factor;
+  if (local.solve.stopped_on_roughness) local.solve.summary.message = RoughnessStopMessage(local.cost_roughness);
+}
+
+}  // namespace
+
 LocalSolve SolveLocally(const std::vector<Experiment>& experiments, Layout layout_in, const FitSettings& settings,
                         std::ostream* progress) {
   LocalSolve local;
@@ -65,7 +87,14 @@ LocalSolve SolveLocally(const std::vector<Experiment>& experiments, Layout layou
   options.callbacks.push_back(&stop);
 
   const bool rough = UsesCentralDifferences(experiments);
-  const int passes = local.sigmas.any_estimated ? 2 : 1;
+  // One history in the whole fit, its sigma estimated: that sigma scales the whole cost, so
+  // a second pass would find the first one's minimum again, for dozens of simulations (on
+  // Lindahl's rough cost, its trust region shrank over eight rejected steps). The one pass
+  // is then the final one, and its sigma and costs are restated after it.
+  std::size_t histories = 0;
+  for (const Experiment& e : experiments) histories += e.histories.size();
+  const bool rescale_after = local.sigmas.any_estimated && histories == 1;
+  const int passes = local.sigmas.any_estimated && !rescale_after ? 2 : 1;
   for (int pass = 0; pass < passes; ++pass) {
     const bool final_pass = pass + 1 == passes;
     fit.Build(local.sigmas.sigma);
@@ -111,6 +140,7 @@ LocalSolve SolveLocally(const std::vector<Experiment>& experiments, Layout layou
     }
     if (!final_pass) EstimateSigmasFromResiduals(fit, &local.sigmas, &local.warnings);
   }
+  if (rescale_after && !local.interrupted) RestateInEstimatedSigma(local);
   local.converged = local.solve.summary.termination_type == ceres::CONVERGENCE && !local.interrupted &&
                     local.active_set_settled;
   return local;

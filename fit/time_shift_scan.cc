@@ -77,7 +77,7 @@ std::vector<TimeShiftScan> ScanTimeShifts(const std::vector<Experiment>& experim
         for (size_t h : p.histories) {
           const MeasuredHistory& history = experiment.histories[h];
           for (size_t i = 0; i < history.time_s.size(); i += p.stride)
-            requests.push_back({history.quantity, history.time_s[i] - s});
+            requests.push_back({history.quantity, ModelTime(experiment.steady_state, history.time_s[i], s)});
         }
       }
     }
@@ -85,7 +85,7 @@ std::vector<TimeShiftScan> ScanTimeShifts(const std::vector<Experiment>& experim
     for (int k = 0; k < kNumCoefficients; ++k) c[k] = layout->parameters[ids[k]].start;
     std::vector<double> model;
     try {
-      model = SampleModel(experiment.spec, c, requests).value;
+      model = SampleModel(experiment.spec, c, requests, TimeDerivatives::kWithout).value;
     } catch (const std::exception&) {
       continue;  // the fit itself reports why the model fails at the start values
     }

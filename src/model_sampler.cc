@@ -39,6 +39,6 @@ CaseSpec ModelCase(const CaseSpec& spec_in, const Coefficients<double>& c, doubl
 }
 
 template ModelSamples<double> SampleModel(const CaseSpec&, const Coefficients<double>&,
-                                          const std::vector<SampleRequest>&);
+                                          const std::vector<SampleRequest>&, TimeDerivatives);
 
 }  // namespace cablefit

@@ -51,15 +51,21 @@ CaseSpec WithCoefficients(CaseSpec spec, const Coefficients<double>& c);
 // what fit.json records, so that the fitted curve can be re-simulated from it.
 CaseSpec ModelCase(const CaseSpec& spec_in, const Coefficients<double>& c, double last_time_s);
 
-// Simulates spec with coefficients c up to the last request and samples every request.
-// T is double or a ceres::Jet whose derivative components the caller seeded in the
-// coefficients (fit/experiment_cost.cc: up to six at once, or chunks of two or three). Throws
-// InputError / NumericalError as Simulate does.
+// Whether SampleModel also gives each sample's time derivative: two more model evaluations
+// per sample (a fifth of a Lindahl simulation's), which only a time shift's derivative needs.
+enum class TimeDerivatives { kWith, kWithout };
+
+// Simulates spec with coefficients c up to the last request and samples every request
+// (ModelSamples::time_derivative all 0 without them). T is double or a ceres::Jet whose
+// derivative components the caller seeded in the coefficients (fit/experiment_cost.cc: up
+// to six at once, or chunks of two or three). Throws InputError / NumericalError as
+// Simulate does.
 template <typename T>
 ModelSamples<T> SampleModel(const CaseSpec& spec_in, const Coefficients<T>& c,
-                            const std::vector<SampleRequest>& requests);
+                            const std::vector<SampleRequest>& requests,
+                            TimeDerivatives time_derivatives = TimeDerivatives::kWith);
 
 extern template ModelSamples<double> SampleModel(const CaseSpec&, const Coefficients<double>&,
-                                                 const std::vector<SampleRequest>&);
+                                                 const std::vector<SampleRequest>&, TimeDerivatives);
 
 }  // namespace cablefit

@@ -40,7 +40,7 @@ double ValuePart(const T& x) {
 
 template <typename T>
 ModelSamples<T> SampleModel(const CaseSpec& spec_in, const Coefficients<T>& c,
-                            const std::vector<SampleRequest>& requests) {
+                            const std::vector<SampleRequest>& requests, TimeDerivatives time_derivatives) {
   constexpr bool kJet = !std::is_same_v<T, double>;
   Coefficients<double> values;
   for (int k = 0; k < kNumCoefficients; ++k) values[k] = ValuePart(c[k]);
@@ -108,7 +108,8 @@ ModelSamples<T> SampleModel(const CaseSpec& spec_in, const Coefficients<T>& c,
         out.value[order[next]] = QuantityOf(w, r.quantity);
         const double delta = 1e-4 * (step.t1 - step.t0);
         const double lo = std::max(step.t0, r.time_s - delta), hi = std::min(step.t1, r.time_s + delta);
-        if (hi > lo) out.time_derivative[order[next]] = (value_at(step, hi, r.quantity) - value_at(step, lo, r.quantity)) / (hi - lo);
+        if (time_derivatives == TimeDerivatives::kWith && hi > lo)
+          out.time_derivative[order[next]] = (value_at(step, hi, r.quantity) - value_at(step, lo, r.quantity)) / (hi - lo);
         ++next;
       }
   };

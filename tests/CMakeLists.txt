@@ -104,7 +104,7 @@ cablefit_test_group(readers_test
 # the goodness-of-fit checks, campaigns in process.
 cablefit_test_group(fit_unit_test
   FILES fit_numeric_test fit_bounds_test student_t_test model_path_test fit_json_test goodness_of_fit_test time_shift_scan_test
-        multi_start_test campaign_test identifiability_check_test
+        multi_start_test campaign_test identifiability_check_test steady_state_test
   LIBS cablefit_fit cablefit_campaign nlohmann_json::nlohmann_json COST 100)
 cablefit_test_group(fit_test FILES fit_test fit_synthetic_test fit_coverage_test clock_offset_test multi_start_fit_test
   LIBS cablefit_fit nlohmann_json::nlohmann_json SLOW COST 200)

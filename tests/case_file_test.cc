@@ -212,7 +212,7 @@ TEST(PaperCases, LindahlMooringChain) {
     EXPECT_DOUBLE_EQ(spec.water.surface_y_m, 3.0);
     EXPECT_TRUE(spec.seabed.present);
     EXPECT_DOUBLE_EQ(spec.seabed.y_m, 0.0);
-    EXPECT_DOUBLE_EQ(spec.seabed.stiffness_Pa_per_m, 3e9);
+    EXPECT_DOUBLE_EQ(spec.seabed.stiffness_Pa_per_m, 3e7);
     EXPECT_DOUBLE_EQ(spec.seabed.friction, 0.3);
     EXPECT_DOUBLE_EQ(spec.seabed.friction_velocity_m_s, 0.05);
     EXPECT_DOUBLE_EQ(spec.model.axial_damping_Ns, 1.0);

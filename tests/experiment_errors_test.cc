@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <ostream>
 #include <string>
@@ -423,6 +424,36 @@ std::vector<BadCase> BadCases() {
        "",
        "time_s,top_tension_N\n",
        {h + ":1: history CSV has a header but no data rows"}},
+      // --- a periodic steady state ([experiment] steady_state_period_s, _from_s) --------
+      {"SteadyStatePeriodWithoutItsStart",
+       {{"name = \"t\"", "name = \"t\"\nsteady_state_period_s = 2.0"}},
+       "",
+       csv,
+       {exp + ":1:1: missing required key experiment.steady_state_from_s with steady_state_period_s"}},
+      {"SteadyStateStartWithoutItsPeriod",
+       {{"name = \"t\"", "name = \"t\"\nsteady_state_from_s = 1.0"}},
+       "",
+       csv,
+       {exp + ":3:1: experiment.steady_state_from_s = 1: needs steady_state_period_s"}},
+      {"SteadyStatePeriodNotTheTopsPeriod",
+       {{"/data/cases/ward_rubber_payout.toml", "/data/cases/lindahl_T3.5s.toml"},
+        {"name = \"t\"", "name = \"t\"\nsteady_state_period_s = 3.0\nsteady_state_from_s = 10.5"}},
+       "",
+       csv,
+       {exp + ":3:1: experiment.steady_state_period_s = 3: must be a whole number of the top's periods "
+              "(top.period_s = 3.5 s in " + kSourceDir + "/data/cases/lindahl_T3.5s.toml)"}},
+      {"SteadyStateDuringTheRamp",
+       {{"/data/cases/ward_rubber_payout.toml", "/data/cases/lindahl_T3.5s.toml"},
+        {"name = \"t\"", "name = \"t\"\nsteady_state_period_s = 7.0\nsteady_state_from_s = 2.0"}},
+       "",
+       csv,
+       {exp + ":4:1: experiment.steady_state_from_s = 2: must not be before the top's motion is at its full "
+              "amplitude, at t = 3.5 s"}},
+      {"SteadyStateNegativeStart",
+       {{"name = \"t\"", "name = \"t\"\nsteady_state_period_s = 2.0\nsteady_state_from_s = -1.0"}},
+       "",
+       csv,
+       {exp + ":4:1: experiment.steady_state_from_s = -1: must not be negative"}},
       {"HeaderlessWithHeaderLine",
        {{"column = \"top_tension_N\"",
          "headerless = true\ntime_units = \"s\"\nvalue_units = \"N\""}},
@@ -486,6 +517,33 @@ TEST(Experiment, TimeShiftRangeSetsHowFarTheDataMayReach) {
   EXPECT_EQ(early.histories[0].ShiftUpper(), 0.2);
   const Experiment narrow = ReadExperimentFile((dir / "late.toml").string());  // range [-0.2, 0.5]
   EXPECT_EQ(narrow.histories[0].warnings.size(), 1u);
+}
+
+// A record of a periodic steady state folds every datum into the model's one period
+// [from, from + T) (fit/experiment.h ModelTime), so data far past the case's 5 s duration
+// are accepted, and nothing is said about data before t = 0. Reference: the fold by hand,
+// e.g. t = 2, shift -12.25 with [10.5, 14): 14.25 - 3.5 = 10.75.
+TEST(Experiment, SteadyStateFoldsTheDataIntoOnePeriod) {
+  const auto dir = ScratchDir("steady_state");
+  std::string text = Replace(BaseExperiment(), "name = \"t\"", "name = \"t\"\nsteady_state_period_s = 2.0\nsteady_state_from_s = 2.5");
+  WriteText(dir / "exp.toml", text + "time_shift_s = 0.5\n");
+  WriteText(dir / "h.csv", "time_s,top_tension_N\n0.1,4.38\n50.3,4.37\n");  // past 5 s, and before 0 by the shift
+  const Experiment e = ReadExperimentFile((dir / "exp.toml").string());
+  EXPECT_EQ(e.steady_state.period_s, 2.0);
+  EXPECT_EQ(e.steady_state.from_s, 2.5);
+  EXPECT_TRUE(e.histories[0].warnings.empty());
+  const SteadyState lindahl{3.5, 10.5};
+  EXPECT_EQ(ModelTime(SteadyState{}, 2.0, -12.25), 14.25) << "no steady state: t - shift";
+  EXPECT_DOUBLE_EQ(ModelTime(lindahl, 2.0, -12.25), 10.75);
+  EXPECT_DOUBLE_EQ(ModelTime(lindahl, 0.0, -12.25), 12.25);
+  EXPECT_DOUBLE_EQ(ModelTime(lindahl, 3.0, 0.0), 13.5) << "before the period: folded forwards";
+  EXPECT_EQ(ModelTime(lindahl, 14.0, 0.0), 10.5) << "the period's end is its start";
+  for (double t = -20.0; t < 40.0; t += 0.37) {
+    const double m = ModelTime(lindahl, t, -1.3);
+    EXPECT_GE(m, 10.5) << t;
+    EXPECT_LT(m, 14.0) << t;
+    EXPECT_NEAR(std::remainder(m - (t + 1.3), 3.5), 0.0, 1e-12) << t;
+  }
 }
 
 // Data that a fixed shift (or none) puts before t = 0 are compared with the initial state

@@ -103,9 +103,9 @@ TEST(BundledExperiments, WardRubberPayoutSynthetic) {
                        "top_tension_N");
 }
 
-// The project's first measured record: 1 kHz, windowed to the first 14 s so that every
-// sample stays inside the case's 28 s at any shift of its one-period range, and to the
-// taut part of each cycle (value_window).
+// The project's first measured record: 1 kHz, all 15 s of it, the taut part of each cycle
+// (value_window), compared with the model's period of steady state from 10.5 to 14 s, to
+// which its fit simulates (steady_state_period_s, steady_state_from_s).
 TEST(BundledExperiments, LindahlMeasuredRecord) {
   const Experiment e = ReadBundled("lindahl_T3.5s");
   EXPECT_EQ(e.case_path, kSourceDir + "/data/cases/lindahl_T3.5s.toml");
@@ -115,9 +115,9 @@ TEST(BundledExperiments, LindahlMeasuredRecord) {
   const MeasuredHistory& h = e.histories[0];
   EXPECT_EQ(h.quantity, Quantity::kTopTension);
   EXPECT_EQ(h.file, kSourceDir + "/data/lindahl/top_tension_T3.5s_R0.2m.csv");
-  // 0 to 14 s every 1 ms (the record has no t = 7.500 s), those of 15 N and more: counted
+  // 0 to 15 s every 1 ms (the record has no t = 7.500 s), those of 15 N and more: counted
   // with numpy from the CSV.
-  ASSERT_EQ(h.time_s.size(), 8337u);
+  ASSERT_EQ(h.time_s.size(), 9313u);
   EXPECT_DOUBLE_EQ(h.time_s.front(), 0.0);
   EXPECT_DOUBLE_EQ(h.value.front(), 50.556453);
   for (double v : h.value) ASSERT_GE(v, 15.0);
@@ -132,7 +132,9 @@ TEST(BundledExperiments, LindahlMeasuredRecord) {
   EXPECT_TRUE(h.fit_time_shift);
   EXPECT_EQ(h.time_shift_lower_s, -14.0);
   EXPECT_EQ(h.time_shift_upper_s, -10.5);
-  EXPECT_LE(h.time_s.back() - h.time_shift_lower_s, e.spec.numerics.duration_s);
+  EXPECT_EQ(e.steady_state.period_s, 3.5);
+  EXPECT_EQ(e.steady_state.from_s, 10.5);
+  EXPECT_EQ(e.spec.numerics.duration_s, 14.0) << "the fit simulates to the period's end";
 }
 
 // The same record whole, for predictions (report --predict): every sample of 0-14 s, the
