@@ -163,17 +163,22 @@ SteadyState ReadSteadyState(const TomlSection& s, const CaseSpec& spec) {
   if (!period) s.Fail("steady_state_from_s", "needs steady_state_period_s (the period of the record's steady state)");
   steady.period_s = s.RequiredNumber("steady_state_period_s", TomlSection::Range::kPositive);
   steady.from_s = s.RequiredNumber("steady_state_from_s", TomlSection::Range::kNonNegative);
-  if (spec.top.kind == TopMotionKind::kHarmonic) {
-    const double periods = steady.period_s / spec.top.period_s;
-    if (periods < 0.5 || std::fabs(periods - std::round(periods)) > 1e-9 * periods)
-      s.Fail("steady_state_period_s", "must be a whole number of the top's periods (top.period_s = " +
-                                          FormatDouble(spec.top.period_s) + " s in " + spec.source_path + ")");
-    const double full = spec.top.start_s + spec.top.ramp_s;
-    if (steady.from_s < full)
-      s.Fail("steady_state_from_s", "must not be before the top's motion is at its full amplitude, at t = " +
-                                        FormatDouble(full) + " s (top.start_s + top.ramp_s in " +
-                                        spec.source_path + "), and the transient after it must have died out");
-  }
+  if (spec.top.kind != TopMotionKind::kHarmonic)
+    s.Fail("steady_state_period_s", "declares a periodic steady state, which needs a periodic drive, top.kind = "
+                                    "\"harmonic\"; the top of " + spec.source_path + " is not harmonic");
+  const double periods = steady.period_s / spec.top.period_s;
+  if (periods < 0.5 || std::fabs(periods - std::round(periods)) > 1e-9 * periods)
+    s.Fail("steady_state_period_s", "must be a whole number of the top's periods (top.period_s = " +
+                                        FormatDouble(spec.top.period_s) + " s in " + spec.source_path + ")");
+  const double full = spec.top.start_s + spec.top.ramp_s;
+  if (steady.from_s < full)
+    s.Fail("steady_state_from_s", "must not be before the top's motion is at its full amplitude, at t = " +
+                                      FormatDouble(full) + " s (top.start_s + top.ramp_s in " + spec.source_path +
+                                      "), and the transient after it must have died out");
+  // The fit compares the period before with this one (fit/steady_state_check.h).
+  if (steady.from_s < steady.period_s)
+    s.Fail("steady_state_from_s", "must be at least one period (" + FormatDouble(steady.period_s) +
+                                      " s) after t = 0, so that the fit can check the model repeats there");
   return steady;
 }
 

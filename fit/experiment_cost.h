@@ -46,6 +46,10 @@ class ExperimentCost final : public ceres::CostFunction {
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 
+  // New sigmas (per history, SI), keeping the cached model values and derivatives, which
+  // do not depend on them. Not while the cost is being evaluated.
+  void set_sigma(std::vector<double> sigma) { sigma_ = std::move(sigma); }
+
   int num_histories() const { return static_cast<int>(experiment_.histories.size()); }
   int num_clocks() const { return num_clocks_; }
   // The parameter block of history h's time shift.

@@ -132,8 +132,14 @@ void AddExperimentResults(FitProblem& fit, const HistorySigmas& sigmas, FitResul
     for (const SampleRequest& q : requests) last = std::max(last, q.time_s);
     result->model_cases.push_back(ModelCase(experiments[e].spec, c, last));
     if (ok) {
-      for (const std::string& w : SteadyStateWarnings(experiments[e], CheckSteadyState(experiments[e], c, requests, model)))
-        result->warnings.push_back(w);
+      try {
+        for (const std::string& w :
+             SteadyStateWarnings(experiments[e], CheckSteadyState(experiments[e], c, requests, model)))
+          result->warnings.push_back(w);
+      } catch (const std::exception& error) {
+        result->warnings.push_back(experiments[e].name + ": whether the model is periodic at steady_state_from_s "
+                                   "could not be checked: " + error.what());
+      }
     }
     for (size_t h = 0; h < experiments[e].histories.size(); ++h) {
       const MeasuredHistory& history = experiments[e].histories[h];

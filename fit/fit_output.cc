@@ -271,7 +271,7 @@ void WriteFitOutputs(const std::string& dir, const FitResult& result, const std:
       const std::string unit = SiUnit(h.quantity);
       group.extra.push_back({where, "data_time_s", measured->time_s, "s", "measurement time"});
       group.extra.push_back({where, "data_value", measured->value, unit, std::string("measured ") + QuantityName(h.quantity)});
-      group.extra.push_back({where, "model_time_s", h.model_time_s, "s", "model time: data time minus the time shift"});
+      group.extra.push_back({where, "model_time_s", h.model_time_s, "s", "model time: data time minus the time shift (folded into the steady state's period where the experiment declares one)"});
       group.extra.push_back({where, "model_value", h.model_value, unit,
                              "the model value the final residual (model - data) / sigma was computed from"});
     }

@@ -28,6 +28,11 @@ class FitProblem {
 
   // A new problem with the histories' sigmas (sigma[e][h], SI) at the current values.
   void Build(const std::vector<std::vector<double>>& sigma);
+  // The built problem's sigmas replaced, its costs' caches kept (the model at the optimum
+  // is the same whatever the noise is taken to be).
+  void SetSigmas(const std::vector<std::vector<double>>& sigma) {
+    for (std::size_t e = 0; e < costs_.size(); ++e) costs_[e]->set_sigma(sigma[e]);
+  }
 
   const std::vector<Experiment>& experiments() const { return experiments_; }
   const Layout& layout() const { return layout_; }

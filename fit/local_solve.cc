@@ -50,16 +50,16 @@ ceres::Solver::Options SolverOptions(const FitSettings& settings) {
 
 namespace {
 
-// The one-history fit's sigma estimated from its residuals at the optimum, the problem
-// rebuilt with it, and the costs (x sigma_before^2 / sigma_after^2) and the roughness stop's
-// message in its units, as a second pass would have stated them.
+// The one-history fit's sigma estimated from its residuals where the solve ended, set in
+// the problem (its caches kept), and the costs (x sigma_before^2 / sigma_after^2) and the
+// roughness in its units, as a second pass would have stated them.
 void RestateInEstimatedSigma(LocalSolve& local) {
   std::size_t e = 0;
   while (local.sigmas.sigma[e].empty()) ++e;
   const double before = local.sigmas.sigma[e][0];
   EstimateSigmasFromResiduals(*local.fit, &local.sigmas, &local.warnings);
   const double factor = std::pow(before / local.sigmas.sigma[e][0], 2);
-  local.fit->Build(local.sigmas.sigma);
+  local.fit->SetSigmas(local.sigmas.sigma);
   local.initial_cost *= factor;
   local.solve.first_cost *= factor;
   local.solve.summary.initial_cost *= factor;
@@ -140,7 +140,34 @@ LocalSolve SolveLocally(const std::vector<Experiment>& experiments, Layout layou
     }
     if (!final_pass) EstimateSigmasFromResiduals(fit, &local.sigmas, &local.warnings);
   }
-  if (rescale_after && !local.interrupted) RestateInEstimatedSigma(local);
+  if (rescale_after) {
+    RestateInEstimatedSigma(local);
+    if (local.interrupted) {
+      local.warnings.push_back("interrupted: the sigma to be estimated is from the residuals where the fit stopped");
+    } else if (rough) {
+      // The roughness the solve stopped on was measured at the start; a second pass would
+      // have measured it at the optimum, where the cost may be smoother. Measured there,
+      // and where it is less than half, the solve goes on with it.
+      const double at_optimum = MeasureCostRoughness(fit, options.num_threads);
+      if (std::isfinite(at_optimum)) {
+        const bool go_on = local.solve.stopped_on_roughness && at_optimum < 0.5 * local.cost_roughness;
+        if (progress != nullptr)
+          *progress << "cost roughness at the optimum " << FormatNumber(at_optimum, 3)
+                    << (go_on ? ", under half the start's: solving on\n" : "\n");
+        local.cost_roughness = at_optimum;
+        if (go_on) {
+          CostRoughnessWatcher watcher(at_optimum);
+          ActiveSetSolve more = SolveWithActiveSet(fit, options, stop, true, progress, &local.warnings, &watcher);
+          more.first_cost = local.solve.first_cost;
+          local.iterations += more.iterations;
+          local.active_set_settled = local.active_set_settled && more.settled;
+          local.solve = std::move(more);
+        } else if (local.solve.stopped_on_roughness) {
+          local.solve.summary.message = RoughnessStopMessage(at_optimum);
+        }
+      }
+    }
+  }
   local.converged = local.solve.summary.termination_type == ceres::CONVERGENCE && !local.interrupted &&
                     local.active_set_settled;
   return local;

@@ -52,8 +52,8 @@ void EstimateSigmasFromResiduals(FitProblem& fit, HistorySigmas* sigmas, std::ve
     std::vector<double> r(cost->num_residuals());
     if (!cost->Evaluate(blocks.data(), r.data(), nullptr)) {
       warnings->push_back(experiments[e].name +
-                          ": sigma could not be estimated (the model failed at the "
-                          "pass-1 optimum: " +
+                          ": sigma could not be estimated (the model failed where the first "
+                          "solve ended: " +
                           cost->last_error() + "); it stays at 1% of each range");
       continue;
     }

@@ -21,7 +21,9 @@ std::vector<SteadyStateCheck> CheckSteadyState(const Experiment& e, const Coeffi
   if (earlier_simulated) {
     std::vector<SampleRequest> earlier = requests;
     for (SampleRequest& q : earlier) q.time_s -= period;
-    before = SampleModel(e.spec, c, earlier, TimeDerivatives::kWithout).value;
+    CaseSpec to_from = e.spec;  // the period before ends where the compared one begins
+    to_from.numerics.duration_s = e.steady_state.from_s;
+    before = SampleModel(to_from, c, earlier, TimeDerivatives::kWithout).value;
   }
   size_t offset = 0;
   for (const MeasuredHistory& h : e.histories) {

@@ -27,7 +27,8 @@ struct SteadyStateCheck {
 // The check for each history of `e` at coefficients c, from the requests and model values
 // its cost gave (fit/experiment_cost.h ModelValues, in history order): one more simulation,
 // to steady_state_from_s. Empty for a record without a steady state. Where from_s is less
-// than a period, nothing earlier was simulated: NaN.
+// than a period (possible only for an experiment built in code: the reader refuses it),
+// nothing earlier was simulated: NaN. Throws as SampleModel does.
 std::vector<SteadyStateCheck> CheckSteadyState(const Experiment& e, const Coefficients<double>& c,
                                                const std::vector<SampleRequest>& requests,
                                                const std::vector<double>& model);

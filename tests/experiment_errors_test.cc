@@ -449,6 +449,19 @@ std::vector<BadCase> BadCases() {
        csv,
        {exp + ":4:1: experiment.steady_state_from_s = 2: must not be before the top's motion is at its full "
               "amplitude, at t = 3.5 s"}},
+      {"SteadyStateWithoutAPeriodicDrive",
+       {{"name = \"t\"", "name = \"t\"\nsteady_state_period_s = 2.0\nsteady_state_from_s = 4.0"}},
+       "",
+       csv,
+       {exp + ":3:1: experiment.steady_state_period_s = 2: declares a periodic steady state, which needs a periodic "
+              "drive, top.kind = \"harmonic\"; the top of " + kSourceDir + "/data/cases/ward_rubber_payout.toml is "
+              "not harmonic"}},
+      {"SteadyStateWithinTheFirstPeriod",
+       {{"/data/cases/ward_rubber_payout.toml", "/data/cases/lindahl_T3.5s.toml"},
+        {"name = \"t\"", "name = \"t\"\nsteady_state_period_s = 7.0\nsteady_state_from_s = 3.5"}},
+       "",
+       csv,
+       {exp + ":4:1: experiment.steady_state_from_s = 3.5: must be at least one period (7 s) after t = 0"}},
       {"SteadyStateNegativeStart",
        {{"name = \"t\"", "name = \"t\"\nsteady_state_period_s = 2.0\nsteady_state_from_s = -1.0"}},
        "",
@@ -525,12 +538,14 @@ TEST(Experiment, TimeShiftRangeSetsHowFarTheDataMayReach) {
 // e.g. t = 2, shift -12.25 with [10.5, 14): 14.25 - 3.5 = 10.75.
 TEST(Experiment, SteadyStateFoldsTheDataIntoOnePeriod) {
   const auto dir = ScratchDir("steady_state");
-  std::string text = Replace(BaseExperiment(), "name = \"t\"", "name = \"t\"\nsteady_state_period_s = 2.0\nsteady_state_from_s = 2.5");
+  std::string text = Replace(BaseExperiment(), "/data/cases/ward_rubber_payout.toml", "/data/cases/lindahl_T3.5s.toml");
+  text = Replace(text, "name = \"t\"", "name = \"t\"\nsteady_state_period_s = 7.0\nsteady_state_from_s = 10.5");
   WriteText(dir / "exp.toml", text + "time_shift_s = 0.5\n");
-  WriteText(dir / "h.csv", "time_s,top_tension_N\n0.1,4.38\n50.3,4.37\n");  // past 5 s, and before 0 by the shift
+  WriteText(dir / "h.csv", "time_s,top_tension_N\n0.1,24.4\n50.3,24.3\n");  // past 28 s, and before 0 by the shift
   const Experiment e = ReadExperimentFile((dir / "exp.toml").string());
-  EXPECT_EQ(e.steady_state.period_s, 2.0);
-  EXPECT_EQ(e.steady_state.from_s, 2.5);
+  EXPECT_EQ(e.steady_state.period_s, 7.0);
+  EXPECT_EQ(e.steady_state.from_s, 10.5);
+  EXPECT_EQ(e.spec.numerics.duration_s, 17.5) << "the fit's model runs to the period's end";
   EXPECT_TRUE(e.histories[0].warnings.empty());
   const SteadyState lindahl{3.5, 10.5};
   EXPECT_EQ(ModelTime(SteadyState{}, 2.0, -12.25), 14.25) << "no steady state: t - shift";

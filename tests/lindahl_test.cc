@@ -1,5 +1,7 @@
 // The Lindahl chain (data/cases/lindahl_T3.5s.toml, mooring.md §7 g) against MoorDyn's
-// N = 320 run of the same test with the same coefficients (data/moordyn/LINDAHL_NOTES.md):
+// N = 320 run of the same test with the same coefficients (data/moordyn/LINDAHL_NOTES.md;
+// the case's floor is a hundred times softer than MoorDyn's, 3e7 Pa/m, which moves the
+// periodic state by 0.007% in its mean, docs/mooring.md "The floor's stiffness"):
 // over the last three periods, the periodic steady state's mean tension within 0.5% and its
 // maximum within 2% of MoorDyn's (the bounds; MoorDyn's own N = 160 -> 320 change
 // is 0.01% in the mean and 0.02% in the peak, so its run is a converged reference to well

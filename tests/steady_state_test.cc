@@ -32,6 +32,7 @@ struct Checked {
 Checked CheckFrom(double from_s) {
   Experiment e = ReadExperimentFile(testing::DataPath("data/templates/mooring/experiment.toml"));
   e.steady_state = SteadyState{e.spec.top.period_s, from_s};
+  e.spec.numerics.duration_s = from_s + e.spec.top.period_s;  // as the reader sets it
   const Coefficients<double> c = CaseCoefficients(e.spec);
   std::vector<SampleRequest> requests;
   for (const MeasuredHistory& h : e.histories)
