@@ -1,7 +1,8 @@
 // One local solve of a fit (fit/fit.h) from one set of start values: the time-shift scan
 // at those coefficients (fit/time_shift_scan.h), then one pass, or two where a sigma is
-// estimated from the residuals (fit/sigma_estimate.h), each with an active set
-// (fit/active_set.h). A multi-start fit (fit/multi_start.h) runs one per start; the
+// estimated from the residuals (fit/sigma_estimate.h) and the fit has other histories too
+// (with one, its sigma cannot move the minimum: it is estimated after the one pass), each
+// with an active set (fit/active_set.h). A multi-start fit (fit/multi_start.h) runs one per start; the
 // uncertainty is taken afterwards at the best one's optimum.
 #pragma once
 
