@@ -185,8 +185,8 @@ void ExperimentCost::DifferenceDerivatives(const double coefficients[kNumCoeffic
   // The points still to simulate, split over the threads in turn.
   std::vector<std::size_t> pending;
   for (std::size_t i = centre != nullptr ? 1 : 0; i < points.size(); ++i) pending.push_back(i);
-  // On two threads (a fit with a thread to spare): the odd points on the other one. Each
-  // point is its own simulation, so the split does not change a bit.
+  // On two threads (a fit with a thread to spare): every second point still to simulate on
+  // the other one. Each point is its own simulation, so the split does not change a bit.
   std::future<void> other;
   SpareThreads::Loan loan;
   if (!parallel_directions_ && pending.size() > 1 && spare_threads_ != nullptr) loan = spare_threads_->Borrow();
