@@ -32,6 +32,10 @@ IdentifiabilityCheck CheckIdentifiability(const std::vector<Experiment>& experim
   IdentifiabilityCheck check;
   check.warnings = layout.warnings;
   const HistorySigmas sigmas = StartingSigmas(experiments, layout);
+  // A sigma taken as 1% of a range sets the errors' scale: a verdict then holds only at it.
+  bool assumed = false;
+  for (const std::vector<bool>& estimated : sigmas.estimated)
+    for (bool e : estimated) assumed = assumed || e;
   for (size_t e = 0; e < experiments.size(); ++e)
     for (size_t h = 0; h < experiments[e].histories.size(); ++h)
       if (sigmas.estimated[e][h])
@@ -58,6 +62,8 @@ IdentifiabilityCheck CheckIdentifiability(const std::vector<Experiment>& experim
     if (IsGiven(planned.std_error) && p.coefficient != "time_shift" && planned.start != 0.0)
       planned.relative = planned.std_error / std::fabs(planned.start);
     planned.verdict = Verdict(planned);
+    if (assumed && planned.identifiable && !planned.at_bound && IsGiven(planned.std_error))
+      planned.verdict += ", at the assumed sigma";
     check.parameters.push_back(planned);
   }
   return check;

@@ -7,7 +7,8 @@
 // history. That is the Cramer-Rao bound of a test that behaves as the case files say, with
 // the stated noise: the standard error a fit of such data would report. A history whose
 // sigma is not given is taken at 1% of its range (the fit's first pass does the same), and
-// the check says so. A coefficient the data do not see (a zero or near-dependent column of
+// the check says so, in a note and after each verdict ("at the assumed sigma"): the errors
+// scale with it. A coefficient the data do not see (a zero or near-dependent column of
 // J) is named; pairs correlated beyond 0.95 are warned of. Where the start values are far
 // from the truth the sensitivities are too, so the figures are a guide for planning, not
 // a result.

@@ -42,6 +42,25 @@ TEST(IdentifiabilityCheck, PredictsTheFitsStandardErrorsAndNamesWhatTheDataCanno
   EXPECT_NE(table.find("not determined by these data"), std::string::npos) << table;
 }
 
+// Without a sigma the errors are at 1% of the history's range, a scale the data do not
+// give: the note says so and every verdict is qualified by it; with one, none is.
+TEST(IdentifiabilityCheck, AVerdictAtAnAssumedSigmaSaysSo) {
+  Experiment payout = ReadExperimentFile(testing::DataPath("data/experiments/ward_rubber_payout_synthetic.toml"));
+  FitSettings settings;
+  settings.free = {true, false, false, false, true, false, false};  // EA, CD
+  for (const PlannedParameter& p : CheckIdentifiability({payout}, settings).parameters)
+    EXPECT_EQ(p.verdict.find("assumed"), std::string::npos) << p.verdict;
+  for (MeasuredHistory& h : payout.histories) h.sigma = kNotGiven;
+  const IdentifiabilityCheck check = CheckIdentifiability({payout}, settings);
+  ASSERT_EQ(check.parameters.size(), 2u);
+  for (const PlannedParameter& p : check.parameters)
+    EXPECT_NE(p.verdict.find("determined (+- "), std::string::npos) << p.verdict;
+  for (const PlannedParameter& p : check.parameters)
+    EXPECT_NE(p.verdict.find(", at the assumed sigma"), std::string::npos) << p.verdict;
+  ASSERT_FALSE(check.notes.empty());
+  EXPECT_NE(check.notes[0].find("taken as 1% of its range"), std::string::npos) << check.notes[0];
+}
+
 TEST(IdentifiabilityCheck, VerdictsFollowTheRelativeError) {
   PlannedParameter p;
   p.identifiable = true;
