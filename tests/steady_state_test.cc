@@ -4,7 +4,10 @@
 // a circle of period T = 1.75 s after a one-period ramp). Reference: the model itself. Its
 // first period after the ramp is a transient (the chain's mean catenary still settling);
 // five periods later it repeats, and the check must tell the two apart, with the tolerance
-// kSteadyStateTolerance (0.5% of the data's range) between them.
+// kSteadyStateTolerance (0.5% of the data's range) between them. The case simulated to
+// 12.25 s at its 0.01 s output, period against period before, RMS over the template
+// record's 6.2 N range: 15.7% from 1.75 s, 1.4% from 3.5 s, 0.027% from 5.25 s, 0.0023%
+// from 10.5 s. The bounds below (above 1%, below 0.25%) sit well clear of both sides.
 #include "fit/steady_state_check.h"
 
 #include <gtest/gtest.h>
