@@ -5,8 +5,12 @@
 #                      report and validate by becoming cablefit-analysis (execv, same argv:
 #                      apps/analysis_exec.cc), which is built with it.
 # cablefit_cli: the parser and dispatch (the one file with CLI11) and simulate, compiled once.
+# cablefit_huge_page_heap: the heap on huge pages, which main sets up first (its own library
+# for its test, tests/huge_page_heap_test.cc).
+add_library(cablefit_huge_page_heap STATIC huge_page_heap.cc)
+target_include_directories(cablefit_huge_page_heap PUBLIC ${CABLEFIT_SOURCE_DIR})
 add_library(cablefit_cli OBJECT cablefit_main.cc command_line.cc init_command.cc simulate_command.cc)
-target_link_libraries(cablefit_cli PUBLIC cablefit_sim cablefit_fit_record CLI11::CLI11)
+target_link_libraries(cablefit_cli PUBLIC cablefit_sim cablefit_fit_record cablefit_huge_page_heap CLI11::CLI11)
 
 add_executable(cablefit-analysis campaign_command.cc check_command.cc coefficient_selection.cc fit_command.cc interrupt.cc report_command.cc report_builder.cc)
 target_link_libraries(cablefit-analysis PRIVATE cablefit_cli cablefit_campaign cablefit_fit cablefit_reports cablefit_handbook cablefit_sim)

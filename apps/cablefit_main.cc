@@ -15,6 +15,7 @@
 
 #include "apps/command_line.h"
 #include "apps/commands.h"
+#include "apps/huge_page_heap.h"
 #include "reports/tolerance.h"
 #include "src/enum_names.h"
 #include "src/error.h"
@@ -329,6 +330,7 @@ int Main(int argc, char** argv) {
 }  // namespace cablefit::app
 
 int main(int argc, char** argv) {
+  cablefit::app::BackTheHeapWithHugePages();  // first: before the heap is in use
   // Main reports the errors of a subcommand; this catches anything thrown while setting
   // up or parsing options, so that no exception escapes.
   try {

@@ -13,6 +13,9 @@ error counted from a given time on (the buoy's: after 0.5 s, the release transie
 half-second left out). The output row (OUTPUT_ON_TMPFS): the nylon reel-in writing its
 HDF5 file to a tmpfs (/dev/shm), where fsync returns at once and no block is written;
 its difference from the plain row is what the durable write to disk costs (issue 16).
+The 4 KiB rows (FOUR_KIB_PAGES): --version and the reel-in with CABLEFIT_HUGE_PAGES=0, the
+heap on ordinary pages (apps/huge_page_heap.h): their difference from the plain rows is
+what the heap's page faults cost.
 Prints a Markdown table; docs/performance.md records its output.
 
 Usage: bench/process_bench.py [--cablefit build/apps/cablefit] [--runs 11] [--cases NAME ...]
@@ -39,6 +42,9 @@ VARIANTS = {
     # its error still far below MoorDyn's ~1e-3.
     "ward_nylon_reelin, N = 6": ("ward_nylon_reelin", ["--nodes", "6"], 0.0),
 }
+# The rows run again with the heap on 4 KiB pages: label -> the plain row's name.
+FOUR_KIB_PAGES = {"--version, heap on 4 KiB pages (CABLEFIT_HUGE_PAGES=0)": "--version",
+                  "ward_nylon_reelin, heap on 4 KiB pages (CABLEFIT_HUGE_PAGES=0)": "ward_nylon_reelin"}
 # The case whose output is also written to a tmpfs, and the row's label.
 OUTPUT_ON_TMPFS = ("ward_nylon_reelin", "ward_nylon_reelin, output on tmpfs (/dev/shm: no disk write, fsync free)")
 
@@ -73,9 +79,9 @@ def top_tension(path):
         return f["time_s"][:], f["top/tension_N"][:]
 
 
-def timed(cmd):
+def timed(cmd, env=None):
     start = time.perf_counter()
-    proc = subprocess.run(cmd, capture_output=True, text=True)
+    proc = subprocess.run(cmd, capture_output=True, text=True, env=env)
     return time.perf_counter() - start, proc
 
 
@@ -117,10 +123,15 @@ def main():
     if shm_tmp and OUTPUT_ON_TMPFS[0] in a.cases:
         case, label = OUTPUT_ON_TMPFS
         commands[label] = [a.cablefit, "simulate", case_path(case), "--out", os.path.join(shm_tmp, case + ".h5"), "--quiet"]
+    environments = {}
+    for label, plain in FOUR_KIB_PAGES.items():
+        if plain in commands:
+            commands[label] = commands[plain]
+            environments[label] = dict(os.environ, CABLEFIT_HUGE_PAGES="0")
     times = {name: [] for name in commands}
     for _ in range(a.runs):
         for name, cmd in commands.items():
-            seconds, proc = timed(cmd)
+            seconds, proc = timed(cmd, environments.get(name))
             if proc.returncode != 0:
                 raise SystemExit(f"{name}: {proc.stderr.strip()}")
             times[name].append(seconds)

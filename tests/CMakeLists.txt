@@ -116,10 +116,10 @@ cablefit_test_group(reports_test
 # The cablefit binary: its command line (cli_test), the result files (result_files_test),
 # docs/bad-inputs.md entry by entry (bad_inputs_test), SIGKILL and SIGINT while simulate and
 # fit run (crash_safety_test), bit-identical outputs and input digests in every output
-# (provenance_test, tests/h5_digest.py).
+# (provenance_test, tests/h5_digest.py), the heap on huge pages (huge_page_heap_test).
 cablefit_test_group(binary_test
-  FILES cli_test result_files_test bad_inputs_test crash_safety_test provenance_test
-  LIBS nlohmann_json::nlohmann_json COST 100 DEPENDS cablefit)
+  FILES cli_test result_files_test bad_inputs_test crash_safety_test provenance_test huge_page_heap_test
+  LIBS nlohmann_json::nlohmann_json cablefit_huge_page_heap COST 100 DEPENDS cablefit)
 # The report end to end: validate one bundled experiment, check metrics.json against its
 # schema and open index.html in headless Chromium (tests/report_browser_check.py).
 if(CABLEFIT_SLOW_TESTS)
