@@ -13,7 +13,7 @@
 #include "apps/huge_page_heap.h"
 
 #include <cstdint>
-#include <cstdlib>  // and with it __GLIBC__, which the tests below need
+#include <cstdlib>  // and with it __GLIBC__, which the #if below reads
 #include <cstring>
 
 #if defined(__linux__) && defined(__GLIBC__)

@@ -11,8 +11,8 @@ figures and the RMS error over the taut samples (tension >= 15 N, what the fit u
     refined (K = 32, K = 64, K = 32 at p = 6);
   * MoorDyn v2.7.1 at N = 320 with the same coefficients (data/moordyn/, no internal
     damping and at zeta 0.5), an independent code;
-  * with --fit DIR: cablefit with that fit's coefficients (`simulate --coefficients`) at
-    K = 16 and K = 64;
+  * with --fit DIR: cablefit with that fit's coefficients (`simulate --coefficients`: its
+    free and identifiable values, the case's for the rest) at K = 16 and K = 64;
   * sensitivities outside the fitted set (the chain's weight in water 4% and 6% lower;
     the fairlead 1 and 2 cm nearer the anchor): what else would have to change.
 Every model is compared over one period of its periodic state ([10.5, 14) s of a 14 s run,
