@@ -6,7 +6,7 @@
 #                      apps/analysis_exec.cc), which is built with it.
 # cablefit_cli: the parser and dispatch (the one file with CLI11) and simulate, compiled once.
 # cablefit_huge_page_heap: the heap on huge pages, which main sets up first (its own library
-# for its test, tests/huge_page_heap_test.cc).
+# for its check, tests/huge_page_heap_check.cc).
 add_library(cablefit_huge_page_heap STATIC huge_page_heap.cc)
 target_include_directories(cablefit_huge_page_heap PUBLIC ${CABLEFIT_SOURCE_DIR})
 add_library(cablefit_cli OBJECT cablefit_main.cc command_line.cc init_command.cc simulate_command.cc)

@@ -7,13 +7,15 @@
 
 namespace cablefit::app {
 
-// Moves the heap's top to a 2 MiB boundary, reserves 30 MiB above it for the heap to grow
-// into and asks the kernel (madvise MADV_HUGEPAGE) to back that range with huge pages;
-// allocations up to 32 MiB then come from the heap rather than from their own mappings.
-// Call it first in main, before the heap is in use. It does nothing where it cannot apply:
-// not glibc on Linux, under a sanitizer (its own allocator), with the environment variable
-// CABLEFIT_HUGE_PAGES=0 (for timing the difference), or when the heap is not where it
-// expects. The kernel's THP setting decides the rest ("never" leaves 4 KiB pages).
+// Moves the main heap's top to a 2 MiB boundary, reserves 30 MiB above it for the heap to
+// grow into and asks the kernel (madvise MADV_HUGEPAGE) to back that range with huge pages;
+// allocations up to 32 MiB then come from the heap rather than from their own mappings,
+// and up to 64 MiB of freed top stays with each arena. Call it first in main, before the
+// heap is in use. It does nothing where it cannot apply: not glibc on Linux, under a
+// sanitizer (its own allocator), with malloc's perturbation on, or with the environment
+// variable CABLEFIT_HUGE_PAGES=0 (for timing the difference). Where the heap is not as it
+// expects, it gives up and sets glibc's initial thresholds again. The kernel's THP
+// setting decides the rest ("never" leaves 4 KiB pages).
 void BackTheHeapWithHugePages();
 
 }  // namespace cablefit::app

@@ -116,10 +116,16 @@ cablefit_test_group(reports_test
 # The cablefit binary: its command line (cli_test), the result files (result_files_test),
 # docs/bad-inputs.md entry by entry (bad_inputs_test), SIGKILL and SIGINT while simulate and
 # fit run (crash_safety_test), bit-identical outputs and input digests in every output
-# (provenance_test, tests/h5_digest.py), the heap on huge pages (huge_page_heap_test).
+# (provenance_test, tests/h5_digest.py).
 cablefit_test_group(binary_test
-  FILES cli_test result_files_test bad_inputs_test crash_safety_test provenance_test huge_page_heap_test
-  LIBS nlohmann_json::nlohmann_json cablefit_huge_page_heap COST 100 DEPENDS cablefit)
+  FILES cli_test result_files_test bad_inputs_test crash_safety_test provenance_test
+  LIBS nlohmann_json::nlohmann_json COST 100 DEPENDS cablefit)
+# The heap on huge pages (apps/huge_page_heap.h), in a process of its own whose main calls
+# it first, as cablefit's does; 77 where the machine cannot give huge pages.
+add_executable(huge_page_heap_check huge_page_heap_check.cc)
+target_link_libraries(huge_page_heap_check PRIVATE cablefit_huge_page_heap)
+add_test(NAME huge_page_heap COMMAND huge_page_heap_check)
+set_tests_properties(huge_page_heap PROPERTIES SKIP_RETURN_CODE 77 LABELS binary_test)
 # The report end to end: validate one bundled experiment, check metrics.json against its
 # schema and open index.html in headless Chromium (tests/report_browser_check.py).
 if(CABLEFIT_SLOW_TESTS)
