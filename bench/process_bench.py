@@ -3,8 +3,10 @@
 
 For `cablefit --version` (the start-up row) and each case file in data/cases/ with its own
 numerics: the median wall time of R whole processes, the cases run in alternation (one run
-of each in turn, R rounds, so that a slow minute of this machine falls on all of them),
-and the max error of the top tension against a finer run of the same case, relative to
+of each in turn, R rounds, so that a slow minute of this machine falls on all of them; the
+short commands, under 0.1 s, alternate among themselves and the long ones apart, because
+on this VM a process that starts after a busy spell runs ~2.4 ms slower,
+docs/performance.md), and the max error of the top tension against a finer run of the same case, relative to
 the reference's peak. The reference refines what the case uses: one-element cases N = 40
 nodes with BS3 at rtol 1e-10; spectral-element cases twice the elements with the case's
 own integrator (an adaptive scheme at rtol 1e-10 is impractical under the seabed's contact
@@ -45,6 +47,8 @@ VARIANTS = {
 # The rows run again with the heap on 4 KiB pages: label -> the plain row's name.
 FOUR_KIB_PAGES = {"--version, heap on 4 KiB pages (CABLEFIT_HUGE_PAGES=0)": "--version",
                   "ward_nylon_reelin, heap on 4 KiB pages (CABLEFIT_HUGE_PAGES=0)": "ward_nylon_reelin"}
+# Commands whose first run took less than this alternate among themselves (see main).
+SHORT_S = 0.1
 # The case whose output is also written to a tmpfs, and the row's label.
 OUTPUT_ON_TMPFS = ("ward_nylon_reelin", "ward_nylon_reelin, output on tmpfs (/dev/shm: no disk write, fsync free)")
 
@@ -128,13 +132,25 @@ def main():
         if plain in commands:
             commands[label] = commands[plain]
             environments[label] = dict(os.environ, CABLEFIT_HUGE_PAGES="0")
+    # Short and long commands alternate in separate groups: on this VM a process started
+    # after ~0.3 s of full load runs ~2.4 ms slower, whatever the load was
+    # (docs/performance.md, "Session thirteen"), which a short run after a long one would
+    # carry. One untimed run of each sorts them.
+    first = {}
+    for name, cmd in commands.items():
+        seconds, proc = timed(cmd, environments.get(name))
+        if proc.returncode != 0:
+            raise SystemExit(f"{name}: {proc.stderr.strip()}")
+        first[name] = seconds
+    groups = ([n for n in commands if first[n] < SHORT_S], [n for n in commands if first[n] >= SHORT_S])
     times = {name: [] for name in commands}
-    for _ in range(a.runs):
-        for name, cmd in commands.items():
-            seconds, proc = timed(cmd, environments.get(name))
-            if proc.returncode != 0:
-                raise SystemExit(f"{name}: {proc.stderr.strip()}")
-            times[name].append(seconds)
+    for group in groups:
+        for _ in range(a.runs):
+            for name in group:
+                seconds, proc = timed(commands[name], environments.get(name))
+                if proc.returncode != 0:
+                    raise SystemExit(f"{name}: {proc.stderr.strip()}")
+                times[name].append(seconds)
 
     print(f"| command | median wall time of {a.runs} (ms) | min (ms) | max top-tension error / peak | reference |")
     print("|---|---|---|---|---|")
