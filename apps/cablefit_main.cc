@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cstdlib>
 #include <exception>
 #include <iostream>
 #include <string>
@@ -330,7 +331,9 @@ int Main(int argc, char** argv) {
 }  // namespace cablefit::app
 
 int main(int argc, char** argv) {
-  cablefit::app::BackTheHeapWithHugePages();  // first: before the heap is in use
+  // First, before the heap is in use; a process handed on by `cablefit` (analysis_exec.cc)
+  // has had its environment's warning printed already.
+  cablefit::app::BackTheHeapWithHugePages(std::getenv(cablefit::app::kCallerVersionVariable) == nullptr);
   // Main reports the errors of a subcommand; this catches anything thrown while setting
   // up or parsing options, so that no exception escapes.
   try {

@@ -17,10 +17,12 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstdlib>  // and with it __GLIBC__, which the #if below reads
+#include <cstdio>
 #include <cstring>
 
 #if defined(__linux__) && defined(__GLIBC__)
 #include <malloc.h>
+#include <strings.h>
 #include <sys/mman.h>
 #include <unistd.h>
 #endif
@@ -46,9 +48,14 @@ constexpr std::uintptr_t kChunkHeader = 2 * sizeof(std::size_t);
 // The never-touched block below the boundary, held for the process's life.
 void* volatile g_alignment_block = nullptr;
 
-bool Disabled() {
-  const char* setting = std::getenv("CABLEFIT_HUGE_PAGES");
-  if (setting != nullptr && std::strcmp(setting, "0") == 0) return true;
+bool Disabled(bool warn) {
+  if (const char* setting = std::getenv("CABLEFIT_HUGE_PAGES"); setting != nullptr && *setting != '\0') {
+    for (const char* off : {"0", "off", "false", "no"})
+      if (strcasecmp(setting, off) == 0) return true;
+    bool on = false;
+    for (const char* word : {"1", "on", "true", "yes"}) on = on || strcasecmp(setting, word) == 0;
+    if (!on && warn) std::fprintf(stderr, "cablefit: warning: CABLEFIT_HUGE_PAGES=%s is not 0 or 1; huge pages stay on\n", setting);
+  }
   // With perturbation on, malloc and free fill every block they hand out or take back:
   // the 30 MiB would be written through 4 KiB pages before the madvise.
   if (std::getenv("MALLOC_PERTURB_") != nullptr) return true;
@@ -65,8 +72,8 @@ void RestoreThresholds() {
 
 }  // namespace
 
-void BackTheHeapWithHugePages() {
-  if (Disabled()) return;
+void BackTheHeapWithHugePages(bool warn) {
+  if (Disabled(warn)) return;
   // Before the two allocations below, which must come from the heap, not from mappings.
   mallopt(M_MMAP_THRESHOLD, static_cast<int>(kReserve));
   mallopt(M_TRIM_THRESHOLD, static_cast<int>(2 * kReserve));
@@ -95,12 +102,12 @@ void BackTheHeapWithHugePages() {
   std::free(growth);
   const auto new_end = reinterpret_cast<std::uintptr_t>(sbrk(0));
   // Anything but a contiguous heap that grew past the boundary leaves the pages as they
-  // are (the block stays: it is the heap's start, untouched).
+  // are (the block stays allocated, never touched).
   if (growth_at != boundary || new_end <= boundary + kHugePage) return RestoreThresholds();
   madvise(reinterpret_cast<void*>(boundary), new_end - boundary, MADV_HUGEPAGE);
 }
 #else
-void BackTheHeapWithHugePages() {}
+void BackTheHeapWithHugePages(bool) {}
 #endif
 
 }  // namespace cablefit::app

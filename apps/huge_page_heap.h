@@ -13,9 +13,10 @@ namespace cablefit::app {
 // and up to 64 MiB of freed top stays with each arena. Call it first in main, before the
 // heap is in use. It does nothing where it cannot apply: not glibc on Linux, under a
 // sanitizer (its own allocator), with malloc's perturbation on, or with the environment
-// variable CABLEFIT_HUGE_PAGES=0 (for timing the difference). Where the heap is not as it
+// variable CABLEFIT_HUGE_PAGES=0 (or off, false, no: for timing the difference; another
+// value than those or 1, on, true, yes gets a warning if `warn`). Where the heap is not as it
 // expects, it gives up and sets glibc's initial thresholds again. The kernel's THP
 // setting decides the rest ("never" leaves 4 KiB pages).
-void BackTheHeapWithHugePages();
+void BackTheHeapWithHugePages(bool warn = true);
 
 }  // namespace cablefit::app
