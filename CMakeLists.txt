@@ -64,6 +64,37 @@ function(cablefit_cold_sources)
     set_source_files_properties(${ARGN} DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR} PROPERTIES COMPILE_OPTIONS -O1)
   endif()
 endfunction()
+# The libraries that hold the numerical kernel and its hot paths (the simulator, the fit's
+# cost functions and Jet passes).
+set(CABLEFIT_KERNEL_LIBRARIES cablefit_sim cablefit_fit)
+# In the sanitizer tree, cold sources outside CABLEFIT_KERNEL_LIBRARIES (the command line,
+# the report, campaigns, fit.json; not the fuzzed readers, whose executions a second
+# matter) compile at -O0: half of clang's -O1 time with the sanitizers (campaign_merge.cc
+# 13.5 -> 6.3 s, cablefit_main.cc 11.6 -> 5.0 s), and -O0 is ASan's most thorough level.
+# An -O0 object carries -O0 copies of the Eigen and standard-library inline functions it
+# shares with the kernel, and the linker keeps the first copy it meets: every executable
+# that has such objects loads its kernel libraries first (cablefit_kernel_copies_first).
+function(cablefit_sanitized_at_O0)
+  if(CABLEFIT_SANITIZE)
+    set_source_files_properties(${ARGN} DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR} PROPERTIES COMPILE_OPTIONS -O0)
+  endif()
+endfunction()
+# Loads the named kernel libraries whole ahead of the target's own objects (the link flags
+# precede the objects on the link line), so that their -O1 copies of shared inline
+# functions are the ones kept (above). A no-op outside the sanitizer tree.
+function(cablefit_kernel_copies_first target)
+  if(NOT CABLEFIT_SANITIZE)
+    return()
+  endif()
+  set(archives)
+  foreach(lib IN LISTS ARGN)
+    if(NOT lib IN_LIST CABLEFIT_KERNEL_LIBRARIES)
+      message(FATAL_ERROR "cablefit_kernel_copies_first: ${lib} is not one of CABLEFIT_KERNEL_LIBRARIES")
+    endif()
+    list(APPEND archives $<TARGET_FILE:${lib}>)
+  endforeach()
+  target_link_options(${target} PRIVATE "LINKER:--whole-archive" ${archives} "LINKER:--no-whole-archive")
+endfunction()
 if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   # The sources silence GCC-only warnings (-Wstringop-truncation) that Clang does not know.
   add_compile_options(-Wno-unknown-warning-option)

@@ -28,3 +28,4 @@ target_link_libraries(cablefit_fit PUBLIC cablefit_fit_record cablefit_experimen
 # after (docs/performance.md).
 cablefit_cold_sources(fit_output.cc fit_json.cc fitted_coefficients.cc experiment.cc history_csv.cc parameter_layout.cc
                       identifiability_check.cc multi_start.cc profile_likelihood.cc bootstrap.cc steady_state_check.cc)
+cablefit_sanitized_at_O0(fit_json.cc fitted_coefficients.cc)  # cablefit_fit_record's

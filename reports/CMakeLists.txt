@@ -23,3 +23,6 @@ target_link_libraries(cablefit_reports PUBLIC cablefit_metrics cablefit_figures 
   PRIVATE nlohmann_json::nlohmann_json)
 cablefit_cold_sources(report.cc report_json.cc report_overview.cc verdict.cc svg_compact.cc handbook.cc handbook_comparison.cc metrics.cc
                       extrema.cc uniform_signal.cc record_gaps.cc figures.cc reynolds.cc)
+# Not the metrics, the verdicts' Monte Carlo and the SVG rewriting: loops over whole
+# histories, which ran 1.6-2.8 times slower sanitized at -O0 (Settling tests 1.4 -> 3.9 s).
+cablefit_sanitized_at_O0(report.cc report_json.cc report_overview.cc handbook.cc handbook_comparison.cc figures.cc reynolds.cc)

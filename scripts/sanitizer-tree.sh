@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Configures the one sanitizer tree, build-asan/ (clang, -O1 -g1, AddressSanitizer and
+# Configures the one sanitizer tree, build-asan/ (clang, -O1 -g1 for the kernel and the
+# readers, -O0 for the cold sources and the tests, docs/reliability.md; AddressSanitizer and
 # UndefinedBehaviorSanitizer everywhere, libFuzzer coverage on the input readers): it
 # serves both the fast tests (scripts/test.sh, stage 2) and the fuzz targets
 # (scripts/fuzz.sh), so neither compiles the sources a second time. The slow fits, the

@@ -4,7 +4,7 @@
 #   1. Release build in build/, the whole test suite (the campaign test on a single-node
 #      Slurm, tests/campaign_slurm_test.sh, runs beside the sanitizer build);
 #   2. the library, command line and fast tests again under AddressSanitizer and
-#      UndefinedBehaviorSanitizer in build-asan/ (clang -O1, scripts/sanitizer-tree.sh; the
+#      UndefinedBehaviorSanitizer in build-asan/ (clang, -O1 and -O0, scripts/sanitizer-tree.sh; the
 #      slow fits and the browser test are left out there, CABLEFIT_SLOW_TESTS=OFF, and so
 #      are the NUMERIC test groups; the kernel's sources leave out five UBSan checks that
 #      ASan covers, CMakeLists.txt says which and why);

@@ -24,13 +24,16 @@ endif()
 # the tree's level. In Release the test files compile at -O1 (a quarter less build time
 # than -O3), the NUMERIC ones too: measured at -O3 and -O1, jet_test compiled in 17.9 and
 # 13.2 s and ran in 1.02 and 1.22 s, dynamics_test 9.4 and 6.9 s and 1.85 s both (its
-# heavy numerics run in the libraries). The sanitizer tree
-# compiles everything at its -O1: test files at -O0 would also provide the -O0 copies of
-# the Eigen and Jet inline functions they share with the kernel, and the linker keeps the
-# first copy it meets, the test's, so the kernel ran partly at -O0 speed (a fit test 13 ->
-# 24 s, docs/performance.md).
+# heavy numerics run in the libraries); GCC at -O0 saves little more (fit_unit_test 13.1
+# -> 11.7 s). In the sanitizer tree they compile at -O0, which halves clang's time there
+# (binary_test 24.4 -> 10.9 s, reports_test 23.0 -> 9.6 s: the optimiser and code
+# generation of instrumented gtest bodies), except the groups marked OPTIMISED, which
+# instantiate the integrators on their own systems. The -O0 objects would lend the kernel
+# their -O0 copies of the inline functions they share with it (a fit test 13 -> 24 s,
+# docs/performance.md): each group loads its kernel libraries first
+# (cablefit_kernel_copies_first, ../CMakeLists.txt).
 if(CABLEFIT_SANITIZE)
-  set(CABLEFIT_TEST_OPT "")
+  set(CABLEFIT_TEST_OPT -O0)
 else()
   set(CABLEFIT_TEST_OPT -O1)
 endif()
@@ -51,9 +54,9 @@ target_compile_options(cablefit_test_support PRIVATE -O1)
 # (fits that take seconds in Release, minutes under the sanitizers) NAME_slow, so that
 # `ctest -LE slow` leaves it out.
 #
-# cablefit_test_group(NAME FILES f... [LIBS l...] [SLOW] [NUMERIC] [COST c] [DEPENDS t...])
+# cablefit_test_group(NAME FILES f... [LIBS l...] [SLOW] [NUMERIC] [OPTIMISED] [COST c] [DEPENDS t...])
 function(cablefit_test_group name)
-  cmake_parse_arguments(G "SLOW;NUMERIC" "COST" "FILES;LIBS;DEPENDS" ${ARGN})
+  cmake_parse_arguments(G "SLOW;NUMERIC;OPTIMISED" "COST" "FILES;LIBS;DEPENDS" ${ARGN})
   set(label ${name})
   if(G_NUMERIC AND CABLEFIT_SANITIZE)
     return()
@@ -67,8 +70,15 @@ function(cablefit_test_group name)
   list(TRANSFORM G_FILES APPEND .cc)
   add_executable(${name} ${G_FILES})
   set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${CABLEFIT_TEST_UNITY_BATCH})
-  target_compile_options(${name} PRIVATE ${CABLEFIT_TEST_OPT})
   target_link_libraries(${name} PRIVATE cablefit_sim cablefit_test_support GTest::gtest_main ${G_LIBS})
+  if(NOT (CABLEFIT_SANITIZE AND G_OPTIMISED))  # OPTIMISED: the sanitizer tree's own -O1
+    target_compile_options(${name} PRIVATE ${CABLEFIT_TEST_OPT})
+  endif()
+  set(kernel cablefit_sim)
+  if(cablefit_fit IN_LIST G_LIBS)
+    list(APPEND kernel cablefit_fit)
+  endif()
+  cablefit_kernel_copies_first(${name} ${kernel})
   target_compile_definitions(${name} PRIVATE ${CABLEFIT_TEST_DEFINES})
   if(G_DEPENDS)
     add_dependencies(${name} ${G_DEPENDS})
@@ -84,7 +94,7 @@ endfunction()
 # The discretisation, statics, spectral elements (K = 1 against the replaced kernel), the
 # state layout, the anchored end, small-amplitude modes.
 cablefit_test_group(kernel_test FILES collocation_test statics_test sem_test modes_test seabed_test)
-cablefit_test_group(integrators_test FILES integrators_test integrator_limits_test LIBS Ceres::ceres)
+cablefit_test_group(integrators_test FILES integrators_test integrator_limits_test LIBS Ceres::ceres OPTIMISED)
 # The integrators on the cable model: kernel code, with the kernel's sanitizer checks (../CMakeLists.txt).
 target_compile_options(integrators_test PRIVATE ${CABLEFIT_NUMERIC_SANITIZE_OPTIONS})
 # The two that instantiate the kernel and the integrators on their own scalars (NUMERIC:
