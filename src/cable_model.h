@@ -140,6 +140,7 @@ class CableModel {
   StateLayout layout_;
   std::vector<NodeLocal> local_;
   mutable CableWorkspace<T> ws_;
+  mutable std::vector<Vec2> frequency_positions_;  // MaxFrequency's scratch
 };
 
 // Compiled once, in src/cable_model.cc.

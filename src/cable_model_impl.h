@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 #include <unsupported/Eigen/AutoDiff>
@@ -26,6 +27,7 @@ CableModel<T>::CableModel(const CableSystem& system, const Coefficients<T>& coef
       stretched_speed_(system.speed_reference == LengthReference::kStretched),
       layout_(mesh.n, system.end0 == EndKind::kSphere, stretched_speed_) {
   ws_.Resize(mesh_.num_nodes(), mesh_.elements * mesh_.points_per_element());
+  frequency_positions_.resize(mesh_.num_nodes());
   // Per node: its element and local point (the first element that holds it), and at an
   // interface the two elements' shares of the lumped weight.
   const int p = mesh_.degree, points = p + 1;
@@ -100,29 +102,35 @@ double CableModel<T>::MaxFrequency(double t, const T* y) const {
   const double ma = ValueOf(c_.Cm) * sys_.rho * sys_.a_added_mass;
   const double steep = std::sin(kContactAngle), flat = std::cos(kContactAngle);
   double inverse_mass_y = bed ? steep * steep / sys_.m + flat * flat / (sys_.m + ma) : 0.0;
-  // Law L's stiffness is EA at every stretch: then only the floor's nodes need q.
+  // Law L's stiffness is EA at every stretch: then only the floor's nodes need q. Law P's,
+  // EA/e^2, is largest at the smallest stretch: the loop keeps the smallest |D P|^2 and
+  // takes one root after it.
   const bool stretch_dependent = sys_.options.law == ConstitutiveLaw::kPaper;
   double k_max = stretch_dependent ? 0.0 : AxialStiffness(1.0, ValueOf(c_.EA), sys_.options.law);
+  double q2_min = std::numeric_limits<double>::infinity();
+  // The node positions once (the prescribed top, an anchor, the state's), not once per
+  // entry of D: this estimate, made every step, was a tenth of the nylon reel-in's
+  // integration time.
+  std::vector<Vec2>& pos = frequency_positions_;
+  for (int j = 0; j < mesh_.n; ++j) pos[j] = NodePositionValue(j, y);
+  pos[mesh_.n] = u;
   for (int el = 0; el < mesh_.elements; ++el) {
     const double* d = mesh_.d[el].data();
+    const Vec2* element_pos = pos.data() + mesh_.Node(el, 0);
     for (int i = 0; i < points; ++i) {
       const int node = mesh_.Node(el, i);
-      const bool near_floor = bed && node != mesh_.n && layout_.HasState(node) &&
-                              NodePositionValue(node, y)[1] <= contact_above;
+      const bool near_floor = bed && node != mesh_.n && layout_.HasState(node) && pos[node][1] <= contact_above;
       if (!stretch_dependent && !near_floor) continue;
       double qx = 0, qy = 0;
       for (int m = 0; m < points; ++m) {
-        const int j = mesh_.Node(el, m);
-        const Vec2 pos = j == mesh_.n ? u : NodePositionValue(j, y);
-        qx += d[i * points + m] * pos[0];
-        qy += d[i * points + m] * pos[1];
+        qx += d[i * points + m] * element_pos[m][0];
+        qy += d[i * points + m] * element_pos[m][1];
       }
-      const double q = std::hypot(qx, qy);
-      const double e = std::max(q / lambda, floor);
-      k_max = std::max(k_max, AxialStiffness(e, ValueOf(c_.EA), sys_.options.law));
+      const double q2 = qx * qx + qy * qy;
+      q2_min = std::min(q2_min, q2);
       if (!near_floor) continue;
+      const double q = std::sqrt(q2);
       const int j = node;
-      const Vec2 pos = NodePositionValue(j, y);
       if (j == 0 || !(q > 1e-8)) {  // the sphere, or no tangent: m alone bounds it
         inverse_mass_y = std::max(inverse_mass_y, 1.0 / sys_.m);
         continue;
@@ -130,10 +138,12 @@ double CableModel<T>::MaxFrequency(double t, const T* y) const {
       const double tx = qx / q, ty = qy / q;
       const double s_m = sys_.thinning == Thinning::kPoisson ? 1.0 : q / lambda;
       const double rise = lambda * mesh_.weight[j] * (q / lambda) * ty;
-      const double phi = SubmergedFraction(sys_, pos[1], std::sqrt(sys_.d0 * sys_.d0 + rise * rise));
+      const double phi = SubmergedFraction(sys_, pos[j][1], std::sqrt(sys_.d0 * sys_.d0 + rise * rise));
       inverse_mass_y = std::max(inverse_mass_y, ty * ty / sys_.m + tx * tx / (sys_.m + ma * s_m * phi));
     }
   }
+  if (stretch_dependent && q2_min < std::numeric_limits<double>::infinity())
+    k_max = AxialStiffness(std::max(std::sqrt(q2_min) / lambda, floor), ValueOf(c_.EA), sys_.options.law);
   const bool calibrated = mesh_.elements == 1 && sys_.end0 == EndKind::kSphere;
   const double wavenumber = calibrated ? 1.2 / (mesh_.reference.sigma[1] * lambda) : mesh_.held_ends_wavenumber / lambda;
   const double c = std::sqrt(k_max / sys_.m);

@@ -11,6 +11,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -29,6 +30,23 @@ namespace cablefit {
 namespace provenance_test {
 
 namespace fs = std::filesystem;
+
+// Every output's created_utc. Reference: the C library's gmtime_r and strftime of the same
+// clock, read before and after (the two differ only if a second turns between them).
+TEST(UtcTimestampTest, IsTheCLibrarysUtcTime) {
+  const auto utc = [](std::time_t t) {
+    std::tm tm{};
+    gmtime_r(&t, &tm);
+    char buffer[32];
+    std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    return std::string(buffer);
+  };
+  const std::string before = utc(std::time(nullptr));
+  const std::string stamp = UtcTimestamp();
+  const std::string after = utc(std::time(nullptr));
+  EXPECT_TRUE(stamp == before || stamp == after) << stamp << " against " << before << " / " << after;
+  EXPECT_EQ(stamp.size(), 20u);
+}
 using nlohmann::json;
 using testing_support::ProcessResult;
 using testing_support::ReadWholeFile;
