@@ -95,6 +95,22 @@ function(cablefit_kernel_copies_first target)
   endforeach()
   target_link_options(${target} PRIVATE "LINKER:--whole-archive" ${archives} "LINKER:--no-whole-archive")
 endfunction()
+# One translation unit for a library's sources that share its own compile options: each
+# file is mostly the parse and instantiation of the same Eigen, Ceres and project headers,
+# which a unity source does once (by hand, GCC Release: fit/'s eleven such files 26.7 ->
+# 8.2 s, src/'s eight 40.3 -> 25.0 s; docs/performance.md). Only the files named, and
+# never one with per-source options (the cold and numeric sources above), so that no file
+# compiles with other options than its own. CABLEFIT_LIBRARY_UNITY=OFF compiles them one
+# by one (a check that each includes what it uses).
+option(CABLEFIT_LIBRARY_UNITY "Compile the libraries' plain sources as unity translation units" ON)
+function(cablefit_unity_group target group)
+  if(NOT CABLEFIT_LIBRARY_UNITY)
+    return()
+  endif()
+  set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
+  set_source_files_properties(${ARGN} DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR} TARGET_DIRECTORY ${target}
+                              PROPERTIES UNITY_GROUP ${group})
+endfunction()
 if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   # The sources silence GCC-only warnings (-Wstringop-truncation) that Clang does not know.
   add_compile_options(-Wno-unknown-warning-option)

@@ -19,6 +19,10 @@ add_library(cablefit_fit active_set.cc chi_square.cc cost_roughness.cc experimen
             numeric_experiment_cost.cc parameter_layout.cc sigma_estimate.cc steady_state_check.cc student_t.cc time_shift_scan.cc
             uncertainty.cc)
 cablefit_numeric_sources(experiment_cost.cc uncertainty.cc)
+# The fit's plain sources in one unit; not the Jet passes (experiment_cost.cc,
+# uncertainty.cc: numeric, and a third of the library's compile time on their own).
+cablefit_unity_group(cablefit_fit fit active_set.cc chi_square.cc cost_roughness.cc fit.cc fit_problem.cc goodness_of_fit.cc
+                     local_solve.cc numeric_experiment_cost.cc sigma_estimate.cc student_t.cc time_shift_scan.cc)
 target_include_directories(cablefit_fit PUBLIC ${CABLEFIT_SOURCE_DIR})
 target_link_libraries(cablefit_fit PUBLIC cablefit_fit_record cablefit_experiment cablefit_sim Ceres::ceres PRIVATE cablefit_toml nlohmann_json::nlohmann_json)
 # Off the hot path too (the simulations and their Jets are in experiment_cost.cc and src/):

@@ -43,6 +43,13 @@ add_library(cablefit_sim
   summary.cc
 )
 cablefit_numeric_sources(cable_model.cc model_sampler.cc simulation.cc statics.cc initial_state.cc spectral_mesh.cc)
+# The simulator's sources in one unit, but for the kernel's own (cable_model.cc, compiled
+# as it always was: its timing is sensitive to its code's layout). In the sanitizer tree
+# most of them carry the numeric options, so there the rest stay apart too.
+if(NOT CABLEFIT_SANITIZE)
+  cablefit_unity_group(cablefit_sim simulator collocation.cc model_sampler.cc spectral_mesh.cc schedules.cc cable_system.cc
+                       simulation.cc statics.cc initial_state.cc)
+endif()
 target_include_directories(cablefit_sim PUBLIC ${CABLEFIT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 add_dependencies(cablefit_sim cablefit_version)  # src/version.h, refreshed every build
 target_link_libraries(cablefit_sim PUBLIC cablefit_case PRIVATE Threads::Threads)
