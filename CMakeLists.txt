@@ -58,7 +58,9 @@ endfunction()
 # Sources off the numerical hot path (reading and writing files, the command line, the
 # report, campaigns) compile at -O1 in an optimised tree: 40% less compile time than -O3
 # (campaign_merge.cc 13.0 -> 7.7 s, cablefit_main.cc 9.6 -> 6.1 s), and nothing measured
-# runs in them (docs/performance.md). The sanitizer tree is at -O1 throughout.
+# runs in them (docs/performance.md). For files in a target with hot ones; a target
+# that is cold as a whole says so with cablefit_cold_target (below). In the sanitizer
+# tree these files stay at its -O1.
 function(cablefit_cold_sources)
   if(NOT CABLEFIT_SANITIZE AND CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
     set_source_files_properties(${ARGN} DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR} PROPERTIES COMPILE_OPTIONS -O1)
@@ -67,18 +69,6 @@ endfunction()
 # The libraries that hold the numerical kernel and its hot paths (the simulator, the fit's
 # cost functions and Jet passes).
 set(CABLEFIT_KERNEL_LIBRARIES cablefit_sim cablefit_fit)
-# In the sanitizer tree, cold sources outside CABLEFIT_KERNEL_LIBRARIES (the command line,
-# the report, campaigns, fit.json; not the fuzzed readers, whose executions a second
-# matter) compile at -O0: half of clang's -O1 time with the sanitizers (campaign_merge.cc
-# 13.5 -> 6.3 s, cablefit_main.cc 11.6 -> 5.0 s), and -O0 is ASan's most thorough level.
-# An -O0 object carries -O0 copies of the Eigen and standard-library inline functions it
-# shares with the kernel, and the linker keeps the first copy it meets: every executable
-# that has such objects loads its kernel libraries first (cablefit_kernel_copies_first).
-function(cablefit_sanitized_at_O0)
-  if(CABLEFIT_SANITIZE)
-    set_source_files_properties(${ARGN} DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR} PROPERTIES COMPILE_OPTIONS -O0)
-  endif()
-endfunction()
 # Loads the named kernel libraries whole ahead of the target's own objects (the link flags
 # precede the objects on the link line), so that their -O1 copies of shared inline
 # functions are the ones kept (above). A no-op outside the sanitizer tree.
@@ -110,6 +100,37 @@ function(cablefit_unity_group target group)
   set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
   set_source_files_properties(${ARGN} DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR} TARGET_DIRECTORY ${target}
                               PROPERTIES UNITY_GROUP ${group})
+endfunction()
+# A library or executable off the hot path as a whole (the command line, the report,
+# campaigns, fit.json, the experiment readers): cablefit_cold_sources's -O1 set on the
+# target, so that its files share one unity translation unit. In the sanitizer tree it
+# compiles at -O0 instead, half of clang's -O1 time with the sanitizers (campaign_merge.cc
+# 13.5 -> 6.3 s, cablefit_main.cc 11.6 -> 5.0 s) and ASan's most thorough level, unless
+# SANITIZED_O1: the fuzzed readers, whose executions a second matter, and loops over whole
+# histories (the metrics, 1.6-2.8 times slower at -O0). An -O0 object carries -O0 copies of
+# the Eigen and standard-library inline functions it shares with the kernel, and the
+# linker keeps the first copy it meets: every executable with such objects loads its
+# kernel libraries first (cablefit_kernel_copies_first). A file of the target that sets
+# its own options (below, in its directory) compiles apart with them.
+function(cablefit_cold_target target)
+  cmake_parse_arguments(C "SANITIZED_O1" "" "" ${ARGN})
+  if(CABLEFIT_SANITIZE)
+    if(NOT C_SANITIZED_O1)
+      target_compile_options(${target} PRIVATE -O0)
+    endif()
+  elseif(CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
+    target_compile_options(${target} PRIVATE -O1)
+  endif()
+  if(CABLEFIT_LIBRARY_UNITY)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE BATCH UNITY_BUILD_BATCH_SIZE 0)
+  endif()
+endfunction()
+# In the sanitizer tree, files of an -O0 cold target that loop over whole histories, at
+# the tree's -O1 (see cablefit_cold_target).
+function(cablefit_sanitized_at_O1)
+  if(CABLEFIT_SANITIZE)
+    set_source_files_properties(${ARGN} DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR} PROPERTIES COMPILE_OPTIONS -O1)
+  endif()
 endfunction()
 if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   # The sources silence GCC-only warnings (-Wstringop-truncation) that Clang does not know.

@@ -27,7 +27,5 @@ endif()
 add_dependencies(cablefit cablefit-analysis)
 cablefit_kernel_copies_first(cablefit-analysis cablefit_sim cablefit_fit)
 cablefit_kernel_copies_first(cablefit cablefit_sim)
-cablefit_cold_sources(cablefit_main.cc command_line.cc campaign_command.cc check_command.cc coefficient_selection.cc init_command.cc
-                      fit_command.cc report_command.cc report_builder.cc)
-cablefit_sanitized_at_O0(cablefit_main.cc command_line.cc campaign_command.cc check_command.cc coefficient_selection.cc
-                         init_command.cc fit_command.cc report_command.cc report_builder.cc)
+cablefit_cold_target(cablefit_cli)
+cablefit_cold_target(cablefit-analysis)

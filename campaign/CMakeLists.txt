@@ -5,5 +5,4 @@
 add_library(cablefit_campaign campaign_spec.cc campaign_plan.cc campaign_task.cc campaign_merge.cc)
 target_include_directories(cablefit_campaign PUBLIC ${CABLEFIT_SOURCE_DIR})
 target_link_libraries(cablefit_campaign PUBLIC cablefit_fit cablefit_sim PRIVATE cablefit_figures cablefit_toml nlohmann_json::nlohmann_json)
-cablefit_cold_sources(campaign_spec.cc campaign_plan.cc campaign_task.cc campaign_merge.cc)
-cablefit_sanitized_at_O0(campaign_spec.cc campaign_plan.cc campaign_task.cc campaign_merge.cc)
+cablefit_cold_target(cablefit_campaign)

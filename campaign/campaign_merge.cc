@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fit/bootstrap.h"
+#include "fit/json_number.h"
 #include "fit/parameter_layout.h"
 #include "reports/figures.h"
 #include "src/atomic_file.h"
@@ -25,7 +26,6 @@ namespace fs = std::filesystem;
 using json = nlohmann::json;
 
 double Value(const json& j) { return j.is_number() ? j.get<double>() : kNotGiven; }
-json Number(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 std::string Text(double x) { return std::isfinite(x) ? FormatDouble(x) : ""; }  // exact: the CSV's
 // For people (the report): 6 significant digits, "-" for none.
 std::string Shown(double x) { return std::isfinite(x) ? FormatNumber(x, 6) : std::string("-"); }
@@ -242,9 +242,9 @@ MergeSummary Merge(const std::string& dir) {
       json summary_json = {{"replicates", replicates[name].size()}, {"converged", converged}, {"std_error", json::array()},
                            {"ci95_low", json::array()}, {"ci95_high", json::array()}};
       for (size_t i = 0; i < parameter_names.size(); ++i) {
-        summary_json["std_error"].push_back(Number(b.std_error[i]));
-        summary_json["ci95_low"].push_back(Number(b.ci95_low[i]));
-        summary_json["ci95_high"].push_back(Number(b.ci95_high[i]));
+        summary_json["std_error"].push_back(JsonNumber(b.std_error[i]));
+        summary_json["ci95_low"].push_back(JsonNumber(b.ci95_low[i]));
+        summary_json["ci95_high"].push_back(JsonNumber(b.ci95_high[i]));
         if (layout.parameters[i].free)
           rows.push_back({0, "bootstrap." + name, "bootstrap_summary", name, parameter_names[i], kNotGiven,
                           kNotGiven, b.std_error[i], b.ci95_low[i], b.ci95_high[i], units[i]});
@@ -285,9 +285,9 @@ MergeSummary Merge(const std::string& dir) {
       for (size_t i = 0; i < x.size(); ++i) elasticity.push_back(y[i] != 0.0 ? x[i] / y[i] * slope[i] : kNotGiven);
       json s = {{"unit", unit}, {"value", json::array()}, {"derivative", json::array()}, {"elasticity", json::array()}};
       for (size_t i = 0; i < x.size(); ++i) {
-        s["value"].push_back(Number(y[i]));
-        s["derivative"].push_back(Number(slope[i]));
-        s["elasticity"].push_back(Number(elasticity[i]));
+        s["value"].push_back(JsonNumber(y[i]));
+        s["derivative"].push_back(JsonNumber(slope[i]));
+        s["elasticity"].push_back(JsonNumber(elasticity[i]));
       }
       entry["summaries"][item] = s;
       datasets.push_back({g + item + "/value", {y.size()}, y, {}, unit, item});

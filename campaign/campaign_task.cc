@@ -22,6 +22,7 @@
 #include "fit/fit_json.h"
 #include "fit/fit_output.h"
 #include "fit/fitted_coefficients.h"
+#include "fit/json_number.h"
 #include "fit/parameter_layout.h"
 #include "fit/sigma_estimate.h"
 #include "fit/time_shift_scan.h"
@@ -109,17 +110,16 @@ FitSettings SettingsOf(const CampaignSpec& spec, const CampaignFit& f, const std
   return settings;
 }
 
-json Number(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
 json FitResultJson(const FitResult& r) {
   json parameters = json::array();
   for (const FittedParameter& p : r.parameters)
     parameters.push_back({{"name", p.name}, {"coefficient", p.coefficient}, {"unit", p.unit}, {"free", p.free},
-                          {"identifiable", p.identifiable}, {"value", Number(p.value)},
-                          {"std_error", Number(p.std_error)}, {"ci95_low", Number(p.ci95_low)},
-                          {"ci95_high", Number(p.ci95_high)},
-                          {"std_error_autocorrelated", Number(p.std_error_autocorrelated)}});
-  return {{"converged", r.converged}, {"interrupted", r.interrupted}, {"final_cost", Number(r.final_cost)},
+                          {"identifiable", p.identifiable}, {"value", JsonNumber(p.value)},
+                          {"std_error", JsonNumber(p.std_error)}, {"ci95_low", JsonNumber(p.ci95_low)},
+                          {"ci95_high", JsonNumber(p.ci95_high)},
+                          {"std_error_autocorrelated", JsonNumber(p.std_error_autocorrelated)}});
+  return {{"converged", r.converged}, {"interrupted", r.interrupted}, {"final_cost", JsonNumber(r.final_cost)},
           {"iterations", r.iterations}, {"distinct_minima", r.minima.size()}, {"parameters", parameters},
           {"warnings", r.warnings}};
 }
@@ -147,9 +147,9 @@ std::vector<std::vector<double>> ModelValuesAt(const Experiment& experiment, con
 
 json StartOutcomeJson(const StartOutcome& o) {
   json values = json::array();
-  for (double v : o.values) values.push_back(Number(v));
+  for (double v : o.values) values.push_back(JsonNumber(v));
   return {{"failure", o.failure}, {"converged", o.converged}, {"iterations", o.iterations},
-          {"negative_log_likelihood", Number(o.negative_log_likelihood)}, {"values", values}};
+          {"negative_log_likelihood", JsonNumber(o.negative_log_likelihood)}, {"values", values}};
 }
 
 // A start task's outcome back (a non-finite L, written as null, is +inf).
@@ -259,7 +259,7 @@ json RunBootstrapTask(const CampaignSpec& spec, const CampaignTask& task, const 
   for (size_t i = 0; i < layout.parameters.size(); ++i) {
     names.push_back(layout.parameters[i].Name());
     free.push_back(layout.parameters[i].free);
-    fitted_values.push_back(fitted.empty() ? json(nullptr) : Number(fitted[i]));
+    fitted_values.push_back(fitted.empty() ? json(nullptr) : JsonNumber(fitted[i]));
   }
   return {{"fit", task.fit}, {"replicate", task.index}, {"converged", !fitted.empty()}, {"parameters", names},
           {"free", free}, {"values", fitted_values}};
@@ -306,9 +306,9 @@ json RunPredictTask(const CampaignSpec& spec, const CampaignTask& task, const Fi
     }
     const double rms = std::sqrt(ss / static_cast<double>(history.value.size()));
     histories.push_back({{"label", history.label}, {"unit", SiUnit(history.quantity)}, {"samples", history.value.size()},
-                         {"rms_error", Number(rms)}, {"max_abs_error", Number(largest)},
-                         {"rms_over_sigma", Number(IsGiven(history.sigma) ? rms / history.sigma : kNotGiven)},
-                         {"time_shift_s", Number(blocks[kNumCoefficients + clocks[h]])}});
+                         {"rms_error", JsonNumber(rms)}, {"max_abs_error", JsonNumber(largest)},
+                         {"rms_over_sigma", JsonNumber(IsGiven(history.sigma) ? rms / history.sigma : kNotGiven)},
+                         {"time_shift_s", JsonNumber(blocks[kNumCoefficients + clocks[h]])}});
   }
   return {{"fit", task.fit}, {"experiment", experiment.name}, {"coefficients_applied", applied},
           {"histories", histories}};
@@ -328,14 +328,14 @@ json RunSweepTask(const CampaignSpec& spec, const CampaignTask& task) {
   auto last = [](const std::vector<double>& v) { return v.empty() ? kNotGiven : v.back(); };
   // Each summary as [name, value, unit], in a fixed order (the merged table's rows).
   const json summary = json::array({
-      {"top_tension_max", Number(largest(r.top_tension_N)), "N"},
-      {"top_tension_min", Number(smallest(r.top_tension_N)), "N"},
-      {"top_tension_final", Number(last(r.top_tension_N)), "N"},
-      {"min_tension_min", Number(smallest(r.min_tension_N)), "N"},
-      {"end_x_final", Number(last(r.sphere_x_m)), "m"},
-      {"end_y_final", Number(last(r.sphere_y_m)), "m"},
-      {"stretched_length_final", Number(last(r.stretched_length_m)), "m"},
-      {"slack_time", Number(r.slack_time_s), "s"},
+      {"top_tension_max", JsonNumber(largest(r.top_tension_N)), "N"},
+      {"top_tension_min", JsonNumber(smallest(r.top_tension_N)), "N"},
+      {"top_tension_final", JsonNumber(last(r.top_tension_N)), "N"},
+      {"min_tension_min", JsonNumber(smallest(r.min_tension_N)), "N"},
+      {"end_x_final", JsonNumber(last(r.sphere_x_m)), "m"},
+      {"end_y_final", JsonNumber(last(r.sphere_y_m)), "m"},
+      {"stretched_length_final", JsonNumber(last(r.stretched_length_m)), "m"},
+      {"slack_time", JsonNumber(r.slack_time_s), "s"},
   });
   return {{"key", sweep->key}, {"value", value}, {"summary", summary}, {"warnings", r.warnings}};
 }

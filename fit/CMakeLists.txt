@@ -30,6 +30,7 @@ target_link_libraries(cablefit_fit PUBLIC cablefit_fit_record cablefit_experimen
 # starts, profiles, bootstrap resampling, the identifiability check): 40% less compile
 # time at -O1, and the buoy's fit with 4 starts and 40 replicates took 12.56 s before and
 # after (docs/performance.md).
-cablefit_cold_sources(fit_output.cc fit_json.cc fitted_coefficients.cc experiment.cc history_csv.cc parameter_layout.cc
-                      identifiability_check.cc multi_start.cc profile_likelihood.cc bootstrap.cc steady_state_check.cc)
-cablefit_sanitized_at_O0(fit_json.cc fitted_coefficients.cc)  # cablefit_fit_record's
+cablefit_cold_sources(fit_output.cc parameter_layout.cc identifiability_check.cc multi_start.cc profile_likelihood.cc bootstrap.cc
+                      steady_state_check.cc)
+cablefit_cold_target(cablefit_experiment SANITIZED_O1)
+cablefit_cold_target(cablefit_fit_record)

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <system_error>
 
+#include "fit/json_number.h"
 #include "src/model_sampler.h"
 #include "src/atomic_file.h"
 #include "src/error.h"
@@ -27,7 +28,6 @@ namespace {
 
 using nlohmann::json;
 
-json Number(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
 std::string AbsolutePath(const std::string& path) {
   std::error_code ec;
@@ -73,11 +73,11 @@ std::vector<InputFile> InputFiles(const Experiment& e) {
 // A history's chi-square test (null numbers where it was not tested: an estimated sigma).
 json GoodnessJson(const HistoryGoodness& g) {
   return {{"tested", g.tested},
-          {"chi_square", Number(g.chi_square)},
-          {"dof", Number(g.dof)},
-          {"lower_tail", Number(g.lower_tail)},
-          {"upper_tail", Number(g.upper_tail)},
-          {"lag1_autocorrelation", Number(g.lag1_autocorrelation)}};
+          {"chi_square", JsonNumber(g.chi_square)},
+          {"dof", JsonNumber(g.dof)},
+          {"lower_tail", JsonNumber(g.lower_tail)},
+          {"upper_tail", JsonNumber(g.upper_tail)},
+          {"lag1_autocorrelation", JsonNumber(g.lag1_autocorrelation)}};
 }
 
 std::string FitJson(const FitResult& r, const std::vector<Experiment>& experiments, const std::string& command_line,
@@ -100,14 +100,14 @@ std::string FitJson(const FitResult& r, const std::vector<Experiment>& experimen
                           {"identifiable", p.identifiable},
                           {"start", p.start},
                           {"value", p.value},
-                          {"std_error", Number(p.std_error)},
-                          {"ci95", {Number(p.ci95_low), Number(p.ci95_high)}},
-                          {"std_error_autocorrelated", Number(p.std_error_autocorrelated)},
-                          {"ci95_autocorrelated", {Number(p.ci95_autocorrelated_low), Number(p.ci95_autocorrelated_high)}},
-                          {"ci95_profile", {Number(p.ci95_profile_low), Number(p.ci95_profile_high)}},
-                          {"std_error_bootstrap", Number(p.std_error_bootstrap)},
-                          {"ci95_bootstrap", {Number(p.ci95_bootstrap_low), Number(p.ci95_bootstrap_high)}},
-                          {"bounds", {Number(p.lower), Number(p.upper)}}});
+                          {"std_error", JsonNumber(p.std_error)},
+                          {"ci95", {JsonNumber(p.ci95_low), JsonNumber(p.ci95_high)}},
+                          {"std_error_autocorrelated", JsonNumber(p.std_error_autocorrelated)},
+                          {"ci95_autocorrelated", {JsonNumber(p.ci95_autocorrelated_low), JsonNumber(p.ci95_autocorrelated_high)}},
+                          {"ci95_profile", {JsonNumber(p.ci95_profile_low), JsonNumber(p.ci95_profile_high)}},
+                          {"std_error_bootstrap", JsonNumber(p.std_error_bootstrap)},
+                          {"ci95_bootstrap", {JsonNumber(p.ci95_bootstrap_low), JsonNumber(p.ci95_bootstrap_high)}},
+                          {"bounds", {JsonNumber(p.lower), JsonNumber(p.upper)}}});
   }
   doc["parameters"] = parameters;
   json names = json::array();
@@ -115,23 +115,23 @@ std::string FitJson(const FitResult& r, const std::vector<Experiment>& experimen
   json matrix = json::array();
   for (int a = 0; a < r.correlation.rows(); ++a) {
     json row = json::array();
-    for (int b = 0; b < r.correlation.cols(); ++b) row.push_back(Number(r.correlation(a, b)));
+    for (int b = 0; b < r.correlation.cols(); ++b) row.push_back(JsonNumber(r.correlation(a, b)));
     matrix.push_back(row);
   }
   doc["correlation"] = {{"parameters", names}, {"matrix", matrix}};
   // How ci95 was formed: value +- factor * std_error.
   doc["interval"] = {{"level", 0.95},
                      {"distribution", IsGiven(r.interval_dof) ? "student_t" : "normal"},
-                     {"dof", Number(r.interval_dof)},
+                     {"dof", JsonNumber(r.interval_dof)},
                      {"factor", r.interval_factor}};
   // The residuals against the stated noise (fit/goodness_of_fit.h); `passed`: no warning.
   doc["goodness_of_fit"] = {{"samples", r.goodness.samples},
                             {"free_parameters", r.goodness.free_parameters},
                             {"tested_histories", r.goodness.tested_histories},
-                            {"chi_square", Number(r.goodness.chi_square)},
-                            {"dof", Number(r.goodness.dof)},
-                            {"lower_tail", Number(r.goodness.lower_tail)},
-                            {"upper_tail", Number(r.goodness.upper_tail)},
+                            {"chi_square", JsonNumber(r.goodness.chi_square)},
+                            {"dof", JsonNumber(r.goodness.dof)},
+                            {"lower_tail", JsonNumber(r.goodness.lower_tail)},
+                            {"upper_tail", JsonNumber(r.goodness.upper_tail)},
                             {"tail_threshold", kGoodnessTail},
                             {"autocorrelation_threshold", kStrongAutocorrelation},
                             {"passed", r.goodness.Passed()}};
@@ -144,17 +144,17 @@ std::string FitJson(const FitResult& r, const std::vector<Experiment>& experimen
                      {"points", scan.points},
                      {"start_s", scan.start_s},
                      {"best_s", scan.best_s},
-                     {"start_cost", Number(scan.start_cost)},
-                     {"best_cost", Number(scan.best_cost)}});
+                     {"start_cost", JsonNumber(scan.start_cost)},
+                     {"best_cost", JsonNumber(scan.best_cost)}});
   doc["time_shift_scans"] = scans;
   // The starts and the distinct minima they reached, the best (the result) first
   // (fit/multi_start.h); each minimum's values by parameter name.
   json minima = json::array();
   for (const LocalMinimum& m : r.minima) {
     json values = json::object();
-    for (size_t i = 0; i < m.values.size() && i < r.parameters.size(); ++i) values[r.parameters[i].name] = Number(m.values[i]);
-    minima.push_back({{"negative_log_likelihood", Number(m.negative_log_likelihood)},
-                      {"delta_chi_square", Number(2 * (m.negative_log_likelihood - r.minima.front().negative_log_likelihood))},
+    for (size_t i = 0; i < m.values.size() && i < r.parameters.size(); ++i) values[r.parameters[i].name] = JsonNumber(m.values[i]);
+    minima.push_back({{"negative_log_likelihood", JsonNumber(m.negative_log_likelihood)},
+                      {"delta_chi_square", JsonNumber(2 * (m.negative_log_likelihood - r.minima.front().negative_log_likelihood))},
                       {"starts", m.starts},
                       {"converged", m.converged},
                       {"values", values}});
@@ -167,7 +167,7 @@ std::string FitJson(const FitResult& r, const std::vector<Experiment>& experimen
   doc["solver"] = {{"initial_cost", r.initial_cost}, {"final_cost", r.final_cost},
                    {"iterations", r.iterations},     {"termination", r.termination},
                    {"converged", r.converged},       {"interrupted", r.interrupted},
-                   {"cost_roughness", Number(r.cost_roughness)},
+                   {"cost_roughness", JsonNumber(r.cost_roughness)},
                    {"stopped_on_roughness", r.stopped_on_roughness},
                    {"wall_time_s", r.wall_time_s}};
   json exps = json::array();
@@ -182,8 +182,8 @@ std::string FitJson(const FitResult& r, const std::vector<Experiment>& experimen
                            {"samples", h.samples},
                            {"sigma", h.sigma},
                            {"sigma_estimated", h.sigma_estimated},
-                           {"rms_residual", Number(h.rms_residual)},
-                           {"rms_normalised_residual", Number(h.rms_normalised_residual)},
+                           {"rms_residual", JsonNumber(h.rms_residual)},
+                           {"rms_normalised_residual", JsonNumber(h.rms_normalised_residual)},
                            {"time_shift_s", h.time_shift_s},
                            {"bootstrap_block_length", h.bootstrap_block_length},
                            {"goodness", GoodnessJson(h.goodness)}});
@@ -202,7 +202,7 @@ std::string FitJson(const FitResult& r, const std::vector<Experiment>& experimen
     if (index < r.model_cases.size()) {
       const CaseSpec& m = r.model_cases[index];
       numerics = {{"integrator", internal::SchemeName(m.numerics.integrator)},
-                  {"step_s", Number(m.numerics.step_s)},
+                  {"step_s", JsonNumber(m.numerics.step_s)},
                   {"elements", m.numerics.elements},
                   {"degree", m.numerics.Degree()},
                   {"nodes", m.numerics.elements * m.numerics.Degree() + 1},
@@ -210,7 +210,7 @@ std::string FitJson(const FitResult& r, const std::vector<Experiment>& experimen
                   {"safety", m.numerics.safety},
                   {"rtol", m.numerics.rtol},
                   {"atol", m.numerics.atol},
-                  {"smooth_strain_scale", Number(m.model.smooth_strain_scale)},
+                  {"smooth_strain_scale", JsonNumber(m.model.smooth_strain_scale)},
                   {"derivatives", e.derivatives.method == DerivativeMethod::kDual ? "dual" : "central_differences"},
                   {"difference_step", e.derivatives.method == DerivativeMethod::kDual
                                           ? json(nullptr)

@@ -12,7 +12,7 @@
 
 namespace cablefit {
 
-std::string Verdict(const PlannedParameter& p) {
+std::string DeterminationVerdict(const PlannedParameter& p) {
   if (p.at_bound) return "starts on its bound: not judged (start it inside its bounds)";
   if (!p.identifiable || !IsGiven(p.std_error)) return "not determined by these data";
   if (!IsGiven(p.relative)) return "determined to +- " + FormatNumber(p.std_error, 3) + " " + p.unit;
@@ -61,7 +61,7 @@ IdentifiabilityCheck CheckIdentifiability(const std::vector<Experiment>& experim
     planned.std_error = u.std_error[i];
     if (IsGiven(planned.std_error) && p.coefficient != "time_shift" && planned.start != 0.0)
       planned.relative = planned.std_error / std::fabs(planned.start);
-    planned.verdict = Verdict(planned);
+    planned.verdict = DeterminationVerdict(planned);
     if (assumed && planned.identifiable && !planned.at_bound && IsGiven(planned.std_error))
       planned.verdict += ", at the assumed sigma";
     check.parameters.push_back(planned);

@@ -46,7 +46,7 @@ IdentifiabilityCheck CheckIdentifiability(const std::vector<Experiment>& experim
 
 // The verdict of a predicted relative standard error: <= 10% "well determined", <= 50%
 // "roughly determined", above "poorly determined".
-std::string Verdict(const PlannedParameter& p);
+std::string DeterminationVerdict(const PlannedParameter& p);
 
 // The check as a table for the terminal, with its notes and warnings.
 std::string FormatIdentifiabilityCheck(const IdentifiabilityCheck& check);

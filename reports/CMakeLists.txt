@@ -21,8 +21,10 @@ add_library(cablefit_reports report.cc report_json.cc report_overview.cc reynold
 target_include_directories(cablefit_reports PUBLIC ${CABLEFIT_SOURCE_DIR})
 target_link_libraries(cablefit_reports PUBLIC cablefit_metrics cablefit_figures cablefit_handbook cablefit_sim
   PRIVATE nlohmann_json::nlohmann_json)
-cablefit_cold_sources(report.cc report_json.cc report_overview.cc verdict.cc svg_compact.cc handbook.cc handbook_comparison.cc metrics.cc
-                      extrema.cc uniform_signal.cc record_gaps.cc figures.cc reynolds.cc)
-# Not the metrics, the verdicts' Monte Carlo and the SVG rewriting: loops over whole
-# histories, which ran 1.6-2.8 times slower sanitized at -O0 (Settling tests 1.4 -> 3.9 s).
-cablefit_sanitized_at_O0(report.cc report_json.cc report_overview.cc handbook.cc handbook_comparison.cc figures.cc reynolds.cc)
+cablefit_cold_target(cablefit_metrics SANITIZED_O1)
+cablefit_cold_target(cablefit_handbook)
+cablefit_cold_target(cablefit_figures)
+cablefit_cold_target(cablefit_reports)
+# The verdicts' Monte Carlo and the SVG rewriting loop over whole histories (verdict tests
+# 0.59 -> 1.04 s sanitized at -O0).
+cablefit_sanitized_at_O1(verdict.cc svg_compact.cc)

@@ -11,7 +11,7 @@
 namespace cablefit {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 // For each element of x, the minimum of x strictly between it and the nearest earlier element
 // that is strictly larger (or the start): the left base of a peak in the topographic sense.
@@ -22,10 +22,10 @@ std::vector<double> LeftBases(const std::vector<double>& x) {
     double min_after;  // min of the elements after this entry, up to the next entry above it
   };
   std::vector<Entry> stack;
-  double min_before_bottom = kInf;
-  std::vector<double> base(x.size(), kInf);
+  double min_before_bottom = kInfinity;
+  std::vector<double> base(x.size(), kInfinity);
   for (size_t j = 0; j < x.size(); ++j) {
-    double merged = kInf;
+    double merged = kInfinity;
     while (!stack.empty() && stack.back().value <= x[j]) {
       merged = std::min({merged, stack.back().value, stack.back().min_after});
       stack.pop_back();
@@ -33,7 +33,7 @@ std::vector<double> LeftBases(const std::vector<double>& x) {
     double& below = stack.empty() ? min_before_bottom : stack.back().min_after;
     below = std::min(below, merged);
     base[j] = below;
-    stack.push_back({x[j], kInf});
+    stack.push_back({x[j], kInfinity});
   }
   return base;
 }

@@ -10,7 +10,7 @@ namespace cablefit {
 
 namespace {
 
-std::string Percent(double fraction) { return FormatNumber(100.0 * fraction, 3) + "%"; }
+std::string FormatPercent(double fraction) { return FormatNumber(100.0 * fraction, 3) + "%"; }
 
 }  // namespace
 
@@ -36,7 +36,7 @@ Verdict JudgeHistory(const VerdictInputs& in, double tolerance) {
   const std::string of = " of the " + in.reference_name;
   v.error = in.rms_at_samples / in.amplitude_reference;
   const bool sigma_known = std::isfinite(in.sigma) && in.sigma > 0;
-  const std::string rms = "RMS error " + Percent(v.error) + of;
+  const std::string rms = "RMS error " + FormatPercent(v.error) + of;
   if (sigma_known && !in.sigma_estimated) {
     v.noise = in.sigma / in.amplitude_reference;
     const double rho = std::isfinite(in.noise_autocorrelation) ? std::clamp(in.noise_autocorrelation, 0.0, 0.999) : 0.0;
@@ -50,17 +50,17 @@ Verdict JudgeHistory(const VerdictInputs& in, double tolerance) {
     v.beyond_noise = std::sqrt(std::fmax(0.0, excess));
     v.beyond_noise_low = std::sqrt(std::fmax(0.0, excess - spread));
     v.beyond_noise_high = std::sqrt(std::fmax(0.0, excess + spread));
-    const std::string beyond = "; beyond the data's noise (sigma " + Percent(v.noise) + ") " + Percent(v.beyond_noise) +
-                               ", 95% range " + Percent(v.beyond_noise_low) + " to " + Percent(v.beyond_noise_high);
+    const std::string beyond = "; beyond the data's noise (sigma " + FormatPercent(v.noise) + ") " + FormatPercent(v.beyond_noise) +
+                               ", 95% range " + FormatPercent(v.beyond_noise_low) + " to " + FormatPercent(v.beyond_noise_high);
     if (v.error <= tolerance) {
       v.kind = VerdictKind::kWithin;
-      v.reason = rms + ", within " + Percent(tolerance);
+      v.reason = rms + ", within " + FormatPercent(tolerance);
     } else if (v.beyond_noise_high <= tolerance) {
       v.kind = VerdictKind::kWithin;
-      v.reason = rms + beyond + ": within " + Percent(tolerance);
+      v.reason = rms + beyond + ": within " + FormatPercent(tolerance);
     } else if (v.beyond_noise_low > tolerance) {
       v.kind = VerdictKind::kOutside;
-      v.reason = rms + beyond + ": outside " + Percent(tolerance);
+      v.reason = rms + beyond + ": outside " + FormatPercent(tolerance);
     } else {
       v.kind = VerdictKind::kUndetermined;
       const std::string independent =
@@ -68,18 +68,18 @@ Verdict JudgeHistory(const VerdictInputs& in, double tolerance) {
                         FormatNumber(rho, 2) + ")"
                   : "";
       v.reason = rms + beyond + ": the data's noise, over " + std::to_string(in.samples) + " samples" + independent +
-                 ", cannot tell the model's error from the tolerance of " + Percent(tolerance) +
+                 ", cannot tell the model's error from the tolerance of " + FormatPercent(tolerance) +
                  " (more samples, less noise or a larger tolerance can)";
     }
     return v;
   }
   if (v.error <= tolerance) {
     v.kind = VerdictKind::kWithin;
-    v.reason = rms + ", within " + Percent(tolerance);
+    v.reason = rms + ", within " + FormatPercent(tolerance);
     return v;
   }
   v.kind = VerdictKind::kOutside;
-  v.reason = rms + ", outside " + Percent(tolerance) +
+  v.reason = rms + ", outside " + FormatPercent(tolerance) +
              (sigma_known ? ". sigma was estimated from these residuals, so the error includes the data's noise: give "
                             "the history's sigma in the experiment file to judge the model beyond it"
                           : ". No sigma is given, so the error includes the data's noise");

@@ -66,15 +66,15 @@ TEST(IdentifiabilityCheck, VerdictsFollowTheRelativeError) {
   p.identifiable = true;
   p.std_error = 1.0;
   p.relative = 0.05;
-  EXPECT_EQ(Verdict(p), "well determined (+- 5%)");
+  EXPECT_EQ(DeterminationVerdict(p), "well determined (+- 5%)");
   p.relative = 0.3;
-  EXPECT_EQ(Verdict(p), "roughly determined (+- 30%)");
+  EXPECT_EQ(DeterminationVerdict(p), "roughly determined (+- 30%)");
   p.relative = 2.0;
-  EXPECT_EQ(Verdict(p), "poorly determined (+- 200%)");
+  EXPECT_EQ(DeterminationVerdict(p), "poorly determined (+- 200%)");
   p.relative = 17.09;
-  EXPECT_EQ(Verdict(p), "poorly determined (+- 1709%)");
+  EXPECT_EQ(DeterminationVerdict(p), "poorly determined (+- 1709%)");
   p.at_bound = true;
-  EXPECT_EQ(Verdict(p).rfind("starts on its bound", 0), 0u);
+  EXPECT_EQ(DeterminationVerdict(p).rfind("starts on its bound", 0), 0u);
 }
 
 }  // namespace identifiability_check_test
