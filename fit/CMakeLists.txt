@@ -32,5 +32,9 @@ target_link_libraries(cablefit_fit PUBLIC cablefit_fit_record cablefit_experimen
 # after (docs/performance.md).
 cablefit_cold_sources(fit_output.cc parameter_layout.cc identifiability_check.cc multi_start.cc profile_likelihood.cc bootstrap.cc
                       steady_state_check.cc)
+# The same files as one unit where they carry no options of their own, the sanitizer tree
+# (in Release their -O1 keeps CMake from grouping them).
+cablefit_unity_group(cablefit_fit fit_orchestration fit_output.cc parameter_layout.cc identifiability_check.cc multi_start.cc
+                     profile_likelihood.cc bootstrap.cc steady_state_check.cc)
 cablefit_cold_target(cablefit_experiment SANITIZED_O1)
 cablefit_cold_target(cablefit_fit_record)

@@ -28,28 +28,32 @@ target_link_libraries(cablefit_case
 cablefit_fuzz_coverage(cablefit_case)
 
 # cablefit_sim: the forward simulator. Never links or includes Ceres.
+# Its numerics but the kernel's own file (statics, the initial state, the simulation
+# drivers, the sampler, the mesh) as one unity unit, an object library so that the
+# sanitizer tree can give them the kernel's options as a target (a file with options of
+# its own is never grouped): by hand, GCC Release, these and three small files 40.3 s one by
+# one, 24.4 s as a unit (docs/performance.md). cable_model.cc stays apart, compiled as it
+# always was (the RHS's timing moves with its code's layout).
+add_library(cablefit_sim_numerics OBJECT model_sampler.cc spectral_mesh.cc simulation.cc statics.cc initial_state.cc)
+target_include_directories(cablefit_sim_numerics PUBLIC ${CABLEFIT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
+add_dependencies(cablefit_sim_numerics cablefit_version)
+target_link_libraries(cablefit_sim_numerics PUBLIC cablefit_case Threads::Threads)
+if(CABLEFIT_SANITIZE)
+  target_compile_options(cablefit_sim_numerics PRIVATE ${CABLEFIT_NUMERIC_SANITIZE_OPTIONS})
+endif()
+cablefit_unity_group(cablefit_sim_numerics simulator model_sampler.cc spectral_mesh.cc simulation.cc statics.cc initial_state.cc)
 add_library(cablefit_sim
+  $<TARGET_OBJECTS:cablefit_sim_numerics>
   collocation.cc
   cable_model.cc
-  model_sampler.cc
-  spectral_mesh.cc
   schedules.cc
   cable_system.cc
-  simulation.cc
-  statics.cc
-  initial_state.cc
   result_writer.cc
   atomic_file.cc
   summary.cc
 )
-cablefit_numeric_sources(cable_model.cc model_sampler.cc simulation.cc statics.cc initial_state.cc spectral_mesh.cc)
-# The simulator's sources in one unit, but for the kernel's own (cable_model.cc, compiled
-# as it always was: its timing is sensitive to its code's layout). In the sanitizer tree
-# most of them carry the numeric options, so there the rest stay apart too.
-if(NOT CABLEFIT_SANITIZE)
-  cablefit_unity_group(cablefit_sim simulator collocation.cc model_sampler.cc spectral_mesh.cc schedules.cc cable_system.cc
-                       simulation.cc statics.cc initial_state.cc)
-endif()
+cablefit_numeric_sources(cable_model.cc)
+cablefit_unity_group(cablefit_sim simulator_inputs collocation.cc schedules.cc cable_system.cc)
 target_include_directories(cablefit_sim PUBLIC ${CABLEFIT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 add_dependencies(cablefit_sim cablefit_version)  # src/version.h, refreshed every build
 target_link_libraries(cablefit_sim PUBLIC cablefit_case PRIVATE Threads::Threads)
