@@ -43,9 +43,12 @@ if(CABLEFIT_SANITIZE)
   # a Jet's derivative vector is checked and clang stops inlining Eigen's evaluators: a
   # sanitized fit of the nylon reel-in took 26 s, without them 2.6 s (Release: 0.36 s);
   # the sanitized tests are mostly such fits. Everything else, the readers, the fuzz
-  # targets, the outputs and the command line, keeps the whole of -fsanitize=undefined,
-  # and the kernel keeps the arithmetic checks (signed overflow, shifts, float-to-int
-  # casts, division by zero, bounds, bool and enum values).
+  # targets, the outputs and the command line, keeps the whole of -fsanitize=undefined in
+  # its own code, and the kernel keeps the arithmetic checks (signed overflow, shifts,
+  # float-to-int casts, division by zero, bounds, bool and enum values). The inline
+  # functions the kernel shares with the rest (Eigen's, the standard library's, where not
+  # inlined) are the kernel's copies in every executable (cablefit_kernel_copies_first),
+  # so there they carry the kernel's set of checks.
   set(CABLEFIT_NUMERIC_SANITIZE_OPTIONS -fno-sanitize=alignment,null,object-size,vptr,pointer-overflow)
 endif()
 # Marks sources (in the calling directory) as the numerical kernel: see above.
@@ -88,7 +91,7 @@ endfunction()
 # One translation unit for a library's sources that share its own compile options: each
 # file is mostly the parse and instantiation of the same Eigen, Ceres and project headers,
 # which a unity source does once (by hand, GCC Release: fit/'s eleven such files 26.7 ->
-# 8.2 s, src/'s eight 40.3 -> 25.0 s; docs/performance.md). Only the files named, and
+# 8.2 s, src/'s eight 40.3 -> 24.4 s; docs/performance.md). Only the files named, and
 # never one with per-source options (the cold and numeric sources above), so that no file
 # compiles with other options than its own. CABLEFIT_LIBRARY_UNITY=OFF compiles them one
 # by one (a check that each includes what it uses).

@@ -27,5 +27,7 @@ endif()
 add_dependencies(cablefit cablefit-analysis)
 cablefit_kernel_copies_first(cablefit-analysis cablefit_sim cablefit_fit)
 cablefit_kernel_copies_first(cablefit cablefit_sim)
+# The command line as a whole, simulate_command.cc and interrupt.cc included (they only
+# parse and dispatch; the simulation and the fit run in the libraries).
 cablefit_cold_target(cablefit_cli)
 cablefit_cold_target(cablefit-analysis)

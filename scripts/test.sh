@@ -10,7 +10,7 @@
 #      ASan covers, CMakeLists.txt says which and why);
 #   3. each libFuzzer target for 30 s, the three at once (scripts/fuzz.sh), built in that
 #      same tree, so that a reader regression that crashes shows here.
-# Any failure stops it with a non-zero exit. ~10 minutes on this 2-core machine with
+# Any failure stops it with a non-zero exit. ~8 minutes on this 2-core machine with
 # the packages installed (docs/performance.md), builds included.
 set -euo pipefail
 cd "$(dirname "$0")/.."

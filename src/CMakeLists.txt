@@ -31,9 +31,10 @@ cablefit_fuzz_coverage(cablefit_case)
 # Its numerics but the kernel's own file (statics, the initial state, the simulation
 # drivers, the sampler, the mesh) as one unity unit, an object library so that the
 # sanitizer tree can give them the kernel's options as a target (a file with options of
-# its own is never grouped): by hand, GCC Release, these and three small files 40.3 s one by
-# one, 24.4 s as a unit (docs/performance.md). cable_model.cc stays apart, compiled as it
-# always was (the RHS's timing moves with its code's layout).
+# its own is never grouped): by hand, GCC Release, these five and the three small inputs
+# below (their own unit) took 40.3 s one by one and 24.4 s as one unit (docs/performance.md).
+# cable_model.cc stays apart, compiled as it always was (the RHS's timing moves with its
+# code's layout).
 add_library(cablefit_sim_numerics OBJECT model_sampler.cc spectral_mesh.cc simulation.cc statics.cc initial_state.cc)
 target_include_directories(cablefit_sim_numerics PUBLIC ${CABLEFIT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 add_dependencies(cablefit_sim_numerics cablefit_version)

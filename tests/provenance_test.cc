@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <ctime>
 #include <filesystem>
@@ -34,6 +35,8 @@ namespace fs = std::filesystem;
 // Every output's created_utc. Reference: the C library's gmtime_r and strftime of the same
 // clock, read before and after (the two differ only if a second turns between them).
 TEST(UtcTimestampTest, IsTheCLibrarysUtcTime) {
+  // The reference reads the same clock (std::time may lag it by a tick at a second's turn).
+  const auto now = [] { return std::chrono::system_clock::to_time_t(std::chrono::system_clock::now()); };
   const auto utc = [](std::time_t t) {
     std::tm tm{};
     gmtime_r(&t, &tm);
@@ -41,9 +44,9 @@ TEST(UtcTimestampTest, IsTheCLibrarysUtcTime) {
     std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
     return std::string(buffer);
   };
-  const std::string before = utc(std::time(nullptr));
+  const std::string before = utc(now());
   const std::string stamp = UtcTimestamp();
-  const std::string after = utc(std::time(nullptr));
+  const std::string after = utc(now());
   EXPECT_TRUE(stamp == before || stamp == after) << stamp << " against " << before << " / " << after;
   EXPECT_EQ(stamp.size(), 20u);
 }
