@@ -21,11 +21,13 @@ else()
 endif()
 
 # A test file holds test logic; the numerics it exercises are the libraries', compiled at
-# the tree's level. In Release the test files compile at -O1 (a quarter less build time
-# than -O3), the NUMERIC ones too: measured at -O3 and -O1, jet_test compiled in 17.9 and
-# 13.2 s and ran in 1.02 and 1.22 s, dynamics_test 9.4 and 6.9 s and 1.85 s both (its
-# heavy numerics run in the libraries); GCC at -O0 saves little more (fit_unit_test 13.1
-# -> 11.7 s). In the sanitizer tree they compile at -O0, which halves clang's time there
+# the tree's level. In Release the NUMERIC and OPTIMISED groups compile at -O1 (a quarter
+# less build time than -O3: measured at -O3 and -O1, jet_test compiled in 17.9 and 13.2 s
+# and ran in 1.02 and 1.22 s, dynamics_test 9.4 and 6.9 s and 1.85 s both, its heavy
+# numerics running in the libraries). The other groups compile at -Og, 20% less than
+# -O1 (fit_unit_test 13.1 -> 10.5 s, binary_test 6.9 -> 5.6 s; -O0 saves less, 11.7 s),
+# and the Release suite's time did not move (63.6 and 64.3 s against 63-64 s at -O1). In
+# the sanitizer tree they compile at -O0, which halves clang's time there
 # (binary_test 24.4 -> 10.9 s, reports_test 23.0 -> 9.6 s: the optimiser and code
 # generation of instrumented gtest bodies), except the groups marked OPTIMISED, which
 # instantiate the integrators on their own systems. The -O0 objects would lend the kernel
@@ -37,6 +39,8 @@ if(CABLEFIT_SANITIZE)
 else()
   set(CABLEFIT_TEST_OPT -O1)
 endif()
+# The Release level of the groups that are neither NUMERIC nor OPTIMISED (above).
+set(CABLEFIT_TEST_LOGIC_OPT -Og)
 
 # Helpers compiled once for every test (the template-heavy ones: tests/eigenvalues.h), at
 # -O1 in both trees: numerics, which -O0 would make several times slower under ASan.
@@ -71,7 +75,9 @@ function(cablefit_test_group name)
   add_executable(${name} ${G_FILES})
   set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${CABLEFIT_TEST_UNITY_BATCH})
   target_link_libraries(${name} PRIVATE cablefit_sim cablefit_test_support GTest::gtest_main ${G_LIBS})
-  if(NOT (CABLEFIT_SANITIZE AND G_OPTIMISED))  # OPTIMISED: the sanitizer tree's own -O1
+  if(NOT CABLEFIT_SANITIZE AND NOT G_NUMERIC AND NOT G_OPTIMISED)
+    target_compile_options(${name} PRIVATE ${CABLEFIT_TEST_LOGIC_OPT})
+  elseif(NOT (CABLEFIT_SANITIZE AND G_OPTIMISED))  # OPTIMISED: the sanitizer tree's own -O1
     target_compile_options(${name} PRIVATE ${CABLEFIT_TEST_OPT})
   endif()
   set(kernel cablefit_sim)
