@@ -370,9 +370,11 @@ void AppendNumber(std::string* out, double x) {
 
 // From the system clock by calendar arithmetic (std::chrono's civil calendar): glibc's
 // gmtime_r reads and parses /etc/localtime first (tzset), 0.1 ms of a short simulate.
-std::string UtcTimestamp() {
+std::string UtcTimestamp() { return UtcTimestamp(std::chrono::system_clock::now()); }
+
+std::string UtcTimestamp(std::chrono::system_clock::time_point t) {
   using namespace std::chrono;
-  const auto now = floor<seconds>(system_clock::now());
+  const auto now = floor<seconds>(t);
   const auto day = floor<days>(now);
   const year_month_day date{day};
   const hh_mm_ss<seconds> time{now - day};

@@ -25,6 +25,7 @@
 // Strings are variable-length UTF-8 (h5py: str).
 #pragma once
 
+#include <chrono>
 #include <string>
 #include <utility>
 #include <vector>
@@ -103,8 +104,9 @@ void WriteResultCsv(const SimulationResult& result, const std::string& path,
 // The spec's inputs as sha256sum lines "<sha256>  <absolute path>".
 std::vector<std::string> InputSha256Lines(const CaseSpec& spec);
 
-// The current UTC time as 2026-12-13T10:45:47Z, recorded in outputs.
+// The current UTC time as 2026-12-13T10:45:47Z, recorded in outputs; and a given time so.
 std::string UtcTimestamp();
+std::string UtcTimestamp(std::chrono::system_clock::time_point t);
 
 // Throws std::invalid_argument, naming the field and both sizes, unless every
 // per-sample vector has time_s.size() entries and every node matrix is samples x nodes.

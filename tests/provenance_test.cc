@@ -32,23 +32,34 @@ namespace provenance_test {
 
 namespace fs = std::filesystem;
 
-// Every output's created_utc. Reference: the C library's gmtime_r and strftime of the same
-// clock, read before and after (the two differ only if a second turns between them).
-TEST(UtcTimestampTest, IsTheCLibrarysUtcTime) {
-  // The reference reads the same clock (std::time may lag it by a tick at a second's turn).
+// Every output's created_utc. Reference: the C library's gmtime_r and strftime.
+std::string CLibraryUtc(std::time_t t) {
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buffer[32];
+  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buffer;
+}
+
+// The calendar arithmetic on dates where it could go wrong: the epoch, leap days (2000
+// is a leap year, 2100 is not), the last second of a year, before 1970.
+TEST(UtcTimestampTest, AgreesWithTheCLibraryOnCalendarEdges) {
+  for (const std::time_t t : {std::time_t{0}, std::time_t{951782400} /* 2000-02-29 */, std::time_t{951868799},
+                              std::time_t{1709164800} /* 2024-02-29 */, std::time_t{1735689599} /* 2024-12-31 23:59:59 */,
+                              std::time_t{4107542399} /* 2100-02-28 23:59:59 */, std::time_t{4107542400},
+                              std::time_t{-86401}, std::time_t{1798101234}}) {
+    EXPECT_EQ(UtcTimestamp(std::chrono::system_clock::from_time_t(t)), CLibraryUtc(t)) << "t = " << t;
+  }
+}
+
+// The clock itself: read before and after (the two differ only if a second turns between
+// them), from the same clock (std::time may lag it by a tick at a second's turn).
+TEST(UtcTimestampTest, IsTheCurrentTime) {
   const auto now = [] { return std::chrono::system_clock::to_time_t(std::chrono::system_clock::now()); };
-  const auto utc = [](std::time_t t) {
-    std::tm tm{};
-    gmtime_r(&t, &tm);
-    char buffer[32];
-    std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
-    return std::string(buffer);
-  };
-  const std::string before = utc(now());
+  const std::string before = CLibraryUtc(now());
   const std::string stamp = UtcTimestamp();
-  const std::string after = utc(now());
+  const std::string after = CLibraryUtc(now());
   EXPECT_TRUE(stamp == before || stamp == after) << stamp << " against " << before << " / " << after;
-  EXPECT_EQ(stamp.size(), 20u);
 }
 using nlohmann::json;
 using testing_support::ProcessResult;
