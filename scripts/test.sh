@@ -7,7 +7,8 @@
 #      UndefinedBehaviorSanitizer in build-asan/ (clang, -O1 and -O0, scripts/sanitizer-tree.sh; the
 #      slow fits and the browser test are left out there, CABLEFIT_SLOW_TESTS=OFF, and so
 #      are the NUMERIC test groups; the kernel's sources leave out five UBSan checks that
-#      ASan covers, CMakeLists.txt says which and why);
+#      ASan covers, CMakeLists.txt says which and why; each test group runs as a few gtest
+#      shards there, not a process per case, tests/CMakeLists.txt);
 #   3. each libFuzzer target for 30 s, the three at once (scripts/fuzz.sh), built in that
 #      same tree, so that a reader regression that crashes shows here.
 # Any failure stops it with a non-zero exit. ~8 minutes on this 2-core machine with

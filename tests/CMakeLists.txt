@@ -3,6 +3,12 @@
 # build altogether (they are also its slowest to compile), and so are the NUMERIC groups
 # (below).
 option(CABLEFIT_SLOW_TESTS "Build and run the slow tests (multi-second fits, the browser test)" ON)
+if(CABLEFIT_SANITIZE)
+  set(sharded_default ON)
+else()
+  set(sharded_default OFF)
+endif()
+option(CABLEFIT_SHARDED_TESTS "Run each test group as a few gtest shards instead of a process per case" ${sharded_default})
 # Test files per unity translation unit; 0: a group's files in one (a test file is mostly the
 # parse of gtest, Eigen and the project's headers: batches of 3 cost the Release tree 169
 # job-seconds of test compile, one per group 139, docs/performance.md).
@@ -58,9 +64,17 @@ target_compile_options(cablefit_test_support PRIVATE -O1)
 # (fits that take seconds in Release, minutes under the sanitizers) NAME_slow, so that
 # `ctest -LE slow` leaves it out.
 #
-# cablefit_test_group(NAME FILES f... [LIBS l...] [SLOW] [NUMERIC] [OPTIMISED] [COST c] [DEPENDS t...])
+# Each gtest case is a ctest test of its own (gtest_discover_tests), except with
+# CABLEFIT_SHARDED_TESTS, the sanitizer tree's default: there a group runs as SHARDS
+# processes, gtest's own sharding (GTEST_TOTAL_SHARDS, GTEST_SHARD_INDEX: case i in shard
+# i mod SHARDS). An instrumented process costs ~0.07 s to start and to leak-check at exit,
+# more than half of a typical case there: 544 processes summed to 165 s, the same cases
+# in one process per group to 109 s of CPU (docs/performance.md). The Release tree keeps
+# one process per case, so that no case passes there only because another ran before it.
+#
+# cablefit_test_group(NAME FILES f... [LIBS l...] [SLOW] [NUMERIC] [OPTIMISED] [COST c] [SHARDS n] [DEPENDS t...])
 function(cablefit_test_group name)
-  cmake_parse_arguments(G "SLOW;NUMERIC;OPTIMISED" "COST" "FILES;LIBS;DEPENDS" ${ARGN})
+  cmake_parse_arguments(G "SLOW;NUMERIC;OPTIMISED" "COST;SHARDS" "FILES;LIBS;DEPENDS" ${ARGN})
   set(label ${name})
   if(G_NUMERIC AND CABLEFIT_SANITIZE)
     return()
@@ -94,12 +108,25 @@ function(cablefit_test_group name)
   if(NOT G_COST)
     set(G_COST 1)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label} COST ${G_COST})
+  if(NOT CABLEFIT_SHARDED_TESTS)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label} COST ${G_COST})
+    return()
+  endif()
+  if(NOT G_SHARDS)
+    set(G_SHARDS 1)
+  endif()
+  foreach(shard RANGE 1 ${G_SHARDS})
+    math(EXPR index "${shard} - 1")
+    set(test_name ${name}/shard_${shard}_of_${G_SHARDS})
+    add_test(NAME ${test_name} COMMAND ${name})
+    set_tests_properties(${test_name} PROPERTIES LABELS ${label} COST ${G_COST}
+      ENVIRONMENT "GTEST_TOTAL_SHARDS=${G_SHARDS};GTEST_SHARD_INDEX=${index}")
+  endforeach()
 endfunction()
 
 # The discretisation, statics, spectral elements (K = 1 against the replaced kernel), the
 # state layout, the anchored end, small-amplitude modes.
-cablefit_test_group(kernel_test FILES collocation_test statics_test sem_test modes_test seabed_test)
+cablefit_test_group(kernel_test FILES collocation_test statics_test sem_test modes_test seabed_test SHARDS 3)
 cablefit_test_group(integrators_test FILES integrators_test integrator_limits_test LIBS Ceres::ceres OPTIMISED)
 # The integrators on the cable model: kernel code, with the kernel's sanitizer checks (../CMakeLists.txt).
 target_compile_options(integrators_test PRIVATE ${CABLEFIT_NUMERIC_SANITIZE_OPTIONS})
@@ -121,21 +148,21 @@ cablefit_test_group(readers_test
 cablefit_test_group(fit_unit_test
   FILES fit_numeric_test fit_bounds_test student_t_test model_path_test fit_json_test goodness_of_fit_test time_shift_scan_test
         multi_start_test campaign_test identifiability_check_test steady_state_test
-  LIBS cablefit_fit cablefit_campaign nlohmann_json::nlohmann_json COST 100)
+  LIBS cablefit_fit cablefit_campaign nlohmann_json::nlohmann_json COST 100 SHARDS 6)
 cablefit_test_group(fit_test FILES fit_test fit_synthetic_test fit_coverage_test clock_offset_test multi_start_fit_test
   LIBS cablefit_fit nlohmann_json::nlohmann_json SLOW COST 200)
 # The validation metrics one by one, CompareHistories, the handbook, the report, the
 # bundled reference histories.
 cablefit_test_group(reports_test
   FILES metrics_test record_gaps_test compare_histories_test handbook_test report_test reference_data_test svg_compact_test verdict_test
-  LIBS cablefit_metrics cablefit_handbook cablefit_reports nlohmann_json::nlohmann_json)
+  LIBS cablefit_metrics cablefit_handbook cablefit_reports nlohmann_json::nlohmann_json SHARDS 2)
 # The cablefit binary: its command line (cli_test), the result files (result_files_test),
 # docs/bad-inputs.md entry by entry (bad_inputs_test), SIGKILL and SIGINT while simulate and
 # fit run (crash_safety_test), bit-identical outputs and input digests in every output
 # (provenance_test, tests/h5_digest.py).
 cablefit_test_group(binary_test
   FILES cli_test result_files_test bad_inputs_test crash_safety_test provenance_test
-  LIBS nlohmann_json::nlohmann_json COST 100 DEPENDS cablefit)
+  LIBS nlohmann_json::nlohmann_json COST 100 SHARDS 10 DEPENDS cablefit)
 # The heap on huge pages (apps/huge_page_heap.h), in a process of its own whose main calls
 # it first, as cablefit's does; 77 where the machine cannot give huge pages.
 add_executable(huge_page_heap_check huge_page_heap_check.cc)
