@@ -27,29 +27,29 @@ else()
 endif()
 
 # A test file holds test logic; the numerics it exercises are the libraries', compiled at
-# the tree's level. In Release the NUMERIC and OPTIMISED groups compile at -O1 (a quarter
-# less build time than -O3: measured at -O3 and -O1, jet_test compiled in 17.9 and 13.2 s
-# and ran in 1.02 and 1.22 s, dynamics_test 9.4 and 6.9 s and 1.85 s both, its heavy
-# numerics running in the libraries). The other groups compile at -Og, 20% less than
-# -O1 (fit_unit_test 13.1 -> 10.5 s, binary_test 6.9 -> 5.6 s; -O0 saves less, 11.7 s),
-# and the Release suite's time did not move (63.6 and 64.3 s against 63-64 s at -O1). In
-# the sanitizer tree they compile at -O0, which halves clang's time there
-# (binary_test 24.4 -> 10.9 s, reports_test 23.0 -> 9.6 s: the optimiser and code
-# generation of instrumented gtest bodies), except the groups marked OPTIMISED, which
-# instantiate the integrators on their own systems. The -O0 objects would lend the kernel
-# their -O0 copies of the inline functions they share with it (a fit test 13 -> 24 s,
-# docs/performance.md): each group loads its kernel libraries first
-# (cablefit_kernel_copies_first, ../CMakeLists.txt).
+# the tree's level. In Release the NUMERIC groups compile at -O1 (a quarter less build
+# time than -O3: measured at -O3 and -O1, jet_test compiled in 17.9 and 13.2 s and ran in
+# 1.02 and 1.22 s, dynamics_test 9.4 and 6.9 s and 1.85 s both, its heavy numerics running
+# in the libraries). The other groups compile at -Og, 20% less than -O1 (fit_unit_test
+# 13.1 -> 10.5 s, binary_test 6.9 -> 5.6 s; -O0 saves less, 11.7 s), and the Release
+# suite's time did not move (63.6 and 64.3 s against 63-64 s at -O1). In the sanitizer
+# tree they compile at -O0, which halves clang's time there (binary_test 24.4 -> 10.9 s,
+# reports_test 23.0 -> 9.6 s, integrators_test 23 -> 8.7 s: the optimiser and code
+# generation of instrumented gtest bodies; integrators_test then runs in 0.54 s instead of
+# 0.10 s). The -O0 objects would lend the kernel their -O0 copies of the inline functions
+# they share with it (a fit test 13 -> 24 s, docs/performance.md): each group loads its
+# kernel libraries first (cablefit_kernel_copies_first, ../CMakeLists.txt).
 if(CABLEFIT_SANITIZE)
   set(CABLEFIT_TEST_OPT -O0)
 else()
-  set(CABLEFIT_TEST_OPT -O1)
+  set(CABLEFIT_TEST_OPT -Og)
 endif()
-# The Release level of the groups that are neither NUMERIC nor OPTIMISED (above).
-set(CABLEFIT_TEST_LOGIC_OPT -Og)
+# The Release level of the NUMERIC groups (above; the sanitizer tree does not build them).
+set(CABLEFIT_TEST_NUMERIC_OPT -O1)
 
 # Helpers compiled once for every test (the template-heavy ones: tests/eigenvalues.h), at
-# -O1 in both trees: numerics, which -O0 would make several times slower under ASan.
+# -O1 in both trees: numerics, which -O0 would make several times slower under ASan (at -O0
+# two SpectralMesh eigenvalue tests took 2.0 s each instead of 0.07 s, for 5 s less compile).
 add_library(cablefit_test_support STATIC eigenvalues.cc)
 cablefit_numeric_sources(eigenvalues.cc)  # Eigen's EigenSolver: kernel-like numerics (../CMakeLists.txt)
 target_link_libraries(cablefit_test_support PUBLIC cablefit_sim)
@@ -72,9 +72,9 @@ target_compile_options(cablefit_test_support PRIVATE -O1)
 # in one process per group to 109 s of CPU (docs/performance.md). The Release tree keeps
 # one process per case, so that no case passes there only because another ran before it.
 #
-# cablefit_test_group(NAME FILES f... [LIBS l...] [SLOW] [NUMERIC] [OPTIMISED] [COST c] [SHARDS n] [DEPENDS t...])
+# cablefit_test_group(NAME FILES f... [LIBS l...] [SLOW] [NUMERIC] [COST c] [SHARDS n] [DEPENDS t...])
 function(cablefit_test_group name)
-  cmake_parse_arguments(G "SLOW;NUMERIC;OPTIMISED" "COST;SHARDS" "FILES;LIBS;DEPENDS" ${ARGN})
+  cmake_parse_arguments(G "SLOW;NUMERIC" "COST;SHARDS" "FILES;LIBS;DEPENDS" ${ARGN})
   set(label ${name})
   if(G_NUMERIC AND CABLEFIT_SANITIZE)
     return()
@@ -89,9 +89,9 @@ function(cablefit_test_group name)
   add_executable(${name} ${G_FILES})
   set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${CABLEFIT_TEST_UNITY_BATCH})
   target_link_libraries(${name} PRIVATE cablefit_sim cablefit_test_support GTest::gtest_main ${G_LIBS})
-  if(NOT CABLEFIT_SANITIZE AND NOT G_NUMERIC AND NOT G_OPTIMISED)
-    target_compile_options(${name} PRIVATE ${CABLEFIT_TEST_LOGIC_OPT})
-  elseif(NOT (CABLEFIT_SANITIZE AND G_OPTIMISED))  # OPTIMISED: the sanitizer tree's own -O1
+  if(G_NUMERIC)
+    target_compile_options(${name} PRIVATE ${CABLEFIT_TEST_NUMERIC_OPT})
+  else()
     target_compile_options(${name} PRIVATE ${CABLEFIT_TEST_OPT})
   endif()
   set(kernel cablefit_sim)
@@ -127,7 +127,7 @@ endfunction()
 # The discretisation, statics, spectral elements (K = 1 against the replaced kernel), the
 # state layout, the anchored end, small-amplitude modes.
 cablefit_test_group(kernel_test FILES collocation_test statics_test sem_test modes_test seabed_test SHARDS 3)
-cablefit_test_group(integrators_test FILES integrators_test integrator_limits_test LIBS Ceres::ceres OPTIMISED)
+cablefit_test_group(integrators_test FILES integrators_test integrator_limits_test LIBS Ceres::ceres)
 # The integrators on the cable model: kernel code, with the kernel's sanitizer checks (../CMakeLists.txt).
 target_compile_options(integrators_test PRIVATE ${CABLEFIT_NUMERIC_SANITIZE_OPTIONS})
 # The two that instantiate the kernel and the integrators on their own scalars (NUMERIC:
