@@ -28,7 +28,7 @@ echo "fuzz: building ${targets[*]} in build-asan (clang, ASan+UBSan+libFuzzer; s
 mkdir -p "$work"
 bash "$root/scripts/sanitizer-tree.sh" >"$work/configure.log" 2>&1 ||
   { tail -n 30 "$work/configure.log"; exit 2; }
-cmake --build "$build" -j"${JOBS:-1}" --target "${targets[@]/#/fuzz_}" >"$work/build.log" 2>&1 ||
+bash "$root/scripts/build-tree.sh" "$build" -j"${JOBS:-1}" --target "${targets[@]/#/fuzz_}" >"$work/build.log" 2>&1 ||
   { tail -n 30 "$work/build.log"; exit 2; }
 
 # One target: fuzz it, then print its summary line (and the log's end on a finding);

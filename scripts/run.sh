@@ -8,7 +8,7 @@ cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 jobs=$(nproc 2>/dev/null || echo 2)
 bash scripts/cmake-tree.sh build -DCMAKE_BUILD_TYPE=Release -DCABLEFIT_BUILD_TESTS=OFF -DCABLEFIT_BUILD_BENCH=OFF
-cmake --build build -j"$jobs" --target cablefit
+bash scripts/build-tree.sh build -j"$jobs" --target cablefit
 mkdir -p out
 for case_file in data/cases/ward_rubber_payout.toml data/cases/ward_nylon_reelin.toml \
                  data/cases/meggitt_rubber_anchor_last.toml data/cases/meggitt_nylon_buoy_relaxation.toml; do

@@ -20,7 +20,7 @@ jobs=$(nproc 2>/dev/null || echo 2)
 
 echo "== 1/3 Release build and the whole test suite"
 bash scripts/cmake-tree.sh build -DCMAKE_BUILD_TYPE=Release -DCABLEFIT_BUILD_TESTS=ON -DCABLEFIT_BUILD_BENCH=ON
-cmake --build build -j"$jobs"
+bash scripts/build-tree.sh build -j"$jobs"
 # All but the campaign on a real Slurm, which mostly waits for the scheduler: it runs
 # beside the sanitizer build below instead of holding one of ctest's two slots.
 ctest --test-dir build --output-on-failure -j"$jobs" -LE '^campaign_slurm_slow$'
@@ -30,7 +30,7 @@ slurm_test=$!
 
 echo "== 2/3 AddressSanitizer + UndefinedBehaviorSanitizer build (clang) and the fast tests"
 bash scripts/sanitizer-tree.sh
-cmake --build build-asan -j"$jobs"
+bash scripts/build-tree.sh build-asan -j"$jobs"
 if ! wait "$slurm_test"; then
   cat "$slurm_log"
   echo "test.sh: the campaign test on Slurm (tests/campaign_slurm_test.sh) failed" >&2
