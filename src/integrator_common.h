@@ -39,20 +39,7 @@ inline std::string FormatNumber(double x) {
 }
 
 // True if every part of the scalar (value and, for autodiff types, derivatives) is
-// finite and its value is within the divergence bound.
-template <typename T>
-bool IsHealthy(const T& x) {
-  const double v = ValueOf(x);
-  if (!std::isfinite(v) || std::abs(v) > kDivergenceBound) return false;
-  if constexpr (requires { x.v.allFinite(); }) {
-    return x.v.allFinite();
-  } else if constexpr (requires { x.derivatives().allFinite(); }) {
-    return x.derivatives().allFinite();
-  } else {
-    return true;
-  }
-}
-
+// finite.
 template <typename T>
 bool IsAllFinite(const T& x) {
   if (!std::isfinite(ValueOf(x))) return false;
@@ -63,6 +50,12 @@ bool IsAllFinite(const T& x) {
   } else {
     return true;
   }
+}
+
+// All finite, and the value within the divergence bound.
+template <typename T>
+bool IsHealthy(const T& x) {
+  return IsAllFinite(x) && std::abs(ValueOf(x)) <= kDivergenceBound;
 }
 
 // Describes the value of a bad scalar: "nan", "inf", "-inf" or the number.
