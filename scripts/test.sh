@@ -11,7 +11,7 @@
 #      shards there, not a process per case, tests/CMakeLists.txt);
 #   3. each libFuzzer target for 30 s, the three at once (scripts/fuzz.sh), built in that
 #      same tree, so that a reader regression that crashes shows here.
-# Any failure stops it with a non-zero exit. ~8 minutes on this 2-core machine with
+# Any failure stops it with a non-zero exit. ~7 minutes on this 2-core machine with
 # the packages installed (docs/performance.md), builds included.
 set -euo pipefail
 cd "$(dirname "$0")/.."
