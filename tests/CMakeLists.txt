@@ -44,7 +44,8 @@ if(CABLEFIT_SANITIZE)
 else()
   set(CABLEFIT_TEST_OPT -Og)
 endif()
-# The Release level of the NUMERIC groups (above; the sanitizer tree does not build them).
+# The NUMERIC groups' level in a tree without the sanitizers (above; the sanitizer tree does
+# not build them).
 set(CABLEFIT_TEST_NUMERIC_OPT -O1)
 
 # Helpers compiled once for every test (the template-heavy ones: tests/eigenvalues.h), at
@@ -127,9 +128,10 @@ endfunction()
 # The discretisation, statics, spectral elements (K = 1 against the replaced kernel), the
 # state layout, the anchored end, small-amplitude modes.
 cablefit_test_group(kernel_test FILES collocation_test statics_test sem_test modes_test seabed_test SHARDS 3)
+# At -O0 with the whole of UBSan in the sanitizer tree: the kernel's reduced set
+# (../CMakeLists.txt) is for the inlining the other checks block, which -O0 does not do
+# (8.7 s to compile and 0.54 s to run with the reduced set, 10.5 s and 0.90 s without).
 cablefit_test_group(integrators_test FILES integrators_test integrator_limits_test LIBS Ceres::ceres)
-# The integrators on the cable model: kernel code, with the kernel's sanitizer checks (../CMakeLists.txt).
-target_compile_options(integrators_test PRIVATE ${CABLEFIT_NUMERIC_SANITIZE_OPTIONS})
 # The two that instantiate the kernel and the integrators on their own scalars (NUMERIC:
 # in the Release tree only). They verify numerics, orders of convergence and
 # derivatives against differences; the same templates run under the sanitizers through
