@@ -35,8 +35,8 @@ endif()
 # suite's time did not move (63.6 and 64.3 s against 63-64 s at -O1). In the sanitizer
 # tree they compile at -O0, which halves clang's time there (binary_test 24.4 -> 10.9 s,
 # reports_test 23.0 -> 9.6 s, integrators_test 23 -> 8.7 s: the optimiser and code
-# generation of instrumented gtest bodies; integrators_test then runs in 0.54 s instead of
-# 0.10 s). The -O0 objects would lend the kernel their -O0 copies of the inline functions
+# generation of instrumented gtest bodies; integrators_test then runs in under a second
+# instead of 0.10 s, at its group below). The -O0 objects would lend the kernel their -O0 copies of the inline functions
 # they share with it (a fit test 13 -> 24 s, docs/performance.md): each group loads its
 # kernel libraries first (cablefit_kernel_copies_first, ../CMakeLists.txt).
 if(CABLEFIT_SANITIZE)
