@@ -20,7 +20,7 @@ heap on ordinary pages (apps/huge_page_heap.h): their difference from the plain 
 what the heap's page faults cost.
 Prints a Markdown table; docs/performance.md records its output.
 
-Usage: bench/process_bench.py [--cablefit build/apps/cablefit] [--runs 11] [--cases NAME ...]
+Usage: bench/process_bench.py [--cablefit build/apps/cablefit] [--runs 11] [--cases NAME ...] [--cpu N]
 """
 import argparse
 import glob
@@ -95,7 +95,12 @@ def main():
     p.add_argument("--runs", type=int, default=11)
     p.add_argument("--cases", nargs="+",
                    default=sorted(os.path.basename(c)[:-5] for c in glob.glob(os.path.join(ROOT, "data", "cases", "*.toml"))))
+    p.add_argument("--cpu", type=int, default=None,
+                   help="run every process on this CPU only (on this VM one vCPU at times runs 1.5x slower "
+                        "than the other: unpinned medians then mix the two; docs/performance.md)")
     a = p.parse_args()
+    if a.cpu is not None:
+        os.sched_setaffinity(0, {a.cpu})  # inherited by every process this script starts
     tmp = tempfile.mkdtemp(prefix="cablefit-process-bench-")
 
     rows = {case: (case, [], 0.0) for case in a.cases}

@@ -48,13 +48,13 @@ namespace cablefit {
 // element-local vectors (index e (p + 1) + l) hold the one-sided values themselves.
 template <typename S>
 struct CableWorkspace {
-  std::vector<S> px, py, qx, qy, e, tx, ty, vx, vy, dvx, dvy, te, fx, fy, dfx, dfy;
-  std::vector<S> lqx, lqy, le, ltx, lty, ldvx, ldvy, lte, lfx, lfy;
+  std::vector<S> px, py, qx, qy, e, tx, ty, vx, vy, dvx, dvy, te, fx, fy, dfx, dfy, inv_e;
+  std::vector<S> lqx, lqy, le, ltx, lty, ldvx, ldvy, lte, lfx, lfy, linv_e;
   S lambda, lambda_dot;
   void Resize(int nodes, int local) {
-    for (auto* v : {&px, &py, &qx, &qy, &e, &tx, &ty, &vx, &vy, &dvx, &dvy, &te, &fx, &fy, &dfx, &dfy})
+    for (auto* v : {&px, &py, &qx, &qy, &e, &tx, &ty, &vx, &vy, &dvx, &dvy, &te, &fx, &fy, &dfx, &dfy, &inv_e})
       v->assign(nodes, S(0.0));
-    for (auto* v : {&lqx, &lqy, &le, &ltx, &lty, &ldvx, &ldvy, &lte, &lfx, &lfy}) v->assign(local, S(0.0));
+    for (auto* v : {&lqx, &lqy, &le, &ltx, &lty, &ldvx, &ldvy, &lte, &lfx, &lfy, &linv_e}) v->assign(local, S(0.0));
   }
 };
 
@@ -120,11 +120,20 @@ class CableModel {
 
   template <typename S>
   S Gather(const S* local, int j) const;
-  template <typename S>
-  static void RowTimes(const double* row, const S* x, const S* y, int count, S* sx, S* sy);
+  // sink(l, (D_el x)_l, (D_el y)_l) for the rows l_begin <= l < l_end of element el, in
+  // order; each entry summed over the columns in ascending order (so a Jet's value part
+  // is rounded as the double's).
+  template <typename S, class Sink>
+  void ForEachElementRow(int el, const S* x, const S* y, int l_begin, int l_end, Sink&& sink) const;
   Vec2 NodePositionValue(int j, const T* y) const;
   template <typename S>
-  void Tangent(double t, int node, const S& qx, const S& qy, S* e, S* tx, S* ty) const;
+  void Tangent(double t, int node, const S& qx, const S& qy, S* e, S* inverse_e, S* tx, S* ty) const;
+  // Step 1 of the double kernel on element el: Q = D P / lambda, the stretch e = |Q|, 1/e
+  // and the unit tangent at its points, as array operations (pairs of SSE2 lanes: the
+  // square root and the division are the kernel's slowest instructions). The same
+  // operations as Tangent, point by point, so the same bits as a Jet's value part.
+  void ElementTangents(double t, int el, const double* px, const double* py, double inv_lambda, double* qx,
+                       double* qy, double* e, double* inverse_e, double* tx, double* ty) const;
   template <typename S>
   void Kernel(double t, const S* y, S* dydt, CableWorkspace<S>& w) const;
   [[noreturn]] void ThrowUnphysicalStretch(double t, int node, double e) const;
@@ -139,8 +148,9 @@ class CableModel {
   bool stretched_speed_;
   StateLayout layout_;
   std::vector<NodeLocal> local_;
+  std::vector<std::vector<double>> d_columns_;  // D_e column-major: [m (p+1) + l] = (D_e)_lm
   mutable CableWorkspace<T> ws_;
-  mutable std::vector<Vec2> frequency_positions_;  // MaxFrequency's scratch
+  mutable std::vector<double> frequency_x_, frequency_y_;  // MaxFrequency's node positions
 };
 
 // Compiled once, in src/cable_model.cc.

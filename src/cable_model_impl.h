@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numbers>
 #include <string>
@@ -27,10 +28,15 @@ CableModel<T>::CableModel(const CableSystem& system, const Coefficients<T>& coef
       stretched_speed_(system.speed_reference == LengthReference::kStretched),
       layout_(mesh.n, system.end0 == EndKind::kSphere, stretched_speed_) {
   ws_.Resize(mesh_.num_nodes(), mesh_.elements * mesh_.points_per_element());
-  frequency_positions_.resize(mesh_.num_nodes());
+  frequency_x_.resize(mesh_.num_nodes());
+  frequency_y_.resize(mesh_.num_nodes());
   // Per node: its element and local point (the first element that holds it), and at an
   // interface the two elements' shares of the lumped weight.
   const int p = mesh_.degree, points = p + 1;
+  d_columns_.assign(mesh_.elements, std::vector<double>(points * points));
+  for (int e = 0; e < mesh_.elements; ++e)
+    for (int l = 0; l < points; ++l)
+      for (int m = 0; m < points; ++m) d_columns_[e][m * points + l] = mesh_.d[e][l * points + m];
   local_.resize(mesh_.num_nodes());
   for (int j = 0; j <= mesh_.n; ++j) {
     const int e = std::min(j / p, mesh_.elements - 1);
@@ -111,36 +117,35 @@ double CableModel<T>::MaxFrequency(double t, const T* y) const {
   // The node positions once (the prescribed top, an anchor, the state's), not once per
   // entry of D: this estimate, made every step, was a tenth of the nylon reel-in's
   // integration time.
-  std::vector<Vec2>& pos = frequency_positions_;
-  for (int j = 0; j < mesh_.n; ++j) pos[j] = NodePositionValue(j, y);
-  pos[mesh_.n] = u;
-  for (int el = 0; el < mesh_.elements; ++el) {
-    const double* d = mesh_.d[el].data();
-    const Vec2* element_pos = pos.data() + mesh_.Node(el, 0);
-    for (int i = 0; i < points; ++i) {
-      const int node = mesh_.Node(el, i);
-      const bool near_floor = bed && node != mesh_.n && layout_.HasState(node) && pos[node][1] <= contact_above;
-      if (!stretch_dependent && !near_floor) continue;
-      double qx = 0, qy = 0;
-      for (int m = 0; m < points; ++m) {
-        qx += d[i * points + m] * element_pos[m][0];
-        qy += d[i * points + m] * element_pos[m][1];
-      }
+  std::vector<double>& px = frequency_x_;
+  std::vector<double>& py = frequency_y_;
+  for (int j = 0; j < mesh_.n; ++j) {
+    const Vec2 position = NodePositionValue(j, y);
+    px[j] = position[0];
+    py[j] = position[1];
+  }
+  px[mesh_.n] = u[0];
+  py[mesh_.n] = u[1];
+  for (int el = 0; el < mesh_.elements && (stretch_dependent || bed); ++el) {
+    const int base = mesh_.Node(el, 0);
+    ForEachElementRow(el, px.data() + base, py.data() + base, 0, points, [&](int i, double qx, double qy) {
+      const int j = mesh_.Node(el, i);
+      const bool near_floor = bed && j != mesh_.n && layout_.HasState(j) && py[j] <= contact_above;
+      if (!stretch_dependent && !near_floor) return;
       const double q2 = qx * qx + qy * qy;
       q2_min = std::min(q2_min, q2);
-      if (!near_floor) continue;
+      if (!near_floor) return;
       const double q = std::sqrt(q2);
-      const int j = node;
       if (j == 0 || !(q > 1e-8)) {  // the sphere, or no tangent: m alone bounds it
         inverse_mass_y = std::max(inverse_mass_y, 1.0 / sys_.m);
-        continue;
+        return;
       }
       const double tx = qx / q, ty = qy / q;
       const double s_m = sys_.thinning == Thinning::kPoisson ? 1.0 : q / lambda;
       const double rise = lambda * mesh_.weight[j] * (q / lambda) * ty;
-      const double phi = SubmergedFraction(sys_, pos[j][1], std::sqrt(sys_.d0 * sys_.d0 + rise * rise));
+      const double phi = SubmergedFraction(sys_, py[j], std::sqrt(sys_.d0 * sys_.d0 + rise * rise));
       inverse_mass_y = std::max(inverse_mass_y, ty * ty / sys_.m + tx * tx / (sys_.m + ma * s_m * phi));
-    }
+    });
   }
   if (stretch_dependent && q2_min < std::numeric_limits<double>::infinity())
     k_max = AxialStiffness(std::max(std::sqrt(q2_min) / lambda, floor), ValueOf(c_.EA), sys_.options.law);
@@ -214,16 +219,90 @@ S CableModel<T>::Gather(const S* local, int j) const {
   return nl.share_left * local[nl.k_left] + nl.share_right * local[nl.k];
 }
 
-template <typename T>
-template <typename S>
-void CableModel<T>::RowTimes(const double* row, const S* x, const S* y, int count, S* sx, S* sy) {
-  S a(0.0), b(0.0);
-  for (int k = 0; k < count; ++k) {
-    a += row[k] * x[k];
-    b += row[k] * y[k];
+namespace internal {
+// Rows l0 <= l < l0 + W of D x and D y into dx[0..W) and dy[0..W), D given column by
+// column (columns[m points + l] = D_lm): each sum in a register, over m in ascending
+// order. W even: the rows in pairs of GCC/Clang vector type, so that a column's pair is
+// one load, one multiply and one add per axis (left to itself, GCC vectorised the loop
+// over m instead, with shuffles).
+template <int W>
+inline void ColumnBlockTimes(const double* columns, int points, int l0, const double* x, const double* y, double* dx,
+                             double* dy) {
+  using Pair = double __attribute__((vector_size(16)));
+  static_assert(W % 2 == 0);
+  constexpr int kPairs = W / 2;
+  Pair ax[kPairs] = {}, ay[kPairs] = {};
+  for (int m = 0; m < points; ++m) {
+    const double* column = columns + m * points + l0;
+    const Pair xm = {x[m], x[m]}, ym = {y[m], y[m]};
+    for (int i = 0; i < kPairs; ++i) {
+      Pair c;
+      std::memcpy(&c, column + 2 * i, sizeof c);
+      ax[i] += c * xm;
+      ay[i] += c * ym;
+    }
   }
-  *sx = a;
-  *sy = b;
+  for (int i = 0; i < kPairs; ++i) {
+    std::memcpy(dx + 2 * i, &ax[i], sizeof ax[i]);
+    std::memcpy(dy + 2 * i, &ay[i], sizeof ay[i]);
+  }
+}
+
+// Rows l_begin <= l < l_end of D x and D y into dx[l] and dy[l], in blocks of up to twelve
+// rows: six pairs per axis, twelve of SSE2's sixteen registers, so that the loop over m
+// and the broadcasts of x[m], y[m] are paid once per block. A row's own dot product is a
+// chain of dependent additions and, as GCC compiles it, a multiply-add costs four
+// instructions; here a pair of rows costs three per column and axis.
+inline void ColumnTimes(const double* columns, int points, int l_begin, int l_end, const double* x, const double* y,
+                        double* dx, double* dy) {
+  int l = l_begin;
+  for (; l + 12 <= l_end; l += 12) ColumnBlockTimes<12>(columns, points, l, x, y, dx + l, dy + l);
+  switch ((l_end - l) / 2) {
+    case 5: ColumnBlockTimes<10>(columns, points, l, x, y, dx + l, dy + l); break;
+    case 4: ColumnBlockTimes<8>(columns, points, l, x, y, dx + l, dy + l); break;
+    case 3: ColumnBlockTimes<6>(columns, points, l, x, y, dx + l, dy + l); break;
+    case 2: ColumnBlockTimes<4>(columns, points, l, x, y, dx + l, dy + l); break;
+    case 1: ColumnBlockTimes<2>(columns, points, l, x, y, dx + l, dy + l); break;
+    default: break;
+  }
+  l += 2 * ((l_end - l) / 2);
+  if (l < l_end) {  // the last odd row
+    double a = 0.0, b = 0.0;
+    for (int m = 0; m < points; ++m) {
+      a += columns[m * points + l] * x[m];
+      b += columns[m * points + l] * y[m];
+    }
+    dx[l] = a;
+    dy[l] = b;
+  }
+}
+}  // namespace internal
+
+template <typename T>
+template <typename S, class Sink>
+void CableModel<T>::ForEachElementRow(int el, const S* x, const S* y, int l_begin, int l_end, Sink&& sink) const {
+  const int points = mesh_.points_per_element();
+  if constexpr (std::is_same_v<S, double>) {
+    // Blocks of rows, column by column (internal::ColumnTimes), then the consumer row by
+    // row: interleaved, the loop body grows past the registers and the products lose what
+    // the blocks gain.
+    double dx[kMaxNodes], dy[kMaxNodes];
+    internal::ColumnTimes(d_columns_[el].data(), points, l_begin, l_end, x, y, dx, dy);
+    for (int l = l_begin; l < l_end; ++l) sink(l, dx[l], dy[l]);
+  } else {
+    // A Jet (or AutoDiff scalar) accumulates along a row, in registers, and goes straight
+    // to its consumer: a column sweep would load and store every accumulator per column.
+    const double* d = mesh_.d[el].data();
+    for (int l = l_begin; l < l_end; ++l) {
+      const double* row = d + l * points;
+      S a(0.0), b(0.0);
+      for (int m = 0; m < points; ++m) {
+        a += row[m] * x[m];
+        b += row[m] * y[m];
+      }
+      sink(l, a, b);
+    }
+  }
 }
 
 template <typename T>
@@ -234,16 +313,40 @@ Vec2 CableModel<T>::NodePositionValue(int j, const T* y) const {
 
 template <typename T>
 template <typename S>
-void CableModel<T>::Tangent(double t, int node, const S& qx, const S& qy, S* e, S* tx, S* ty) const {
+void CableModel<T>::Tangent(double t, int node, const S& qx, const S& qy, S* e, S* inverse_e, S* tx, S* ty) const {
   using std::sqrt;
   S stretch = sqrt(qx * qx + qy * qy);
   if (ValueOf(stretch) < 1e-8) stretch = S(1e-8);
   // No cable stretches a hundredfold: such a node means the integration has lost
   // stability (law P keeps Te < EA, so a blow-up stays bounded and would go unseen).
   if (!(ValueOf(stretch) < kMaxStretch)) ThrowUnphysicalStretch(t, node, ValueOf(stretch));
+  const S inverse = 1.0 / stretch;  // a local: through the pointer it is reloaded after each store
   *e = stretch;
-  *tx = qx / stretch;
-  *ty = qy / stretch;
+  *inverse_e = inverse;
+  *tx = qx * inverse;
+  *ty = qy * inverse;
+}
+
+template <typename T>
+void CableModel<T>::ElementTangents(double t, int el, const double* px, const double* py, double inv_lambda,
+                                    double* qx, double* qy, double* e, double* inverse_e, double* tx,
+                                    double* ty) const {
+  using Array = Eigen::Map<Eigen::ArrayXd>;
+  const int points = mesh_.points_per_element();
+  double dx[kMaxNodes], dy[kMaxNodes];
+  internal::ColumnTimes(d_columns_[el].data(), points, 0, points, px, py, dx, dy);
+  Array q_x(qx, points), q_y(qy, points), stretch(e, points);
+  q_x = Eigen::Map<const Eigen::ArrayXd>(dx, points) * inv_lambda;
+  q_y = Eigen::Map<const Eigen::ArrayXd>(dy, points) * inv_lambda;
+  stretch = (q_x * q_x + q_y * q_y).sqrt();
+  for (int l = 0; l < points; ++l) {  // Tangent's floor and check
+    if (e[l] < 1e-8) e[l] = 1e-8;
+    if (!(e[l] < kMaxStretch)) ThrowUnphysicalStretch(t, mesh_.Node(el, l), e[l]);
+  }
+  Array inverse(inverse_e, points);
+  inverse = stretch.inverse();
+  Array(tx, points) = q_x * inverse;
+  Array(ty, points) = q_y * inverse;
 }
 
 // flatten: everything the kernel calls is inlined into it (the load terms, the end
@@ -267,6 +370,7 @@ template <typename S>
   S* lqx = single ? w.qx.data() : w.lqx.data();
   S* lqy = single ? w.qy.data() : w.lqy.data();
   S* le = single ? w.e.data() : w.le.data();
+  S* linv_e = single ? w.inv_e.data() : w.linv_e.data();
   S* ltx = single ? w.tx.data() : w.ltx.data();
   S* lty = single ? w.ty.data() : w.lty.data();
   S* ldvx = single ? w.dvx.data() : w.ldvx.data();
@@ -293,16 +397,18 @@ template <typename S>
   if (!(ValueOf(w.lambda) > 0.02 * lambda0_)) ThrowCableUsedUp(t, ValueOf(w.lambda));
   const S inv_lambda = 1.0 / w.lambda;
   for (int el = 0; el < elements; ++el) {
-    const double* d = mesh_.d[el].data();
     const int base = el * p;
-    for (int l = 0; l < points; ++l) {
-      const double* row = d + l * points;
-      const int k = el * points + l;
-      S qx, qy;
-      RowTimes(row, &w.px[base], &w.py[base], points, &qx, &qy);
-      lqx[k] = qx * inv_lambda;
-      lqy[k] = qy * inv_lambda;
-      Tangent(t, base + l, lqx[k], lqy[k], &le[k], &ltx[k], &lty[k]);
+    if constexpr (std::is_same_v<S, double>) {
+      const int k = el * points;
+      ElementTangents(t, el, &w.px[base], &w.py[base], inv_lambda, lqx + k, lqy + k, le + k, linv_e + k, ltx + k,
+                      lty + k);
+    } else {
+      ForEachElementRow(el, &w.px[base], &w.py[base], 0, points, [&](int l, const S& qx, const S& qy) {
+        const int k = el * points + l;
+        lqx[k] = qx * inv_lambda;
+        lqy[k] = qy * inv_lambda;
+        Tangent(t, base + l, lqx[k], lqy[k], &le[k], &linv_e[k], &ltx[k], &lty[k]);
+      });
     }
   }
   for (int j = 0; j <= n && !single; ++j) {
@@ -311,12 +417,13 @@ template <typename S>
       w.qx[j] = lqx[k];
       w.qy[j] = lqy[k];
       w.e[j] = le[k];
+      w.inv_e[j] = linv_e[k];
       w.tx[j] = ltx[k];
       w.ty[j] = lty[k];
     } else {  // interface: the tangent of the weight-averaged derivative
       w.qx[j] = Gather(lqx, j);
       w.qy[j] = Gather(lqy, j);
-      Tangent(t, j, w.qx[j], w.qy[j], &w.e[j], &w.tx[j], &w.ty[j]);
+      Tangent(t, j, w.qx[j], w.qy[j], &w.e[j], &w.inv_e[j], &w.tx[j], &w.ty[j]);
     }
   }
   // 2. Pay-out rate and the velocity of the material at the ends.
@@ -338,16 +445,12 @@ template <typename S>
   // 3. Per element D V, tension (with Kelvin–Voigt damping on de/dt = t . D V / lambda),
   //    F = Te t; their nodal values.
   for (int el = 0; el < elements; ++el) {
-    const double* d = mesh_.d[el].data();
     const int base = el * p;
-    for (int l = 0; l < points; ++l) {
-      const double* row = d + l * points;
-      S dvx, dvy;
-      RowTimes(row, &w.vx[base], &w.vy[base], points, &dvx, &dvy);
+    ForEachElementRow(el, &w.vx[base], &w.vy[base], 0, points, [&](int l, const S& dvx, const S& dvy) {
       const int k = el * points + l;
       ldvx[k] = dvx;
       ldvy[k] = dvy;
-      S eps = LawStrain<S>(le[k], opt.law);
+      S eps = LawStrain<S>(le[k], linv_e[k], opt.law);
       const bool damped = opt.axial_damping_Ns > 0;
       const bool damped_when_slack = damped && opt.axial_damping_when_slack;
       // Kelvin–Voigt: c_v de/dt, de/dt = t . D V / lambda; before compression handling
@@ -359,7 +462,7 @@ template <typename S>
       lte[k] = te;
       lfx[k] = te * ltx[k];
       lfy[k] = te * lty[k];
-    }
+    });
   }
   for (int j = 0; j <= n && !single; ++j) {
     w.dvx[j] = Gather(ldvx, j);
@@ -371,25 +474,28 @@ template <typename S>
   // d/ds F at the nodes with an equation: the strong derivative inside an element; at an
   // interface the assembled weak divergence, the weight-averaged one-sided derivatives
   // plus the jump of the flux over the lumped weight.
-  for (int j = first; j < n; ++j) {
-    const NodeLocal& nl = local_[j];
-    // Row l of D_el times the element's local flux values.
-    const auto derivative = [&](int el, int l, S* sx, S* sy) {
-      RowTimes(mesh_.d[el].data() + l * points, lfx + el * points, lfy + el * points, points, sx, sy);
+  // Element el's row l is node j = el p + l; the rows of the nodes with an equation (not
+  // the top's, nor an anchor's). An interface node's left row comes first (the elements in
+  // order) and waits in dfx until its right one.
+  for (int el = 0; el < elements; ++el) {
+    const int base = el * p;
+    const auto flux_derivative = [&](int l, const S& sx, const S& sy) {
+      const int j = base + l;
+      const NodeLocal& nl = local_[j];
+      if (nl.k_left < 0) {
+        w.dfx[j] = sx * inv_lambda;
+        w.dfy[j] = sy * inv_lambda;
+      } else if (l == p) {
+        w.dfx[j] = sx;
+        w.dfy[j] = sy;
+      } else {
+        const double inv_w = 1.0 / mesh_.weight[j];
+        w.dfx[j] = (nl.share_left * w.dfx[j] + nl.share_right * sx + (lfx[nl.k] - lfx[nl.k_left]) * inv_w) * inv_lambda;
+        w.dfy[j] = (nl.share_left * w.dfy[j] + nl.share_right * sy + (lfy[nl.k] - lfy[nl.k_left]) * inv_w) * inv_lambda;
+      }
     };
-    if (nl.k_left < 0) {
-      S sx, sy;
-      derivative(nl.element, nl.point, &sx, &sy);
-      w.dfx[j] = sx * inv_lambda;
-      w.dfy[j] = sy * inv_lambda;
-    } else {
-      const double inv_w = 1.0 / mesh_.weight[j];
-      S lx, ly, rx, ry;
-      derivative(nl.element - 1, p, &lx, &ly);
-      derivative(nl.element, 0, &rx, &ry);
-      w.dfx[j] = (nl.share_left * lx + nl.share_right * rx + (lfx[nl.k] - lfx[nl.k_left]) * inv_w) * inv_lambda;
-      w.dfy[j] = (nl.share_left * ly + nl.share_right * ry + (lfy[nl.k] - lfy[nl.k_left]) * inv_w) * inv_lambda;
-    }
+    ForEachElementRow(el, lfx + el * points, lfy + el * points, el == 0 ? first : 0, el == elements - 1 ? p : points,
+                      flux_derivative);
   }
   // 4-6. Forces and accelerations at the nodes with state: the divergence plus the list
   //      of distributed loads, then the node's inertia (or the sphere's).
@@ -399,6 +505,9 @@ template <typename S>
   // today's arithmetic exactly.
   const bool plain = thinning && !sys_.has_surface && !sys_.seabed.present;
   const S ma_s(ma);
+  // Reciprocals once, not a division per node: the divider is the kernel's bottleneck.
+  const double inverse_m = 1.0 / m;
+  const S inverse_plain_normal_mass = plain ? S(1.0 / (m + ma_s)) : S(0.0);
   const DistributedLoads<T> loads(sys_, c_);
   const SpatialVector<S> current = ToSpatial<S>(sys_.current);
   // The node loop is compiled twice: for plain nodes (every case before the mooring line)
@@ -424,7 +533,7 @@ template <typename S>
         node.drag_factor = (thinning ? node.sqrt_stretch : node.stretch) * node.submerged;
         node.added_mass_factor = thinning ? node.submerged : S(node.stretch * node.submerged);
       }
-      node.tangent_rate_normal = node.normal.dot(SpatialVector<S>(w.dvx[j], w.dvy[j])) * inv_lambda / w.e[j];
+      node.tangent_rate_normal = node.normal.dot(SpatialVector<S>(w.dvx[j], w.dvy[j])) * inv_lambda * w.inv_e[j];
       node.flow = current - node.velocity;
       node.flow_normal = node.flow.dot(node.normal);
       node.flow_tangential = node.flow.dot(node.tangent);
@@ -432,18 +541,20 @@ template <typename S>
       loads.template Add<kPlain>(node, &force);
       // The added mass per unstretched length here: m_a s_m phi (m_a itself when wholly
       // submerged and thinning; the factors are exact 1s then).
-      const auto accelerate = [&](const S& node_ma) -> SpatialVector<S> {
+      const auto accelerate = [&](const S& node_ma, const S& inverse_normal_mass) -> SpatialVector<S> {
         if (j > 0)  // m along the tangent, m + m_a along the normal
-          return (force.dot(node.tangent) / m) * node.tangent + (force.dot(node.normal) / (m + node_ma)) * node.normal;
+          return (force.dot(node.tangent) * inverse_m) * node.tangent +
+                 (force.dot(node.normal) * inverse_normal_mass) * node.normal;
         const SphereEnd<T> sphere_end(sys_, c_);
         return sphere_end.Acceleration(SpatialVector<S>(w.fx[0], w.fy[0]), force, node, S(w.lambda * mesh_.weight[0]),
                                        node_ma);
       };
       SpatialVector<S> acceleration;
       if constexpr (kPlain) {
-        acceleration = accelerate(ma_s);
+        acceleration = accelerate(ma_s, inverse_plain_normal_mass);
       } else {
-        acceleration = accelerate(ma_s * node.added_mass_factor);
+        const S node_ma = ma_s * node.added_mass_factor;
+        acceleration = accelerate(node_ma, S(1.0 / (m + node_ma)));
       }
       // 7. Moving-coordinate transport terms.
       const S transport = mesh_.sigma[j] * w.lambda_dot;

@@ -16,10 +16,11 @@
 
 namespace cablefit {
 
-// The law's strain measure eps_T with Te = EA eps_T before compression handling.
+// The law's strain measure eps_T with Te = EA eps_T before compression handling, from the
+// stretch e and its reciprocal (which the kernel has already computed for the tangent).
 template <typename S>
-S LawStrain(const S& e, ConstitutiveLaw law) {
-  return law == ConstitutiveLaw::kPaper ? S(1.0) - 1.0 / e : e - 1.0;
+S LawStrain(const S& e, const S& inverse_e, ConstitutiveLaw law) {
+  return law == ConstitutiveLaw::kPaper ? S(1.0) - inverse_e : e - 1.0;
 }
 
 // softplus(x) = log(1 + exp(x)), overflow-free for either sign.

@@ -63,12 +63,14 @@ class SphereEnd {
     const S speed = ValueOf(uu) > 0.0 ? S(sqrt(uu)) : S(0.0);
     SpatialVector<S> force = flux + (drag_ * speed) * node.flow;
     force[1] += (sys_.rho * sys_.volume - sys_.mass) * sys_.g;
-    if (sys_.options.sphere_node == SphereNode::kStrong) return force / S(virtual_mass_);
+    // Divisions as products with reciprocals: a Jet divides so (ceres::Jet's operator/),
+    // and the double kernel must round as a Jet's value part does.
+    if (sys_.options.sphere_node == SphereNode::kStrong) return force * S(1.0 / S(virtual_mass_));
     // (alpha I + beta n n^T) A = r: A = (r - (beta / (alpha + beta)) (r . n) n) / alpha.
     const S alpha = virtual_mass_ + share * sys_.m, beta = share * added_mass;
     const SpatialVector<S> r = force + share * cable_force;
-    const S rn = r.dot(node.normal) * (beta / (alpha + beta));
-    return (r - rn * node.normal) / alpha;
+    const S rn = r.dot(node.normal) * (beta * S(1.0 / (alpha + beta)));
+    return (r - rn * node.normal) * S(1.0 / alpha);
   }
 
  private:

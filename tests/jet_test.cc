@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <tuple>
 
 #include "src/cable_model_impl.h"
 #include "src/initial_state.h"
@@ -155,6 +156,43 @@ TEST(JetThroughSimulation, SeabedFrictionDerivativeMatchesCentralDifferences) {
   for (size_t i = 0; i < fine.size(); ++i)
     EXPECT_NEAR(jets.value[i].v[0], fine[i], std::fabs(fine[i] - coarse[i]) + 1e-9 / h + 1e-6 * scale)
         << "sample " << i;
+}
+
+// The double kernel computes D P, D V and D F column by column in vector pairs and the
+// tangents as array operations (src/cable_model_impl.h); a Jet's goes row by row, point by
+// point. Both sum each entry in the same order and use the same reciprocals, so a Jet's
+// value part is the double's bit for bit, on one element and across interfaces (with a
+// sphere and with an anchor). Reference: CableModel<double>::Rhs at the same state;
+// tolerance: none (exact equality), since a fit's values and its derivatives must come
+// from the same arithmetic.
+TEST(RhsOnJets, ValuePartIsTheDoubleRhsBitForBit) {
+  const std::string lindahl = testing::DataPath("data/cases/lindahl_T3.5s.toml");
+  for (const auto& [elements, degree, mooring] :
+       {std::tuple{1, 7, false}, std::tuple{1, 12, false}, std::tuple{3, 4, false}, std::tuple{6, 4, true}}) {
+    // The mooring line: an anchor, the seabed and the surface (the kernel's other node loop).
+    CaseSpec spec = mooring ? ReadCaseFile(lindahl) : BuoyCase();
+    spec.numerics.elements = elements;
+    spec.numerics.degree = degree;
+    const CableSystem sys = MakeCableSystem(spec);
+    const SpectralMesh mesh = MakeSpectralMesh(spec.numerics);
+    const InitialState init = MakeInitialState(spec, sys, mesh);
+    CableModel<double> model(sys, sys.coefficients, mesh, init.lambda0);
+    // A moving, bent state: the start, displaced and set in motion.
+    VectorX<double> y = init.y;
+    for (int i = 0; i < y.size(); ++i) y[i] += 1e-3 * std::sin(1.7 * i + 0.3);
+    VectorX<double> f(y.size());
+    model.Rhs(0.3, y.data(), f.data());
+
+    const Coefficients<double>& c = sys.coefficients;
+    const Coefficients<Jet6> cj{Jet6(c.EA, 0), Jet6(c.Cn, 1), Jet6(c.Ct, 2), Jet6(c.Cm, 3),
+                                Jet6(c.CD, 4), Jet6(c.CLm, 5), Jet6(c.friction)};
+    CableModel<Jet6> jet_model(sys, cj, mesh, init.lambda0);
+    VectorX<Jet6> yj(y.size()), fj(y.size());
+    for (int i = 0; i < y.size(); ++i) yj[i] = Jet6(y[i]);
+    jet_model.Rhs(0.3, yj.data(), fj.data());
+    for (int i = 0; i < y.size(); ++i)
+      EXPECT_EQ(fj[i].a, f[i]) << "K = " << elements << ", p = " << degree << ": " << model.DescribeComponent(i);
+  }
 }
 
 TEST(RhsJacobian, MatchesFiniteDifferences) {
