@@ -43,9 +43,10 @@
 namespace cablefit {
 
 // Per-node quantities of one evaluation, kept for outputs. Nodal vectors run over the
-// global nodes j = 0..n; at an interface node the derivative quantities (Q, e, t, D V, Te,
-// F) are the weight-averaged one-sided values of its two elements (mooring.md §1). The
-// element-local vectors (index e (p + 1) + l) hold the one-sided values themselves.
+// global nodes j = 0..n; at an interface node Q, D V, Te and F are the weight-averaged
+// one-sided values of its two elements (mooring.md §1), and e, 1/e and t those of the
+// averaged Q; dfx, dfy are the assembled divergence. The element-local vectors (index
+// e (p + 1) + l) hold the one-sided values themselves.
 template <typename S>
 struct CableWorkspace {
   std::vector<S> px, py, qx, qy, e, tx, ty, vx, vy, dvx, dvy, te, fx, fy, dfx, dfy, inv_e;

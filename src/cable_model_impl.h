@@ -33,6 +33,11 @@ CableModel<T>::CableModel(const CableSystem& system, const Coefficients<T>& coef
   // Per node: its element and local point (the first element that holds it), and at an
   // interface the two elements' shares of the lumped weight.
   const int p = mesh_.degree, points = p + 1;
+  // The element products keep a row's results on the stack (ForEachElementRow);
+  // MakeSpectralMesh already holds p < kMaxNodes, a mesh built by hand must too.
+  if (points > kMaxNodes)
+    throw InputError("a spectral element of degree " + std::to_string(p) + ": at most " +
+                     std::to_string(kMaxNodes - 1) + " (numerics.degree)");
   d_columns_.assign(mesh_.elements, std::vector<double>(points * points));
   for (int e = 0; e < mesh_.elements; ++e)
     for (int l = 0; l < points; ++l)
@@ -428,7 +433,7 @@ template <typename S>
   }
   // 2. Pay-out rate and the velocity of the material at the ends.
   const double speed = sys_.winch.Speed(t);
-  w.lambda_dot = stretched_speed_ ? S(speed / w.e[n]) : S(speed);
+  w.lambda_dot = stretched_speed_ ? S(speed * w.inv_e[n]) : S(speed);
   for (int j = first; j < n; ++j) {
     const int i = layout_.Velocity(j, 0);
     w.vx[j] = y[i];
@@ -505,7 +510,9 @@ template <typename S>
   // today's arithmetic exactly.
   const bool plain = thinning && !sys_.has_surface && !sys_.seabed.present;
   const S ma_s(ma);
-  // Reciprocals once, not a division per node: the divider is the kernel's bottleneck.
+  // Reciprocals once, not a division per plain node: the divider is the kernel's
+  // bottleneck. (Every division in the kernel is a product with a reciprocal, as a Jet
+  // divides, so that a Jet's value part is the double RHS bit for bit.)
   const double inverse_m = 1.0 / m;
   const S inverse_plain_normal_mass = plain ? S(1.0 / (m + ma_s)) : S(0.0);
   const DistributedLoads<T> loads(sys_, c_);

@@ -45,7 +45,7 @@ S CompressionHandled(const S& eps, Compression compression, double delta) {
   }
   // Far above delta the softplus equals its argument to double precision: skip exp/log.
   if (ValueOf(eps) > 40.0 * delta) return eps;
-  return delta * Softplus<S>(S(eps / delta));
+  return delta * Softplus<S>(S(eps * (1.0 / delta)));  // as a Jet divides (src/distributed_loads.h, Tanh)
 }
 
 // dTe/de, the axial stiffness that sets the axial wave speed sqrt(K/m) (double only).

@@ -66,7 +66,7 @@ S SubmergedFraction(const CableSystem& sys, const S& y, const S& band) {
   const S lo = sys.surface_y - 0.5 * band;
   if (ValueOf(y) <= ValueOf(lo)) return S(1.0);
   if (ValueOf(y) >= ValueOf(lo + band)) return S(0.0);
-  const S u = (y - lo) / band;
+  const S u = (y - lo) * S(1.0 / band);  // products with reciprocals: see Tanh
   return 1.0 - u * u * (3.0 - 2.0 * u);
 }
 
@@ -133,13 +133,15 @@ struct AddedMassRotation {
 // tanh(x) = sign(x) (1 - e) / (1 + e), e = exp(-2 |x|): one exp where glibc's tanh costs
 // an expm1 and more (6.5% of the Lindahl run). Its absolute error, ~1e-16, is round-off
 // in the friction force; the same arithmetic on every scalar, so a Jet's value part is
-// the double result bit for bit (and its derivative 4 e / (1 + e)^2 = 1 - tanh^2).
+// the double result bit for bit (and its derivative 4 e / (1 + e)^2 = 1 - tanh^2). As in
+// the whole kernel, a division is a product with a reciprocal: ceres::Jet divides so, and
+// a double quotient would round differently from a Jet's value part.
 template <typename S>
 S Tanh(const S& x) {
   using std::abs;
   using std::exp;
   const S e = exp(-2.0 * abs(x));
-  const S magnitude = (1.0 - e) / (1.0 + e);
+  const S magnitude = (1.0 - e) * S(1.0 / (1.0 + e));
   return ValueOf(x) < 0.0 ? S(-magnitude) : magnitude;
 }
 
@@ -160,14 +162,14 @@ struct SeabedContact {
       contact = S(1.0);
     } else {
       const S u = delta + eps;
-      penetration = u * u / (4.0 * eps);
-      contact = u / (2.0 * eps);
+      penetration = u * u * (1.0 / (4.0 * eps));
+      contact = u * (1.0 / (2.0 * eps));
     }
     const S spring = bed.stiffness * penetration;
     (*force)[1] += spring - bed.damping * contact * k.velocity[1];
     // Also at mu = 0, where a fit that frees mu needs its derivative (the force is then
     // exactly unchanged: x - 0 = x).
-    (*force)[0] -= friction * spring * Tanh(S(k.velocity[0] / bed.friction_velocity));
+    (*force)[0] -= friction * spring * Tanh(S(k.velocity[0] * (1.0 / bed.friction_velocity)));
   }
   // The contact's potential energy per unit length, int pen(delta) d delta (energy checks).
   double Energy(double y) const {

@@ -8,7 +8,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <tuple>
 
 #include "src/cable_model_impl.h"
 #include "src/initial_state.h"
@@ -73,8 +72,10 @@ TEST(JetThroughSimulation, DerivativesMatchCentralDifferences) {
   Integrate(model, 0.0, kDuration, &y, options, [](const DenseStep<Jet6>&) {});
 
   const VectorX<double> base = RunDouble(sys, col, init, c);
-  // Same arithmetic up to rounding order (Jet division, sqrt): 6000 steps of a stiff
-  // system amplify last-bit differences to ~1e-11; 1e-9 would still catch any real change.
+  // The same arithmetic: on the x86-64 baseline the value parts equal the double run bit
+  // for bit (RhsOnJets below checks the RHS exactly). The tolerance is for a target that
+  // contracts multiply-adds differently on the two, where 6000 steps of a stiff system
+  // amplify last-bit differences to ~1e-11; 1e-9 would still catch any real change.
   for (int i = 0; i < y.size(); ++i) EXPECT_NEAR(y[i].a, base[i], 1e-9 * (1 + std::fabs(base[i])));
 
   // Reference: central differences D(h) and D(h/2). The drag
@@ -160,26 +161,48 @@ TEST(JetThroughSimulation, SeabedFrictionDerivativeMatchesCentralDifferences) {
 
 // The double kernel computes D P, D V and D F column by column in vector pairs and the
 // tangents as array operations (src/cable_model_impl.h); a Jet's goes row by row, point by
-// point. Both sum each entry in the same order and use the same reciprocals, so a Jet's
-// value part is the double's bit for bit, on one element and across interfaces (with a
-// sphere and with an anchor). Reference: CableModel<double>::Rhs at the same state;
+// point. Both sum each entry in the same order, and every division in the kernel is a
+// product with a reciprocal, as ceres::Jet divides; so a Jet's value part is the double
+// RHS bit for bit. States: one element and spectral elements with a sphere; law P's
+// smooth compression inside its softplus band; the Lindahl mooring line (an anchor, the
+// water surface, the seabed) moving, and at rest with its floor nodes inside the contact's
+// smoothing band and sliding. Reference: CableModel<double>::Rhs at the same state;
 // tolerance: none (exact equality), since a fit's values and its derivatives must come
-// from the same arithmetic.
+// from the same arithmetic. Only without FMA contraction (the project's x86-64 baseline):
+// a compiler may fuse a double multiply-add that a Jet's operators keep apart.
 TEST(RhsOnJets, ValuePartIsTheDoubleRhsBitForBit) {
-  const std::string lindahl = testing::DataPath("data/cases/lindahl_T3.5s.toml");
-  for (const auto& [elements, degree, mooring] :
-       {std::tuple{1, 7, false}, std::tuple{1, 12, false}, std::tuple{3, 4, false}, std::tuple{6, 4, true}}) {
-    // The mooring line: an anchor, the seabed and the surface (the kernel's other node loop).
-    CaseSpec spec = mooring ? ReadCaseFile(lindahl) : BuoyCase();
-    spec.numerics.elements = elements;
-    spec.numerics.degree = degree;
+#if defined(__FMA__) || defined(__ARM_FEATURE_FMA)
+  GTEST_SKIP() << "multiply-adds may be contracted differently on double and on Jets";
+#endif
+  struct Variant {
+    const char* name;
+    bool mooring;
+    int elements, degree;
+    bool positions_moved;  // else only the velocities (the line keeps its contact state)
+    double smooth_strain_scale, seabed_smoothing_m;
+  };
+  const Variant variants[] = {
+      {"buoy, one element, p = 7", false, 1, 7, true, kNotGiven, kNotGiven},
+      {"buoy, one element, p = 12", false, 1, 12, true, kNotGiven, kNotGiven},
+      {"buoy, three elements", false, 3, 4, true, kNotGiven, kNotGiven},
+      {"buoy, every segment in the softplus band", false, 1, 7, true, 0.013, kNotGiven},
+      {"Lindahl, moving", true, 6, 4, true, kNotGiven, kNotGiven},
+      {"Lindahl, floor nodes in the contact band, sliding", true, 6, 4, false, kNotGiven, 1e-4},
+  };
+  for (const Variant& v : variants) {
+    CaseSpec spec = v.mooring ? ReadCaseFile(testing::DataPath("data/cases/lindahl_T3.5s.toml")) : BuoyCase();
+    spec.numerics.elements = v.elements;
+    spec.numerics.degree = v.degree;
+    if (IsGiven(v.smooth_strain_scale)) spec.model.smooth_strain_scale = v.smooth_strain_scale;
+    if (IsGiven(v.seabed_smoothing_m)) spec.seabed.smoothing_m = v.seabed_smoothing_m;
     const CableSystem sys = MakeCableSystem(spec);
     const SpectralMesh mesh = MakeSpectralMesh(spec.numerics);
     const InitialState init = MakeInitialState(spec, sys, mesh);
     CableModel<double> model(sys, sys.coefficients, mesh, init.lambda0);
-    // A moving, bent state: the start, displaced and set in motion.
+    // The start, set in motion (and bent): velocities of ~1 cm/s.
     VectorX<double> y = init.y;
-    for (int i = 0; i < y.size(); ++i) y[i] += 1e-3 * std::sin(1.7 * i + 0.3);
+    const int velocities = model.layout().Velocity(model.layout().first_free_node(), 0);
+    for (int i = v.positions_moved ? 0 : velocities; i < y.size(); ++i) y[i] += 1e-2 * std::sin(1.7 * i + 0.3);
     VectorX<double> f(y.size());
     model.Rhs(0.3, y.data(), f.data());
 
@@ -190,8 +213,7 @@ TEST(RhsOnJets, ValuePartIsTheDoubleRhsBitForBit) {
     VectorX<Jet6> yj(y.size()), fj(y.size());
     for (int i = 0; i < y.size(); ++i) yj[i] = Jet6(y[i]);
     jet_model.Rhs(0.3, yj.data(), fj.data());
-    for (int i = 0; i < y.size(); ++i)
-      EXPECT_EQ(fj[i].a, f[i]) << "K = " << elements << ", p = " << degree << ": " << model.DescribeComponent(i);
+    for (int i = 0; i < y.size(); ++i) EXPECT_EQ(fj[i].a, f[i]) << v.name << ": " << model.DescribeComponent(i);
   }
 }
 
