@@ -100,7 +100,10 @@ def main():
                         "than the other: unpinned medians then mix the two; docs/performance.md)")
     a = p.parse_args()
     if a.cpu is not None:
-        os.sched_setaffinity(0, {a.cpu})  # inherited by every process this script starts
+        try:
+            os.sched_setaffinity(0, {a.cpu})  # inherited by every process this script starts
+        except OSError as e:
+            raise SystemExit(f"--cpu {a.cpu}: {e.strerror} (this machine's CPUs: {sorted(os.sched_getaffinity(0))})")
     tmp = tempfile.mkdtemp(prefix="cablefit-process-bench-")
 
     rows = {case: (case, [], 0.0) for case in a.cases}

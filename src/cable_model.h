@@ -141,6 +141,9 @@ class CableModel {
   [[noreturn]] void ThrowCableUsedUp(double t, double lambda) const;
 
   static constexpr double kMaxStretch = 100.0;
+  // The stretch's floor: a node with no tangent (|Q| ~ 0) keeps a finite 1/e (Tangent and
+  // ElementTangents, which must floor alike).
+  static constexpr double kMinStretch = 1e-8;
 
   CableSystem sys_;
   Coefficients<T> c_;

@@ -321,7 +321,7 @@ template <typename S>
 void CableModel<T>::Tangent(double t, int node, const S& qx, const S& qy, S* e, S* inverse_e, S* tx, S* ty) const {
   using std::sqrt;
   S stretch = sqrt(qx * qx + qy * qy);
-  if (ValueOf(stretch) < 1e-8) stretch = S(1e-8);
+  if (ValueOf(stretch) < kMinStretch) stretch = S(kMinStretch);
   // No cable stretches a hundredfold: such a node means the integration has lost
   // stability (law P keeps Te < EA, so a blow-up stays bounded and would go unseen).
   if (!(ValueOf(stretch) < kMaxStretch)) ThrowUnphysicalStretch(t, node, ValueOf(stretch));
@@ -345,7 +345,7 @@ void CableModel<T>::ElementTangents(double t, int el, const double* px, const do
   q_y = Eigen::Map<const Eigen::ArrayXd>(dy, points) * inv_lambda;
   stretch = (q_x * q_x + q_y * q_y).sqrt();
   for (int l = 0; l < points; ++l) {  // Tangent's floor and check
-    if (e[l] < 1e-8) e[l] = 1e-8;
+    if (e[l] < kMinStretch) e[l] = kMinStretch;
     if (!(e[l] < kMaxStretch)) ThrowUnphysicalStretch(t, mesh_.Node(el, l), e[l]);
   }
   Array inverse(inverse_e, points);
